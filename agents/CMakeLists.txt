@@ -1,0 +1,7 @@
+add_library(quadplan_agents
+  config_node.cpp
+  scenario.cpp
+  quadrotor.cpp
+  environment.cpp
+  planning_model.cpp)
+target_link_libraries(quadplan_agents PUBLIC quadplan_world yaml-cpp)

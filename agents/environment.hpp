@@ -1,0 +1,87 @@
+// The episode as a reinforcement-learning environment: reset(seed) gives an observation,
+// step(action) holds the action for one decision period of physics steps.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/planning_model.hpp"
+#include "agents/scenario.hpp"
+#include "world/world.hpp"
+
+namespace quadplan {
+
+enum class Outcome { kRunning, kReached, kCollision, kOutOfBounds, kTimeLimit };
+const char* outcome_name(Outcome outcome);
+
+struct ObstacleView {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    // m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
+  double radius = 0.0;                                 // m
+};
+
+struct Observation {
+  int step = 0;       // decisions taken so far
+  double time = 0.0;  // s
+  VehicleState vehicle;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  std::vector<ObstacleView> obstacles;  // every obstacle, for model-based planners
+  // For learned planners, fixed size 6 + rays: velocity / terminal speed, (goal - position) /
+  // box diagonal, range readings / sensor range.
+  std::vector<float> features;
+  // The planning model at this decision; valid until the next step() or reset().
+  const PlanningContext* planning = nullptr;
+
+  PlanningModel model() const {
+    return PlanningModel(planning, vehicle.position, vehicle.velocity);
+  }
+};
+
+struct StepResult {
+  double reward = 0.0;      // in [0, 1]
+  bool terminated = false;  // reached, collision or out of bounds
+  bool truncated = false;   // time limit
+  Outcome outcome = Outcome::kRunning;
+  double clearance = 0.0;      // m at the end of the period (FCL)
+  double min_clearance = 0.0;  // m, smallest over the period's physics steps
+};
+
+class Environment {
+ public:
+  explicit Environment(const Scenario& scenario);
+  ~Environment();
+
+  // Starts episode with seed `episode_seed` (see world/random.hpp). Throws LayoutError.
+  const Observation& reset(std::uint64_t episode_seed);
+  const Observation& reset(const EpisodeLayout& layout);
+  StepResult step(int action);
+
+  const Observation& observation() const { return observation_; }
+  // Planners that plan on the distance map need it refreshed every decision.
+  void set_clearance_source(ClearanceSource source);
+  int physics_steps_per_decision() const { return physics_steps_; }
+  double decision_period() const { return period_; }
+  int feature_size() const;
+  const World& world() const { return *world_; }
+  const TaskConfig& task() const { return task_; }
+
+ private:
+  void observe();
+
+  TaskConfig task_;
+  std::unique_ptr<World> world_;
+  int physics_steps_ = 1;
+  double period_ = 0.2;
+  double speed_scale_ = 1.0;     // m/s, normalises velocity features
+  double distance_scale_ = 1.0;  // m, normalises the goal offset
+  double sensor_range_ = 10.0;
+  Outcome outcome_ = Outcome::kRunning;
+  PlanningContext context_;
+  Observation observation_;
+  std::vector<double> ranges_;
+};
+
+}  // namespace quadplan

@@ -1,0 +1,63 @@
+#include "agents/planning_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace quadplan {
+
+int PlanningModel::proximity() const {
+  const PlanningContext& c = *context_;
+  if (c.clearance_source == ClearanceSource::kMap) {
+    const double clearance = c.map->distance(p_) - c.vehicle_radius;
+    return clearance <= 0 ? 0 : (clearance < c.safety_distance ? 1 : 2);
+  }
+  // Smallest (distance^2 - reach^2) against contact and against the safety margin.
+  const std::size_t n = c.reach.size();
+  const double px = p_.x(), py = p_.y(), pz = p_.z(), t = t_, s = c.safety_distance;
+  bool contact = false, unsafe = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = px - (c.cx[i] + c.vx[i] * t);
+    const double dy = py - (c.cy[i] + c.vy[i] * t);
+    const double dz = pz - (c.cz[i] + c.vz[i] * t);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double r = c.reach[i];
+    contact |= d2 <= r * r;
+    unsafe |= d2 < (r + s) * (r + s);
+  }
+  return contact ? 0 : (unsafe ? 1 : 2);
+}
+
+double PlanningModel::step(int action) {
+  if (status_ == Status::kCrashed) return 0.0;
+  if (status_ == Status::kReached) return 1.0;
+  const PlanningContext& c = *context_;
+  c.model.step(p_, v_, action_direction(action));
+  t_ += c.period;
+  if (!c.inner_bounds.contains(p_)) {
+    status_ = Status::kCrashed;
+    return 0.0;
+  }
+  const int near = proximity();
+  if (near == 0) {
+    status_ = Status::kCrashed;
+    return 0.0;
+  }
+  const double distance = (p_ - c.goal).norm();
+  if (distance <= c.goal_tolerance) status_ = Status::kReached;
+  return near == 2 ? 1.0 / (1.0 + distance) : 0.0;
+}
+
+double PlanningModel::clearance() const {
+  const PlanningContext& c = *context_;
+  if (c.clearance_source == ClearanceSource::kMap) return c.map->distance(p_) - c.vehicle_radius;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < c.reach.size(); ++i) {
+    const Eigen::Vector3d center(c.cx[i] + c.vx[i] * t_, c.cy[i] + c.vy[i] * t_,
+                                 c.cz[i] + c.vz[i] * t_);
+    best = std::min(best, (p_ - center).norm() - c.reach[i]);
+  }
+  return best;
+}
+
+}  // namespace quadplan

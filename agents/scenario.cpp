@@ -1,0 +1,606 @@
+#include "agents/scenario.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+namespace quadplan {
+namespace {
+
+std::string format_number(double value) {
+  char buffer[64];
+  auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string format_vector(const Eigen::Vector3d& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
+         "]";
+}
+
+std::string format_range(const Range& r) {
+  return "[" + format_number(r.lo) + ", " + format_number(r.hi) + "]";
+}
+
+// How a value was written, for "got ..." in messages about a checked number or range.
+std::string written(const ConfigNode& node, const Range& value) {
+  return node.is_scalar() ? node.yaml().Scalar() : format_range(value);
+}
+
+std::string trim(const std::string& text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  const auto end = text.find_last_not_of(" \t");
+  return text.substr(begin, end - begin + 1);
+}
+
+const std::set<std::string> kMotionNames = {"static", "linear", "orbit", "random_walk"};
+
+MotionKind parse_motion(const std::string& name) {
+  if (name == "linear") return MotionKind::kLinear;
+  if (name == "orbit") return MotionKind::kOrbit;
+  if (name == "random_walk") return MotionKind::kRandomWalk;
+  return MotionKind::kStatic;
+}
+
+std::string motion_name(MotionKind kind) {
+  switch (kind) {
+    case MotionKind::kLinear:
+      return "linear";
+    case MotionKind::kOrbit:
+      return "orbit";
+    case MotionKind::kRandomWalk:
+      return "random_walk";
+    case MotionKind::kStatic:
+      break;
+  }
+  return "static";
+}
+
+// ---- reading the file and applying --set ----------------------------------------------------
+
+YAML::Node read_document(const std::string& file) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error)) {
+    throw InputError(file + ": cannot open file (it is a directory)");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(file + ": cannot read file");
+
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(buffer.str());
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
+    throw InputError(file + ":" + std::to_string(line) + ": syntax error: " + e.msg);
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark mark = documents[1].Mark();
+    throw InputError(file + ":" + std::to_string(mark.is_null() ? 1 : mark.line + 1) +
+                     ": expected one YAML document, found " + std::to_string(documents.size()));
+  }
+  if (documents.empty() || documents[0].IsNull()) {
+    throw InputError(file +
+                     ":1: the file is empty; expected a map of sections (world, vehicle, "
+                     "task, sensor, planner, ...)");
+  }
+  return documents[0];
+}
+
+// Sets "key.path=value" into `document`; records key.path -> text in `paths`.
+void apply_override(YAML::Node& document, const std::string& text,
+                    std::map<std::string, std::string>& paths) {
+  const auto bad = [&](const std::string& message) {
+    throw InputError("--set " + text + ": " + message);
+  };
+  const auto equals = text.find('=');
+  if (equals == std::string::npos) bad("expected key.path=value");
+  const std::string key = trim(text.substr(0, equals));
+  const std::string value_text = trim(text.substr(equals + 1));
+  if (key.empty()) bad("empty key; expected key.path=value");
+
+  std::vector<std::string> segments;
+  std::size_t begin = 0;
+  while (true) {
+    const auto dot = key.find('.', begin);
+    segments.push_back(
+        key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  for (const auto& segment : segments) {
+    if (segment.empty()) bad("empty segment in key '" + key + "'");
+  }
+
+  YAML::Node value;
+  try {
+    value = YAML::Load(value_text);
+  } catch (const YAML::Exception& e) {
+    bad("cannot parse the value: " + e.msg);
+  }
+
+  YAML::Node current = document;  // shares the document's node
+  std::string walked;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string& segment = segments[i];
+    const bool last = i + 1 == segments.size();
+    if (current.IsSequence()) {
+      std::size_t index = 0;
+      const auto parsed = std::from_chars(segment.data(), segment.data() + segment.size(), index);
+      if (parsed.ec != std::errc() || parsed.ptr != segment.data() + segment.size()) {
+        bad(walked + " is a list; index it with a number, not '" + segment + "'");
+      }
+      if (index >= current.size()) {
+        bad(walked + ": no item " + segment + " (the list has " + std::to_string(current.size()) +
+            ")");
+      }
+      if (last) {
+        current[index] = value;
+      } else {
+        YAML::Node next = current[index];
+        current.reset(next);
+      }
+    } else if (current.IsMap() || current.IsNull()) {
+      if (last) {
+        current[segment] = value;
+      } else {
+        YAML::Node next = current[segment];
+        if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
+        current.reset(next);
+      }
+    } else {
+      bad(walked + " is a single value ('" + current.Scalar() + "'), so it has no key '" + segment +
+          "'");
+    }
+    walked = walked.empty() ? segment : walked + "." + segment;
+  }
+  paths[key] = "--set " + text;
+}
+
+// ---- checks ---------------------------------------------------------------------------------
+
+[[noreturn]] void fail_at(const std::string& location, const std::string& path,
+                          const std::string& message) {
+  throw InputError(location + ": " + path + ": " + message);
+}
+
+// The map under `key` of `parent`; an empty one (located at the parent) when absent.
+ConfigNode section(const ConfigNode& parent, const std::string& key) {
+  if (!parent.has(key)) {
+    YAML::Node parent_yaml = parent.yaml();  // shares the document's node
+    parent_yaml[key] = YAML::Node(YAML::NodeType::Map);
+  }
+  ConfigNode node = parent.child(key);
+  if (!node.is_map()) node.fail("expected a map, got " + node.describe());
+  return node;
+}
+
+// Where `key` of `parent` is, or the parent when the file does not give it.
+std::string field_location(const ConfigNode& parent, const std::string& key) {
+  return parent.has(key) ? parent.child(key).location() : parent.location();
+}
+
+std::uint64_t read_seed(const ConfigNode& root, std::uint64_t fallback) {
+  const auto node = root.optional_child("seed");
+  if (!node) return fallback;
+  const YAML::Node& yaml = node->yaml();
+  if (!yaml.IsScalar() || yaml.Tag() == "!") {
+    node->fail("expected a non-negative integer, got " + node->describe());
+  }
+  std::string text = yaml.Scalar();
+  if (!text.empty() && text[0] == '+') {
+    text.erase(0, 1);
+    if (text.empty() || text[0] == '-' || text[0] == '+') {
+      node->fail("expected a non-negative integer, got " + node->describe());
+    }
+  }
+  std::uint64_t value = 0;
+  const auto parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (parsed.ptr == text.data() + text.size() && parsed.ec == std::errc()) return value;
+  if (parsed.ptr == text.data() + text.size() && parsed.ec == std::errc::result_out_of_range) {
+    node->fail("must be at most " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+               ", got " + yaml.Scalar());
+  }
+  long long negative = 0;
+  const auto signed_parse = std::from_chars(text.data(), text.data() + text.size(), negative);
+  if (signed_parse.ptr == text.data() + text.size() && !text.empty() && text[0] == '-') {
+    node->fail("must be >= 0, got " + yaml.Scalar());
+  }
+  node->fail("expected a non-negative integer, got " + node->describe());
+}
+
+Range read_range(const ConfigNode& section, const std::string& key, Range fallback,
+                 bool strictly_positive) {
+  const auto node = section.optional_child(key);
+  if (!node) return fallback;
+  const Range range = node->as_range();
+  if (strictly_positive && !(range.lo > 0.0)) {
+    node->fail("must be > 0, got " + written(*node, range));
+  }
+  if (!strictly_positive && !(range.lo >= 0.0)) {
+    node->fail("must be >= 0, got " + written(*node, range));
+  }
+  return range;
+}
+
+std::string bounds_text(const Bounds& bounds) {
+  return format_vector(bounds.min) + " to " + format_vector(bounds.max);
+}
+
+void read_world(const ConfigNode& root, Scenario& s) {
+  WorldConfig& world = s.world;
+  const ConfigNode node = section(root, "world");
+  const ConfigNode bounds = section(node, "bounds");
+  const ConfigNode obstacles = section(node, "obstacles");
+
+  if (const auto min = bounds.optional_child("min")) world.bounds.min = min->as_vector3();
+  if (const auto max = bounds.optional_child("max")) world.bounds.max = max->as_vector3();
+  bounds.finish();
+  static const char* kAxes[] = {"x", "y", "z"};
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(world.bounds.min[axis] < world.bounds.max[axis])) {
+      bounds.fail("min must be < max on every axis; " + std::string(kAxes[axis]) + ": " +
+                  format_number(world.bounds.min[axis]) +
+                  " >= " + format_number(world.bounds.max[axis]));
+    }
+  }
+
+  world.physics_rate = node.positive("physics_rate", world.physics_rate);
+  world.map_resolution = node.positive("map_resolution", world.map_resolution);
+  world.map_max_distance = node.positive("map_max_distance", world.map_max_distance);
+
+  ObstacleFieldConfig& field = world.obstacles;
+  field.count = obstacles.non_negative_int("count", field.count);
+  field.radius = read_range(obstacles, "radius", field.radius, true);
+  field.clearance = obstacles.non_negative("clearance", field.clearance);
+  field.motion = parse_motion(obstacles.choice("motion", motion_name(field.motion), kMotionNames));
+  field.speed = read_range(obstacles, "speed", field.speed, false);
+  field.orbit_radius = obstacles.positive("orbit_radius", field.orbit_radius);
+  field.walk_time_constant = obstacles.positive("walk_time_constant", field.walk_time_constant);
+  field.placement_tries = obstacles.positive_int("placement_tries", field.placement_tries);
+
+  if (const auto placed = obstacles.optional_child("placed")) {
+    if (!placed->is_sequence()) {
+      placed->fail("expected a list of {center, radius, motion, speed}, got " + placed->describe());
+    }
+    for (std::size_t i = 0; i < placed->size(); ++i) {
+      const ConfigNode entry = placed->element(i);
+      if (!entry.is_map()) {
+        entry.fail("expected a map {center, radius, motion, speed}, got " + entry.describe());
+      }
+      PlacedObstacle p;
+      const ConfigNode center = entry.child("center");
+      p.center = center.as_vector3();
+      p.radius = entry.positive("radius", p.radius);
+      p.motion = parse_motion(entry.choice("motion", motion_name(p.motion), kMotionNames));
+      const auto speed = entry.optional_child("speed");
+      p.speed = entry.non_negative("speed", p.speed);
+      if (const auto velocity = entry.optional_child("velocity")) {
+        if (p.motion != MotionKind::kLinear) {
+          velocity->fail("only allowed with motion: linear (this obstacle is " +
+                         motion_name(p.motion) + ")");
+        }
+        if (speed) speed->fail("give speed or velocity, not both (velocity sets the speed)");
+        p.velocity = velocity->as_vector3();
+        p.speed = p.velocity->norm();
+      }
+      entry.finish();
+      // The whole sphere must fit: motions reflect the centre inside [min + r, max - r].
+      if (!world.bounds.contains(p.center, p.radius)) {
+        center.fail("the sphere (radius " + format_number(p.radius) +
+                    " m) must lie inside world.bounds (" + bounds_text(world.bounds) + "), got " +
+                    format_vector(p.center));
+      }
+      field.placed.push_back(p);
+    }
+  }
+  obstacles.finish();
+  node.finish();
+
+  s.locations["world"] = node.location();
+  s.locations["world.bounds"] = bounds.location();
+  s.locations["world.physics_rate"] = field_location(node, "physics_rate");
+  s.locations["world.obstacles"] = obstacles.location();
+  for (const char* key : {"count", "radius", "clearance", "motion", "speed", "orbit_radius",
+                          "walk_time_constant", "placement_tries", "placed"}) {
+    s.locations[std::string("world.obstacles.") + key] = field_location(obstacles, key);
+  }
+}
+
+void check_clear_of_placed(const Scenario& s, const Eigen::Vector3d& point,
+                           const std::string& location, const std::string& path) {
+  const auto& placed = s.world.obstacles.placed;
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    const double distance = (point - placed[i].center).norm();
+    if (distance < placed[i].radius + s.vehicle.radius) {
+      fail_at(location, path,
+              format_vector(point) + " is inside world.obstacles.placed." + std::to_string(i) +
+                  " (center " + format_vector(placed[i].center) + ", radius " +
+                  format_number(placed[i].radius) + ") with the vehicle radius " +
+                  format_number(s.vehicle.radius) + " m: distance to its center " +
+                  format_number(distance) + " < " +
+                  format_number(placed[i].radius + s.vehicle.radius));
+    }
+  }
+}
+
+void check_inside_bounds(const Scenario& s, const Eigen::Vector3d& point,
+                         const std::string& location, const std::string& path) {
+  if (!s.world.bounds.contains(point, s.vehicle.radius)) {
+    fail_at(location, path,
+            "must lie inside world.bounds (" + bounds_text(s.world.bounds) +
+                ") with the vehicle radius " + format_number(s.vehicle.radius) +
+                " m to spare, got " + format_vector(point));
+  }
+}
+
+void read_vehicle(const ConfigNode& root, Scenario& s) {
+  VehicleConfig& vehicle = s.vehicle;
+  const ConfigNode node = section(root, "vehicle");
+  if (const auto start = node.optional_child("start")) vehicle.start = start->as_vector3();
+  if (const auto goal = node.optional_child("goal")) {
+    if (goal->is_scalar() && goal->as_string() == "random") {
+      vehicle.goal.reset();
+    } else if (goal->is_sequence()) {
+      vehicle.goal = goal->as_vector3();
+    } else {
+      goal->fail("expected [x, y, z] or random, got " + goal->describe());
+    }
+  }
+  vehicle.min_goal_distance = node.non_negative("min_goal_distance", vehicle.min_goal_distance);
+  vehicle.radius = node.positive("radius", vehicle.radius);
+  vehicle.mass = node.positive("mass", vehicle.mass);
+  if (const auto friction = node.optional_child("friction")) {
+    if (friction->is_scalar()) {
+      const double value = friction->as_number();
+      if (!(value >= 0.0)) friction->fail("must be >= 0, got " + friction->yaml().Scalar());
+      vehicle.friction = Eigen::Vector3d::Constant(value);
+    } else {
+      vehicle.friction = friction->as_vector3();
+      for (int axis = 0; axis < 3; ++axis) {
+        if (!(vehicle.friction[axis] >= 0.0)) {
+          const ConfigNode item = friction->element(axis);
+          item.fail("must be >= 0, got " + item.yaml().Scalar());
+        }
+      }
+    }
+  }
+  vehicle.beta = node.positive("beta", vehicle.beta);
+  node.finish();
+
+  const std::string start_location = field_location(node, "start");
+  const std::string goal_location = field_location(node, "goal");
+  check_inside_bounds(s, vehicle.start, start_location, "vehicle.start");
+  check_clear_of_placed(s, vehicle.start, start_location, "vehicle.start");
+  if (vehicle.goal) {
+    check_inside_bounds(s, *vehicle.goal, goal_location, "vehicle.goal");
+    check_clear_of_placed(s, *vehicle.goal, goal_location, "vehicle.goal");
+  }
+
+  s.locations["vehicle"] = node.location();
+  for (const char* key :
+       {"start", "goal", "min_goal_distance", "radius", "mass", "friction", "beta"}) {
+    s.locations[std::string("vehicle.") + key] = field_location(node, key);
+  }
+}
+
+void read_task(const ConfigNode& root, Scenario& s) {
+  TaskConfig& task = s.task;
+  const ConfigNode node = section(root, "task");
+  task.decision_rate = node.positive("decision_rate", task.decision_rate);
+  task.max_steps = node.positive_int("max_steps", task.max_steps);
+  task.goal_tolerance = node.positive("goal_tolerance", task.goal_tolerance);
+  task.safety_distance = node.non_negative("safety_distance", task.safety_distance);
+  node.finish();
+
+  const double ratio = s.world.physics_rate / task.decision_rate;
+  const double whole = std::round(ratio);
+  if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio) {
+    fail_at(field_location(node, "decision_rate"), "task.decision_rate",
+            "world.physics_rate / task.decision_rate must be a whole number >= 1 (physics steps "
+            "per decision), got " +
+                format_number(s.world.physics_rate) + " / " + format_number(task.decision_rate) +
+                " = " + format_number(ratio));
+  }
+
+  s.locations["task"] = node.location();
+  for (const char* key : {"decision_rate", "max_steps", "goal_tolerance", "safety_distance"}) {
+    s.locations[std::string("task.") + key] = field_location(node, key);
+  }
+}
+
+void read_sensor(const ConfigNode& root, Scenario& s) {
+  const ConfigNode node = section(root, "sensor");
+  s.sensor.rays = node.positive_int("rays", s.sensor.rays);
+  s.sensor.range = node.positive("range", s.sensor.range);
+  node.finish();
+  s.locations["sensor"] = node.location();
+  s.locations["sensor.rays"] = field_location(node, "rays");
+  s.locations["sensor.range"] = field_location(node, "range");
+}
+
+// ---- emitting -------------------------------------------------------------------------------
+
+void emit_number(YAML::Emitter& out, double value) {
+  out << format_number(value);
+}
+
+void emit_vector(YAML::Emitter& out, const Eigen::Vector3d& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (int i = 0; i < 3; ++i) emit_number(out, v[i]);
+  out << YAML::EndSeq;
+}
+
+void emit_range(YAML::Emitter& out, const Range& r) {
+  if (r.lo == r.hi) {
+    emit_number(out, r.lo);
+  } else {
+    out << YAML::Flow << YAML::BeginSeq;
+    emit_number(out, r.lo);
+    emit_number(out, r.hi);
+    out << YAML::EndSeq;
+  }
+}
+
+void emit_key_number(YAML::Emitter& out, const char* key, double value) {
+  out << YAML::Key << key << YAML::Value;
+  emit_number(out, value);
+}
+
+}  // namespace
+
+// ---- public ---------------------------------------------------------------------------------
+
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides) {
+  YAML::Node document = read_document(file);
+  if (!document.IsMap()) {
+    const ConfigNode top = ConfigNode::root(document, file);
+    top.fail("expected a map of sections (world, vehicle, task, sensor, planner, ...), got " +
+             top.describe());
+  }
+  std::map<std::string, std::string> override_paths;
+  for (const auto& text : overrides) apply_override(document, text, override_paths);
+  const ConfigNode root = ConfigNode::root(document, file, override_paths);
+
+  Scenario s;
+  s.file = file;
+  // Every top-level key first, so a misspelt section is reported before anything else.
+  s.name = root.string("name", std::filesystem::path(file).stem().string());
+  if (s.name.empty()) root.child("name").fail("must not be empty");
+  s.seed = read_seed(root, s.seed);
+  s.episodes = root.positive_int("episodes", s.episodes);
+  for (const char* key : {"world", "vehicle", "task", "sensor"}) section(root, key);
+  if (const auto planner = root.optional_child("planner")) {
+    if (!planner->is_map()) {
+      planner->fail("expected a map such as {kind: uniform}, got " + planner->describe());
+    }
+    s.planner = *planner;
+    s.locations["planner"] = planner->location();
+  }
+  root.finish();
+
+  read_world(root, s);
+  read_vehicle(root, s);
+  read_task(root, s);
+  read_sensor(root, s);
+  s.locations["name"] = field_location(root, "name");
+  s.locations["seed"] = field_location(root, "seed");
+  s.locations["episodes"] = field_location(root, "episodes");
+  return s;
+}
+
+std::string Scenario::error_at(const std::string& key_path, const std::string& message) const {
+  std::string location;
+  for (std::string path = key_path;;) {
+    if (const auto found = locations.find(path); found != locations.end()) {
+      location = found->second;
+      break;
+    }
+    const auto dot = path.rfind('.');
+    if (dot == std::string::npos) break;
+    path.erase(dot);
+  }
+  if (location.empty()) location = file;
+  if (location.empty()) return key_path + ": " + message;
+  return location + ": " + key_path + ": " + message;
+}
+
+std::string resolved_yaml(const Scenario& s) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << YAML::DoubleQuoted << s.name;
+  out << YAML::Key << "seed" << YAML::Value << std::to_string(s.seed);
+  out << YAML::Key << "episodes" << YAML::Value << std::to_string(s.episodes);
+
+  const WorldConfig& w = s.world;
+  out << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "bounds" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "min" << YAML::Value;
+  emit_vector(out, w.bounds.min);
+  out << YAML::Key << "max" << YAML::Value;
+  emit_vector(out, w.bounds.max);
+  out << YAML::EndMap;
+  emit_key_number(out, "physics_rate", w.physics_rate);
+  emit_key_number(out, "map_resolution", w.map_resolution);
+  emit_key_number(out, "map_max_distance", w.map_max_distance);
+  const ObstacleFieldConfig& o = w.obstacles;
+  out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "count" << YAML::Value << std::to_string(o.count);
+  out << YAML::Key << "radius" << YAML::Value;
+  emit_range(out, o.radius);
+  emit_key_number(out, "clearance", o.clearance);
+  out << YAML::Key << "motion" << YAML::Value << motion_name(o.motion);
+  out << YAML::Key << "speed" << YAML::Value;
+  emit_range(out, o.speed);
+  emit_key_number(out, "orbit_radius", o.orbit_radius);
+  emit_key_number(out, "walk_time_constant", o.walk_time_constant);
+  out << YAML::Key << "placement_tries" << YAML::Value << std::to_string(o.placement_tries);
+  out << YAML::Key << "placed" << YAML::Value;
+  if (o.placed.empty()) {
+    out << YAML::Flow << YAML::BeginSeq << YAML::EndSeq;
+  } else {
+    out << YAML::BeginSeq;
+    for (const PlacedObstacle& p : o.placed) {
+      out << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "center" << YAML::Value;
+      emit_vector(out, p.center);
+      emit_key_number(out, "radius", p.radius);
+      out << YAML::Key << "motion" << YAML::Value << motion_name(p.motion);
+      if (p.velocity) {
+        out << YAML::Key << "velocity" << YAML::Value;
+        emit_vector(out, *p.velocity);
+      } else {
+        emit_key_number(out, "speed", p.speed);
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;  // obstacles
+  out << YAML::EndMap;  // world
+
+  const VehicleConfig& v = s.vehicle;
+  out << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "start" << YAML::Value;
+  emit_vector(out, v.start);
+  out << YAML::Key << "goal" << YAML::Value;
+  if (v.goal) {
+    emit_vector(out, *v.goal);
+  } else {
+    out << "random";
+  }
+  emit_key_number(out, "min_goal_distance", v.min_goal_distance);
+  emit_key_number(out, "radius", v.radius);
+  emit_key_number(out, "mass", v.mass);
+  out << YAML::Key << "friction" << YAML::Value;
+  emit_vector(out, v.friction);
+  emit_key_number(out, "beta", v.beta);
+  out << YAML::EndMap;
+
+  const TaskConfig& t = s.task;
+  out << YAML::Key << "task" << YAML::Value << YAML::BeginMap;
+  emit_key_number(out, "decision_rate", t.decision_rate);
+  out << YAML::Key << "max_steps" << YAML::Value << std::to_string(t.max_steps);
+  emit_key_number(out, "goal_tolerance", t.goal_tolerance);
+  emit_key_number(out, "safety_distance", t.safety_distance);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "rays" << YAML::Value << std::to_string(s.sensor.rays);
+  emit_key_number(out, "range", s.sensor.range);
+  out << YAML::EndMap;
+
+  if (s.planner) out << YAML::Key << "planner" << YAML::Value << s.planner->yaml();
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace quadplan

@@ -1,0 +1,46 @@
+// A scenario file in memory: what to simulate, how many episodes, and which planner drives.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/config_node.hpp"
+#include "agents/task_config.hpp"
+#include "world/world_config.hpp"
+
+namespace quadplan {
+
+struct Scenario {
+  std::string name = "scenario";
+  std::string file;  // where it was read from
+  std::uint64_t seed = 1;
+  int episodes = 10;
+  WorldConfig world;
+  VehicleConfig vehicle;
+  TaskConfig task;
+  SensorConfig sensor;
+  // The planner section, kept as a node: the planner registry reads it (planners/registry.hpp).
+  std::optional<ConfigNode> planner;
+  // "FILE:LINE" (or the --set text) of fields that later checks blame, by key path:
+  // world.obstacles.count, world.obstacles.placed, vehicle.start, vehicle.goal.
+  std::map<std::string, std::string> locations;
+
+  // "FILE:LINE: key.path: message", for errors found after loading.
+  std::string error_at(const std::string& key_path, const std::string& message) const;
+};
+
+// Loads and checks a scenario. `overrides` are "key.path=value" strings (the command's --set),
+// applied before validation so they get the same checks as the file. Throws InputError.
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides = {});
+
+// The scenario with every default filled in, as YAML (what `quadplan validate` prints).
+std::string resolved_yaml(const Scenario& scenario);
+
+// Checks that every episode's random layout can be built (placement terminates, start and goal
+// are free). Throws InputError naming the field to change.
+void check_layouts(const Scenario& scenario);
+
+}  // namespace quadplan

@@ -1,0 +1,13 @@
+#pragma once
+
+namespace quadplan {
+
+// What the vehicle must do and how often it decides.
+struct TaskConfig {
+  double decision_rate = 5.0;    // Hz
+  int max_steps = 150;           // decisions per episode
+  double goal_tolerance = 0.5;   // m
+  double safety_distance = 1.0;  // m; reward is 0 where clearance is below it (obs_d in the seed)
+};
+
+}  // namespace quadplan

@@ -1,0 +1,38 @@
+// One-step look-ahead on the planning model: the action with the best immediate reward.
+#include "planners/registry.hpp"
+
+namespace quadplan {
+namespace {
+
+class GreedyPlanner final : public Planner {
+ public:
+  explicit GreedyPlanner(ClearanceSource source) : source_(source) {}
+
+  int decide(const Observation& observation) override {
+    const PlanningModel root = observation.model();
+    int best_action = kHover;
+    double best_reward = -1.0;
+    for (int a = 0; a < kActionCount; ++a) {
+      PlanningModel child = root;
+      const double reward = child.step(a);
+      if (reward > best_reward) {  // ties keep the lower action: deterministic
+        best_reward = reward;
+        best_action = a;
+      }
+    }
+    return best_action;
+  }
+  ClearanceSource clearance_source() const override { return source_; }
+  std::int64_t model_steps() const override { return kActionCount; }
+
+ private:
+  ClearanceSource source_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_greedy(const ConfigNode& section) {
+  return std::make_unique<GreedyPlanner>(read_clearance_source(section));
+}
+
+}  // namespace quadplan

@@ -1,0 +1,42 @@
+#include "planners/registry.hpp"
+
+#include <map>
+
+namespace quadplan {
+namespace {
+
+const std::map<std::string, PlannerFactory>& registry() {
+  static const std::map<std::string, PlannerFactory> factories = {
+      {"hover", make_hover},
+      {"greedy", make_greedy},
+      {"uniform", make_uniform},
+  };
+  return factories;
+}
+
+}  // namespace
+
+std::vector<std::string> planner_kinds() {
+  std::vector<std::string> kinds;
+  for (const auto& [kind, factory] : registry()) kinds.push_back(kind);
+  return kinds;
+}
+
+std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section) {
+  if (!section) return make_uniform(ConfigNode::root(YAML::Load("{}"), "<default planner>"));
+  if (!section->is_map()) section->fail("expected a map with a `kind` field");
+  std::set<std::string> kinds;
+  for (const auto& [kind, factory] : registry()) kinds.insert(kind);
+  const std::string kind = section->choice("kind", "uniform", kinds);
+  std::unique_ptr<Planner> planner = registry().at(kind)(*section);
+  section->finish();
+  return planner;
+}
+
+ClearanceSource read_clearance_source(const ConfigNode& section) {
+  return section.choice("clearance", "spheres", {"spheres", "map"}) == "map"
+             ? ClearanceSource::kMap
+             : ClearanceSource::kSpheres;
+}
+
+}  // namespace quadplan

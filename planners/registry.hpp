@@ -1,0 +1,28 @@
+// Builds planners from the `planner:` section of a scenario.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/config_node.hpp"
+#include "planners/planner.hpp"
+
+namespace quadplan {
+
+// Reads, checks and consumes the section (unknown fields throw InputError). Without a section
+// the default planner is `uniform` with its defaults.
+std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section);
+std::vector<std::string> planner_kinds();
+
+// One registry entry: each planner's file defines its factory.
+using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);
+std::unique_ptr<Planner> make_hover(const ConfigNode& section);
+std::unique_ptr<Planner> make_greedy(const ConfigNode& section);
+std::unique_ptr<Planner> make_uniform(const ConfigNode& section);
+
+// Reads the `clearance: spheres | map` field shared by model-based planners.
+ClearanceSource read_clearance_source(const ConfigNode& section);
+
+}  // namespace quadplan

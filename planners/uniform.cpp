@@ -1,0 +1,75 @@
+// The seed's uniform look-ahead tree search: every action sequence to `depth`, then the first
+// action of the sequence with the best discounted reward sum.
+#include "planners/registry.hpp"
+
+namespace quadplan {
+namespace {
+
+struct UniformParams {
+  int depth = 3;       // decisions looked ahead (7^depth leaves)
+  double gamma = 0.9;  // discount per decision, in (0, 1]
+  ClearanceSource clearance = ClearanceSource::kSpheres;
+};
+
+class UniformPlanner final : public Planner {
+ public:
+  explicit UniformPlanner(const UniformParams& params) : params_(params) {}
+
+  int decide(const Observation& observation) override {
+    steps_ = 0;
+    const PlanningModel root = observation.model();
+    int best_action = kHover;
+    double best_value = -1.0;
+    for (int a = 0; a < kActionCount; ++a) {
+      PlanningModel child = root;
+      const double value = child.step(a) + params_.gamma * best_tail(child, params_.depth - 1);
+      ++steps_;
+      if (value > best_value) {
+        best_value = value;
+        best_action = a;
+      }
+    }
+    return best_action;
+  }
+  ClearanceSource clearance_source() const override { return params_.clearance; }
+  std::int64_t model_steps() const override { return steps_; }
+
+ private:
+  // Best discounted return of `depth` more steps from `node`, by exhaustive search.
+  double best_tail(const PlanningModel& node, int depth) {
+    if (depth == 0) return 0.0;
+    if (node.terminal()) {
+      // Absorbing: every further reward is the same (0 after a crash, 1 at the goal).
+      PlanningModel copy = node;
+      const double r = copy.step(kHover);
+      double sum = 0.0, discount = 1.0;
+      for (int d = 0; d < depth; ++d, discount *= params_.gamma) sum += discount * r;
+      return sum;
+    }
+    double best = 0.0;
+    for (int a = 0; a < kActionCount; ++a) {
+      PlanningModel child = node;
+      const double value = child.step(a) + params_.gamma * best_tail(child, depth - 1);
+      ++steps_;
+      best = std::max(best, value);
+    }
+    return best;
+  }
+
+  UniformParams params_;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_uniform(const ConfigNode& section) {
+  UniformParams params;
+  params.depth = section.positive_int("depth", params.depth);
+  if (params.depth > 8) section.child("depth").fail("must be at most 8 (7^depth leaves)");
+  params.gamma = section.positive("gamma", params.gamma);
+  if (params.gamma > 1.0) section.child("gamma").fail("must be in (0, 1]");
+  params.clearance = read_clearance_source(section);
+  return std::make_unique<UniformPlanner>(params);
+}
+
+}  // namespace quadplan

@@ -1,0 +1,25 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+# quadplan_test(NAME SOURCE LIBS...): one test binary, its tests registered with ctest.
+function(quadplan_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    QUADPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    QUADPLAN_BINARY="$<TARGET_FILE:quadplan>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+quadplan_test(world_random_test world/random_test.cpp quadplan_world)
+quadplan_test(world_obstacles_test world/obstacles_test.cpp quadplan_world)
+quadplan_test(world_collision_scene_test world/collision_scene_test.cpp quadplan_world)
+quadplan_test(world_occupancy_map_test world/occupancy_map_test.cpp quadplan_world)
+quadplan_test(world_world_test world/world_test.cpp quadplan_world)
+quadplan_test(agents_scenario_test agents/scenario_test.cpp quadplan_agents)
+quadplan_test(agents_quadrotor_test agents/quadrotor_test.cpp quadplan_agents)
+quadplan_test(agents_environment_test agents/environment_test.cpp quadplan_agents)
+quadplan_test(agents_planning_model_test agents/planning_model_test.cpp quadplan_agents)
+quadplan_test(planners_planners_test planners/planners_test.cpp quadplan_planners)
+quadplan_test(tools_runner_test tools/runner_test.cpp quadplan_app)
+quadplan_test(tools_cli_test tools/cli_test.cpp quadplan_app)

@@ -1,0 +1,751 @@
+// Scenario loading: the shipped files, defaults, one row per bad input with its exact location,
+// --set overrides, and the resolved YAML round trip.
+#include "agents/scenario.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+namespace quadplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string source_path(const std::string& relative) {
+  return std::string(QUADPLAN_SOURCE_DIR) + "/" + relative;
+}
+
+// A fresh directory per test for the YAML files it writes.
+class ScenarioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (fs::temp_directory_path() / "quadplan_scenario_test_XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  fs::path dir_;
+};
+
+// The message of the InputError that loading throws, or a marker when it loads.
+std::string load_error(const std::string& file, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scenario(file, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<loaded without error>";
+}
+
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.episodes, b.episodes);
+  EXPECT_EQ(a.world.bounds.min, b.world.bounds.min);
+  EXPECT_EQ(a.world.bounds.max, b.world.bounds.max);
+  EXPECT_EQ(a.world.physics_rate, b.world.physics_rate);
+  EXPECT_EQ(a.world.map_resolution, b.world.map_resolution);
+  EXPECT_EQ(a.world.map_max_distance, b.world.map_max_distance);
+  const auto& oa = a.world.obstacles;
+  const auto& ob = b.world.obstacles;
+  EXPECT_EQ(oa.count, ob.count);
+  EXPECT_EQ(oa.radius.lo, ob.radius.lo);
+  EXPECT_EQ(oa.radius.hi, ob.radius.hi);
+  EXPECT_EQ(oa.clearance, ob.clearance);
+  EXPECT_EQ(oa.motion, ob.motion);
+  EXPECT_EQ(oa.speed.lo, ob.speed.lo);
+  EXPECT_EQ(oa.speed.hi, ob.speed.hi);
+  EXPECT_EQ(oa.orbit_radius, ob.orbit_radius);
+  EXPECT_EQ(oa.walk_time_constant, ob.walk_time_constant);
+  EXPECT_EQ(oa.placement_tries, ob.placement_tries);
+  ASSERT_EQ(oa.placed.size(), ob.placed.size());
+  for (std::size_t i = 0; i < oa.placed.size(); ++i) {
+    EXPECT_EQ(oa.placed[i].center, ob.placed[i].center) << i;
+    EXPECT_EQ(oa.placed[i].radius, ob.placed[i].radius) << i;
+    EXPECT_EQ(oa.placed[i].motion, ob.placed[i].motion) << i;
+    EXPECT_EQ(oa.placed[i].speed, ob.placed[i].speed) << i;
+    EXPECT_EQ(oa.placed[i].velocity, ob.placed[i].velocity) << i;
+  }
+  EXPECT_EQ(a.vehicle.start, b.vehicle.start);
+  EXPECT_EQ(a.vehicle.goal, b.vehicle.goal);
+  EXPECT_EQ(a.vehicle.min_goal_distance, b.vehicle.min_goal_distance);
+  EXPECT_EQ(a.vehicle.radius, b.vehicle.radius);
+  EXPECT_EQ(a.vehicle.mass, b.vehicle.mass);
+  EXPECT_EQ(a.vehicle.friction, b.vehicle.friction);
+  EXPECT_EQ(a.vehicle.beta, b.vehicle.beta);
+  EXPECT_EQ(a.task.decision_rate, b.task.decision_rate);
+  EXPECT_EQ(a.task.max_steps, b.task.max_steps);
+  EXPECT_EQ(a.task.goal_tolerance, b.task.goal_tolerance);
+  EXPECT_EQ(a.task.safety_distance, b.task.safety_distance);
+  EXPECT_EQ(a.sensor.rays, b.sensor.rays);
+  EXPECT_EQ(a.sensor.range, b.sensor.range);
+  ASSERT_EQ(a.planner.has_value(), b.planner.has_value());
+  if (a.planner) {
+    EXPECT_EQ(YAML::Dump(a.planner->yaml()), YAML::Dump(b.planner->yaml()));
+  }
+}
+
+// ---- shipped scenarios ----------------------------------------------------------------------
+
+TEST(ShippedScenarios, DefaultLoads) {
+  const Scenario s = load_scenario(source_path("scenarios/default.yaml"));
+  EXPECT_EQ(s.name, "default");
+  EXPECT_EQ(s.episodes, 5);
+  EXPECT_EQ(s.world.bounds.min, Eigen::Vector3d(-10, -10, 0));
+  EXPECT_EQ(s.world.bounds.max, Eigen::Vector3d(10, 10, 10));
+  EXPECT_EQ(s.world.obstacles.count, 15);
+  EXPECT_EQ(s.world.obstacles.motion, MotionKind::kLinear);
+  EXPECT_EQ(s.world.obstacles.speed.hi, 0.5);
+  EXPECT_EQ(s.vehicle.start, Eigen::Vector3d(-7, -7, 2));
+  ASSERT_TRUE(s.vehicle.goal.has_value());
+  EXPECT_EQ(*s.vehicle.goal, Eigen::Vector3d(7, 7, 6));
+  ASSERT_TRUE(s.planner.has_value());
+  EXPECT_EQ(s.planner->string("kind", ""), "uniform");
+  EXPECT_EQ(s.planner->positive_int("depth", 0), 3);
+  EXPECT_EQ(s.planner->number("gamma", 0.0), 0.9);
+  s.planner->finish();
+}
+
+TEST(ShippedScenarios, PaperLoads) {
+  const Scenario s = load_scenario(source_path("scenarios/paper.yaml"));
+  EXPECT_EQ(s.episodes, 100);
+  EXPECT_EQ(s.vehicle.start, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(s.vehicle.goal.has_value());
+  EXPECT_EQ(s.vehicle.min_goal_distance, 8.0);
+  EXPECT_EQ(s.world.bounds.min, Eigen::Vector3d(-10, -10, -10));
+  EXPECT_EQ(s.world.obstacles.count, 30);
+  EXPECT_EQ(s.world.obstacles.motion, MotionKind::kStatic);
+  EXPECT_EQ(s.world.obstacles.radius.lo, 0.5);
+  EXPECT_EQ(s.world.obstacles.radius.hi, 1.2);
+  EXPECT_EQ(s.world.obstacles.clearance, 2.0);
+  EXPECT_TRUE(s.world.obstacles.placed.empty());
+  EXPECT_EQ(s.task.decision_rate, 5.0);
+  EXPECT_EQ(s.task.max_steps, 150);
+  ASSERT_TRUE(s.planner.has_value());
+  EXPECT_EQ(s.planner->string("kind", ""), "uniform");
+}
+
+TEST(ShippedScenarios, MovingLoads) {
+  const Scenario s = load_scenario(source_path("scenarios/moving.yaml"));
+  EXPECT_EQ(s.episodes, 20);
+  EXPECT_EQ(s.world.obstacles.count, 25);
+  EXPECT_EQ(s.world.obstacles.motion, MotionKind::kLinear);
+  EXPECT_EQ(s.world.obstacles.speed.lo, 0.2);
+  EXPECT_EQ(s.world.obstacles.speed.hi, 1.0);
+  ASSERT_EQ(s.world.obstacles.placed.size(), 2u);
+  EXPECT_EQ(s.world.obstacles.placed[0].motion, MotionKind::kOrbit);
+  EXPECT_EQ(s.world.obstacles.placed[1].motion, MotionKind::kRandomWalk);
+  EXPECT_FALSE(s.vehicle.goal.has_value());
+}
+
+TEST(ShippedScenarios, TinyLoads) {
+  const Scenario s = load_scenario(source_path("tests/data/tiny.yaml"));
+  EXPECT_EQ(s.episodes, 2);
+  EXPECT_EQ(s.world.obstacles.count, 3);
+  EXPECT_EQ(s.task.max_steps, 20);
+  ASSERT_TRUE(s.planner.has_value());
+  EXPECT_EQ(s.planner->string("kind", ""), "hover");
+}
+
+TEST_F(ScenarioTest, ReadmeExampleLoads) {
+  std::ifstream in(source_path("scenarios/README.md"));
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto section = readme.find("## Write your own scenario");
+  ASSERT_NE(section, std::string::npos);
+  const auto begin = readme.find("```yaml\n", section);
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = readme.find("```", begin + 8);
+  ASSERT_NE(end, std::string::npos);
+  const Scenario s =
+      load_scenario(write("corridor.yaml", readme.substr(begin + 8, end - begin - 8)));
+  EXPECT_EQ(s.name, "corridor");
+  EXPECT_EQ(s.world.obstacles.placed.size(), 4u);
+}
+
+// ---- defaults -------------------------------------------------------------------------------
+
+TEST_F(ScenarioTest, EmptyMapTakesEveryDefault) {
+  const Scenario s = load_scenario(write("all_defaults.yaml", "{}\n"));
+  Scenario expected;
+  expected.name = "all_defaults";  // the file's stem
+  expected.planner.reset();
+  expect_same(s, expected);
+  EXPECT_EQ(s.file, (dir_ / "all_defaults.yaml").string());
+  EXPECT_FALSE(s.planner.has_value());
+}
+
+TEST_F(ScenarioTest, PartialSectionsKeepTheOtherDefaults) {
+  const Scenario s = load_scenario(write("partial.yaml",
+                                         "world:\n"
+                                         "  obstacles: {count: 4, radius: 0.7}\n"
+                                         "vehicle:\n"
+                                         "  friction: 0.5\n"
+                                         "  goal: random\n"));
+  EXPECT_EQ(s.world.obstacles.count, 4);
+  EXPECT_EQ(s.world.obstacles.radius.lo, 0.7);
+  EXPECT_EQ(s.world.obstacles.radius.hi, 0.7);
+  EXPECT_EQ(s.world.obstacles.clearance, ObstacleFieldConfig{}.clearance);
+  EXPECT_EQ(s.world.physics_rate, WorldConfig{}.physics_rate);
+  EXPECT_EQ(s.vehicle.friction, Eigen::Vector3d::Constant(0.5));
+  EXPECT_FALSE(s.vehicle.goal.has_value());
+  EXPECT_EQ(s.vehicle.start, VehicleConfig{}.start);
+  EXPECT_EQ(s.task.max_steps, TaskConfig{}.max_steps);
+  EXPECT_EQ(s.sensor.rays, SensorConfig{}.rays);
+}
+
+TEST_F(ScenarioTest, PlacedObstaclesTakeTheirDefaultsAndVelocity) {
+  const Scenario s = load_scenario(write("placed.yaml",
+                                         "world:\n"
+                                         "  obstacles:\n"
+                                         "    placed:\n"
+                                         "      - {center: [3, 0, 2]}\n"
+                                         "      - {center: [-3, 0, 2], radius: 0.5, motion: "
+                                         "linear, velocity: [0, 3, 4]}\n"
+                                         "      - {center: [0, 5, 5], motion: orbit, speed: 2}\n"));
+  const auto& placed = s.world.obstacles.placed;
+  ASSERT_EQ(placed.size(), 3u);
+  EXPECT_EQ(placed[0].center, Eigen::Vector3d(3, 0, 2));
+  EXPECT_EQ(placed[0].radius, PlacedObstacle{}.radius);
+  EXPECT_EQ(placed[0].motion, MotionKind::kStatic);
+  EXPECT_EQ(placed[0].speed, 0.0);
+  EXPECT_FALSE(placed[0].velocity.has_value());
+  EXPECT_EQ(placed[1].motion, MotionKind::kLinear);
+  ASSERT_TRUE(placed[1].velocity.has_value());
+  EXPECT_EQ(*placed[1].velocity, Eigen::Vector3d(0, 3, 4));
+  EXPECT_EQ(placed[1].speed, 5.0);
+  EXPECT_EQ(placed[2].motion, MotionKind::kOrbit);
+  EXPECT_EQ(placed[2].speed, 2.0);
+}
+
+TEST_F(ScenarioTest, LargestSeedLoads) {
+  const Scenario s = load_scenario(write("seed.yaml", "seed: 18446744073709551615\n"));
+  EXPECT_EQ(s.seed, 18446744073709551615ull);
+}
+
+// ---- one row per bad input ------------------------------------------------------------------
+
+struct BadCase {
+  const char* name;
+  const char* yaml;
+  int line;
+  const char* path;
+  const char* reason;  // a fragment of the message after "FILE:LINE: path: "
+};
+
+std::ostream& operator<<(std::ostream& out, const BadCase& c) {
+  return out << c.name;
+}
+
+class BadScenario : public ScenarioTest, public ::testing::WithParamInterface<BadCase> {};
+
+TEST_P(BadScenario, NamesFileLineAndKey) {
+  const BadCase& c = GetParam();
+  const std::string file = write(std::string(c.name) + ".yaml", c.yaml);
+  const std::string message = load_error(file);
+  const std::string prefix = file + ":" + std::to_string(c.line) + ": " + c.path + ": ";
+  EXPECT_EQ(message.substr(0, prefix.size()), prefix) << message;
+  EXPECT_NE(message.find(c.reason, prefix.size()), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+const BadCase kBadCases[] = {
+    // top level
+    {"episodes_zero", "episodes: 0\n", 1, "episodes", "must be > 0, got 0"},
+    {"episodes_fraction", "name: x\nepisodes: 2.5\n", 2, "episodes",
+     "expected an integer, got '2.5'"},
+    {"episodes_huge", "episodes: 99999999999\n", 1, "episodes", "integer out of range"},
+    {"seed_negative", "seed: -1\n", 1, "seed", "must be >= 0, got -1"},
+    {"seed_fraction", "seed: 1.5\n", 1, "seed", "expected a non-negative integer, got '1.5'"},
+    {"seed_too_big", "seed: 18446744073709551616\n", 1, "seed", "must be at most"},
+    {"seed_word", "seed: lucky\n", 1, "seed", "expected a non-negative integer, got 'lucky'"},
+    {"name_list", "name: [a]\n", 1, "name", "expected a string, got a list of 1 item"},
+    {"name_empty", "name: ''\n", 1, "name", "must not be empty"},
+    {"unknown_top_level", "name: x\ncompare: {}\n", 2, "compare",
+     "unknown key (known: name, seed, episodes, world, vehicle, task, sensor, planner)"},
+    {"misspelt_section", "vehicel:\n  start: [0, 0, 2]\n", 1, "vehicel",
+     "unknown key, did you mean 'vehicle'?"},
+    {"key_not_a_name", "world:\n  [a]: 1\n", 2, "world", "a key is a list of 1 item"},
+    {"section_not_map", "world: [1, 2]\n", 1, "world", "expected a map, got a list of 2 items"},
+    {"section_empty", "task:\n", 1, "task", "expected a map, got an empty value"},
+    {"planner_not_map", "planner: uniform\n", 1, "planner", "expected a map"},
+    {"duplicate_key", "world:\n  physics_rate: 100\n  physics_rate: 50\n", 3, "world.physics_rate",
+     "duplicate key (first given on line 2)"},
+    // world
+    {"physics_rate_negative", "world:\n  physics_rate: -5\n", 2, "world.physics_rate",
+     "must be > 0, got -5"},
+    {"physics_rate_word", "world:\n  physics_rate: fast\n", 2, "world.physics_rate",
+     "expected a number, got 'fast'"},
+    {"physics_rate_nan", "world:\n  physics_rate: .nan\n", 2, "world.physics_rate",
+     "must be finite"},
+    {"physics_rate_inf", "world: {physics_rate: .inf}\n", 1, "world.physics_rate",
+     "must be finite"},
+    {"physics_rate_overflow", "world:\n  physics_rate: 1e999\n", 2, "world.physics_rate",
+     "must be finite"},
+    {"physics_rate_quoted", "world:\n  physics_rate: '100'\n", 2, "world.physics_rate",
+     "expected a number, got '100' (quoted"},
+    {"physics_rate_empty", "world:\n  physics_rate:\n  map_resolution: 0.2\n", 2,
+     "world.physics_rate", "expected a number, got an empty value"},
+    {"physics_rate_list", "world:\n  physics_rate: [1, 2]\n", 2, "world.physics_rate",
+     "expected a number, got a list of 2 items"},
+    {"map_resolution_zero", "world:\n  map_resolution: 0\n", 2, "world.map_resolution",
+     "must be > 0, got 0"},
+    {"map_max_distance_negative", "world:\n\n  map_max_distance: -1.5\n", 3,
+     "world.map_max_distance", "must be > 0, got -1.5"},
+    {"world_unknown", "world:\n  physics: 100\n", 2, "world.physics",
+     "unknown key (known: bounds, obstacles, physics_rate, map_resolution, map_max_distance)"},
+    {"bounds_not_increasing", "world:\n  bounds:\n    min: [0, 0, 5]\n    max: [10, 10, 5]\n", 2,
+     "world.bounds", "min must be < max on every axis; z: 5 >= 5"},
+    {"bounds_min_short", "world:\n  bounds:\n    min: [0, 0]\n", 3, "world.bounds.min",
+     "expected [x, y, z], got a list of 2 items"},
+    {"bounds_max_nan", "world:\n  bounds: {max: [10, .nan, 10]}\n", 2, "world.bounds.max.1",
+     "must be finite"},
+    {"bounds_unknown", "world:\n  bounds: {min: [0, 0, 0], mx: [1, 1, 1]}\n", 2, "world.bounds.mx",
+     "unknown key, did you mean 'max'? (known: min, max)"},
+    // world.obstacles
+    {"count_negative", "world:\n  obstacles:\n    count: -1\n", 3, "world.obstacles.count",
+     "must be >= 0, got -1"},
+    {"count_fraction", "world:\n  obstacles:\n    count: 2.5\n", 3, "world.obstacles.count",
+     "expected an integer, got '2.5'"},
+    {"radius_zero", "world:\n  obstacles:\n    radius: 0\n", 3, "world.obstacles.radius",
+     "must be > 0, got 0"},
+    {"radius_range_zero", "world:\n  obstacles:\n    radius: [0, 1]\n", 3, "world.obstacles.radius",
+     "must be > 0, got [0, 1]"},
+    {"radius_reversed", "world:\n  obstacles:\n    radius: [1.2, 0.5]\n", 3,
+     "world.obstacles.radius", "min must be <= max, got [1.2, 0.5]"},
+    {"radius_three", "world:\n  obstacles:\n    radius: [1, 2, 3]\n", 3, "world.obstacles.radius",
+     "expected a number or [min, max], got a list of 3 items"},
+    {"radius_item_word", "world:\n  obstacles:\n    radius: [0.5, big]\n", 3,
+     "world.obstacles.radius.1", "expected a number, got 'big'"},
+    {"clearance_negative", "world:\n  obstacles:\n    clearance: -0.5\n", 3,
+     "world.obstacles.clearance", "must be >= 0, got -0.5"},
+    {"motion_unknown", "world:\n  obstacles:\n    motion: fly\n", 3, "world.obstacles.motion",
+     "must be one of linear, orbit, random_walk, static; got 'fly'"},
+    {"speed_negative", "world:\n  obstacles:\n    speed: -1\n", 3, "world.obstacles.speed",
+     "must be >= 0, got -1"},
+    {"speed_range_negative", "world:\n  obstacles:\n    speed: [-1, 1]\n", 3,
+     "world.obstacles.speed", "must be >= 0, got [-1, 1]"},
+    {"orbit_radius_zero", "world:\n  obstacles:\n    orbit_radius: 0\n", 3,
+     "world.obstacles.orbit_radius", "must be > 0, got 0"},
+    {"walk_time_constant_zero", "world:\n  obstacles:\n    walk_time_constant: 0\n", 3,
+     "world.obstacles.walk_time_constant", "must be > 0, got 0"},
+    {"placement_tries_zero", "world:\n  obstacles:\n    placement_tries: 0\n", 3,
+     "world.obstacles.placement_tries", "must be > 0, got 0"},
+    {"obstacles_unknown", "world:\n  obstacles:\n    cout: 3\n", 3, "world.obstacles.cout",
+     "unknown key, did you mean 'count'?"},
+    // world.obstacles.placed
+    {"placed_not_list", "world:\n  obstacles:\n    placed: {center: [0, 0, 0]}\n", 3,
+     "world.obstacles.placed", "expected a list"},
+    {"placed_item_not_map", "world:\n  obstacles:\n    placed:\n      - 5\n", 4,
+     "world.obstacles.placed.0", "expected a map"},
+    {"placed_no_center", "world:\n  obstacles:\n    placed:\n      - {radius: 1}\n", 4,
+     "world.obstacles.placed.0.center", "required key is missing"},
+    {"placed_radius_negative",
+     "world:\n  obstacles:\n    placed:\n      - {center: [5, 5, 5], radius: 1}\n"
+     "      - {center: [3, 0, 2], radius: -1}\n",
+     5, "world.obstacles.placed.1.radius", "must be > 0, got -1"},
+    {"placed_motion_unknown",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], motion: spin}\n",
+     4, "world.obstacles.placed.0.motion", "must be one of"},
+    {"placed_speed_negative",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], speed: -2}\n",
+     4, "world.obstacles.placed.0.speed", "must be >= 0, got -2"},
+    {"placed_velocity_not_linear",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], motion: orbit, velocity: [1, 0, 0]}\n",
+     4, "world.obstacles.placed.0.velocity", "only allowed with motion: linear"},
+    {"placed_velocity_and_speed",
+     "world:\n  obstacles:\n    placed:\n      - center: [5, 5, 5]\n        motion: linear\n"
+     "        speed: 1\n        velocity: [1, 0, 0]\n",
+     6, "world.obstacles.placed.0.speed", "give speed or velocity, not both"},
+    {"placed_unknown_key",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], raduis: 1}\n",
+     4, "world.obstacles.placed.0.raduis", "unknown key, did you mean 'radius'?"},
+    {"placed_center_outside", "world:\n  obstacles:\n    placed:\n      - {center: [50, 0, 2]}\n",
+     4, "world.obstacles.placed.0.center", "must lie inside world.bounds"},
+    {"placed_sphere_pokes_out",
+     "world:\n  obstacles:\n    placed:\n      - {center: [9.5, 0, 2], radius: 1}\n", 4,
+     "world.obstacles.placed.0.center", "the sphere (radius 1 m) must lie inside world.bounds"},
+    // vehicle
+    {"start_outside", "vehicle:\n  start: [0, 0, 11]\n", 2, "vehicle.start",
+     "must lie inside world.bounds ([-10, -10, 0] to [10, 10, 10])"},
+    {"start_too_close_to_wall", "vehicle:\n  start: [9.8, 0, 2]\n", 2, "vehicle.start",
+     "with the vehicle radius 0.3 m to spare, got [9.8, 0, 2]"},
+    {"start_outside_changed_bounds",
+     "world:\n  bounds: {min: [0, 0, 0]}\nvehicle:\n  start: "
+     "[-1, 1, 1]\n",
+     4, "vehicle.start", "must lie inside world.bounds ([0, 0, 0] to [10, 10, 10])"},
+    {"start_default_outside_bounds", "world:\n  bounds: {min: [1, 1, 1]}\nvehicle:\n  mass: 2\n", 3,
+     "vehicle.start", "must lie inside world.bounds"},
+    {"start_short", "vehicle:\n  start: [0, 0]\n", 2, "vehicle.start",
+     "expected [x, y, z], got a list of 2 items"},
+    {"start_item_word", "vehicle:\n  start:\n    - 0\n    - fast\n    - 2\n", 4, "vehicle.start.1",
+     "expected a number, got 'fast'"},
+    {"goal_word", "vehicle:\n  goal: somewhere\n", 2, "vehicle.goal",
+     "expected [x, y, z] or random, got 'somewhere'"},
+    {"goal_outside", "vehicle:\n  goal: [0, 0, 11]\n", 2, "vehicle.goal",
+     "must lie inside world.bounds"},
+    {"start_inside_placed",
+     "world:\n  obstacles:\n    placed:\n      - {center: [5, 5, 5], radius: 1}\n"
+     "      - {center: [0, 0, 3], radius: 1}\nvehicle:\n  start: [0, 0, 2]\n",
+     7, "vehicle.start", "is inside world.obstacles.placed.1 (center [0, 0, 3], radius 1)"},
+    {"start_near_placed_surface",
+     "world:\n  obstacles:\n    placed:\n      - {center: [0, 0, 3.2], radius: 1}\n"
+     "vehicle:\n  start: [0, 0, 2]\n",
+     6, "vehicle.start", "inside world.obstacles.placed.0"},
+    {"goal_inside_placed",
+     "world:\n  obstacles:\n    placed:\n      - {center: [5, 5, 5], radius: 1}\n"
+     "vehicle:\n  start: [0, 0, 2]\n  goal: [5, 5, 5.5]\n",
+     7, "vehicle.goal", "inside world.obstacles.placed.0"},
+    {"min_goal_distance_negative", "vehicle:\n  min_goal_distance: -1\n", 2,
+     "vehicle.min_goal_distance", "must be >= 0, got -1"},
+    {"vehicle_radius_zero", "vehicle:\n  radius: 0\n", 2, "vehicle.radius", "must be > 0, got 0"},
+    {"mass_zero", "vehicle:\n  mass: 0\n", 2, "vehicle.mass", "must be > 0, got 0"},
+    {"friction_negative", "vehicle:\n  friction: -1\n", 2, "vehicle.friction",
+     "must be >= 0, got -1"},
+    {"friction_axis_negative", "vehicle:\n  friction: [0.3, -1, 0.3]\n", 2, "vehicle.friction.1",
+     "must be >= 0, got -1"},
+    {"friction_word", "vehicle:\n  friction: sticky\n", 2, "vehicle.friction",
+     "expected a number, got 'sticky'"},
+    {"beta_zero", "vehicle:\n  beta: 0\n", 2, "vehicle.beta", "must be > 0, got 0"},
+    {"vehicle_unknown", "vehicle:\n  start: [0, 0, 2]\n  frction: 0.3\n", 3, "vehicle.frction",
+     "unknown key, did you mean 'friction'? (known: start, goal, min_goal_distance, radius, mass, "
+     "friction, beta)"},
+    // task
+    {"decision_rate_zero", "task:\n  decision_rate: 0\n", 2, "task.decision_rate",
+     "must be > 0, got 0"},
+    {"decision_rate_not_divisor", "task:\n  decision_rate: 3\n", 2, "task.decision_rate",
+     "world.physics_rate / task.decision_rate must be a whole number >= 1"},
+    {"decision_rate_above_physics", "task:\n  decision_rate: 200\n", 2, "task.decision_rate",
+     "= 0.5"},
+    {"decision_rate_default_blamed", "world:\n  physics_rate: 7\ntask:\n  max_steps: 10\n", 3,
+     "task.decision_rate", "got 7 / 5 = 1.4"},
+    {"max_steps_zero", "task:\n  max_steps: 0\n", 2, "task.max_steps", "must be > 0, got 0"},
+    {"max_steps_fraction", "task:\n  max_steps: 1.5\n", 2, "task.max_steps", "expected an integer"},
+    {"goal_tolerance_zero", "task:\n  goal_tolerance: 0\n", 2, "task.goal_tolerance",
+     "must be > 0, got 0"},
+    {"safety_distance_negative", "task:\n  safety_distance: -1\n", 2, "task.safety_distance",
+     "must be >= 0, got -1"},
+    {"task_unknown", "task:\n  steps: 3\n", 2, "task.steps", "unknown key"},
+    // sensor
+    {"rays_zero", "sensor: {rays: 0}\n", 1, "sensor.rays", "must be > 0, got 0"},
+    {"rays_fraction", "sensor:\n  rays: 2.5\n", 2, "sensor.rays", "expected an integer"},
+    {"range_zero", "sensor:\n  range: 0\n", 2, "sensor.range", "must be > 0, got 0"},
+    {"sensor_unknown", "sensor:\n  rays: 8\n  fov: 90\n", 3, "sensor.fov",
+     "unknown key (known: rays, range)"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Rows, BadScenario, ::testing::ValuesIn(kBadCases),
+                         [](const ::testing::TestParamInfo<BadCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
+TEST_F(ScenarioTest, MessageMatchesTheContractExactly) {
+  const std::string file = write("x.yaml", "name: x\nworld:\n  physics_rate: -5\n");
+  EXPECT_EQ(load_error(file), file + ":3: world.physics_rate: must be > 0, got -5");
+}
+
+// ---- the file itself ------------------------------------------------------------------------
+
+TEST_F(ScenarioTest, MissingFile) {
+  const std::string file = (dir_ / "absent.yaml").string();
+  EXPECT_EQ(load_error(file), file + ": cannot open file");
+}
+
+TEST_F(ScenarioTest, DirectoryIsNotAFile) {
+  const std::string message = load_error(dir_.string());
+  EXPECT_EQ(message.rfind(dir_.string() + ": cannot open file", 0), 0u) << message;
+}
+
+TEST_F(ScenarioTest, SyntaxErrorNamesTheLine) {
+  const std::string file = write("syntax.yaml", "name: x\nworld: {physics_rate: 100\nseed: 1\n");
+  const std::string message = load_error(file);
+  const std::string prefix = file + ":3: syntax error: ";
+  EXPECT_EQ(message.substr(0, prefix.size()), prefix) << message;
+  EXPECT_GT(message.size(), prefix.size()) << message;  // yaml-cpp's reason follows
+}
+
+TEST_F(ScenarioTest, EmptyFile) {
+  const std::string file = write("empty.yaml", "");
+  EXPECT_EQ(load_error(file).rfind(file + ":1: the file is empty", 0), 0u) << load_error(file);
+  const std::string comments = write("comments.yaml", "# nothing here\n");
+  EXPECT_EQ(load_error(comments).rfind(comments + ":1: the file is empty", 0), 0u);
+}
+
+TEST_F(ScenarioTest, TopLevelMustBeAMap) {
+  const std::string list = write("list.yaml", "\n- 1\n- 2\n");
+  EXPECT_EQ(load_error(list).rfind(list + ":2: expected a map of sections", 0), 0u)
+      << load_error(list);
+  const std::string scalar = write("scalar.yaml", "hello\n");
+  EXPECT_EQ(load_error(scalar).rfind(scalar + ":1: expected a map of sections", 0), 0u)
+      << load_error(scalar);
+}
+
+TEST_F(ScenarioTest, OneDocumentOnly) {
+  const std::string file = write("two.yaml", "name: a\n---\nname: b\n");
+  EXPECT_EQ(load_error(file).rfind(file + ":3: expected one YAML document, found 2", 0), 0u)
+      << load_error(file);
+}
+
+// ---- the planner section --------------------------------------------------------------------
+
+TEST_F(ScenarioTest, PlannerSectionIsLeftForTheRegistry) {
+  const std::string file = write("planner.yaml", "name: p\nplanner:\n  kind: uniform\n  dept: 4\n");
+  const Scenario s = load_scenario(file);  // the top level does not judge planner fields
+  ASSERT_TRUE(s.planner.has_value());
+  EXPECT_EQ(s.planner->path(), "planner");
+  EXPECT_EQ(s.planner->string("kind", ""), "uniform");
+  EXPECT_EQ(s.planner->positive_int("depth", 3), 3);
+  try {
+    s.planner->finish();
+    FAIL() << "finish() accepted a misspelt planner key";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file + ":4: planner.dept: unknown key, did you mean 'depth'? (known: kind, depth)");
+  }
+}
+
+// ---- --set overrides ------------------------------------------------------------------------
+
+TEST(Overrides, ValuesReplaceTheFile) {
+  const Scenario s = load_scenario(
+      source_path("scenarios/default.yaml"),
+      {"world.physics_rate=50", "task.decision_rate=10", "vehicle.goal=random",
+       "vehicle.start=[1, 2, 3]", "planner={kind: hover}", "episodes=3", "episodes = 4",
+       "world.obstacles.placed=[{center: [3, 3, 3]}]", "world.obstacles.placed.0.radius=0.5"});
+  EXPECT_EQ(s.world.physics_rate, 50.0);
+  EXPECT_EQ(s.task.decision_rate, 10.0);
+  EXPECT_FALSE(s.vehicle.goal.has_value());
+  EXPECT_EQ(s.vehicle.start, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(s.episodes, 4);  // the later one wins
+  ASSERT_EQ(s.world.obstacles.placed.size(), 1u);
+  EXPECT_EQ(s.world.obstacles.placed[0].radius, 0.5);
+  ASSERT_TRUE(s.planner.has_value());
+  EXPECT_EQ(s.planner->string("kind", ""), "hover");
+  EXPECT_FALSE(s.planner->has("depth"));
+  EXPECT_EQ(s.locations.at("world.obstacles.placed"),
+            "--set world.obstacles.placed=[{center: [3, 3, 3]}]");
+}
+
+TEST(Overrides, CreateMissingSections) {
+  const Scenario s = load_scenario(source_path("tests/data/tiny.yaml"),
+                                   {"sensor.rays=8", "world.bounds.max=[10, 10, 20]"});
+  EXPECT_EQ(s.sensor.rays, 8);
+  EXPECT_EQ(s.world.bounds.max, Eigen::Vector3d(10, 10, 20));
+}
+
+TEST(Overrides, BadValueNamesTheOverride) {
+  const std::string file = source_path("scenarios/default.yaml");
+  EXPECT_EQ(load_error(file, {"world.physics_rate=-5"}),
+            "--set world.physics_rate=-5: world.physics_rate: must be > 0, got -5");
+  EXPECT_EQ(load_error(file, {"sensor.rays=many"}),
+            "--set sensor.rays=many: sensor.rays: expected an integer, got 'many'");
+  EXPECT_EQ(load_error(file, {"world={physics_rate: -1}"}),
+            "--set world={physics_rate: -1}: world.physics_rate: must be > 0, got -1");
+  EXPECT_EQ(load_error(file, {"vehicle.start.2=50"})
+                .rfind("--set vehicle.start.2=50: vehicle.start: must lie inside world.bounds", 0),
+            0u);
+  EXPECT_EQ(load_error(file, {"task.decision_rate=3"})
+                .rfind("--set task.decision_rate=3: task.decision_rate: world.physics_rate / "
+                       "task.decision_rate must be a whole number",
+                       0),
+            0u);
+  EXPECT_EQ(
+      load_error(file, {"vehicle.frction=0.1"})
+          .rfind(
+              "--set vehicle.frction=0.1: vehicle.frction: unknown key, did you mean 'friction'?",
+              0),
+      0u);
+  EXPECT_EQ(load_error(file, {"compare=true"}).rfind("--set compare=true: compare: unknown key", 0),
+            0u);
+}
+
+TEST(Overrides, PlannerFieldsKeepTheOverrideLocation) {
+  const Scenario s = load_scenario(source_path("scenarios/default.yaml"), {"planner.depth=-1"});
+  ASSERT_TRUE(s.planner.has_value());
+  try {
+    s.planner->positive_int("depth", 3);
+    FAIL() << "depth -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set planner.depth=-1: planner.depth: must be > 0, got -1");
+  }
+}
+
+TEST(Overrides, BadSyntaxNamesTheOverride) {
+  const std::string file = source_path("scenarios/default.yaml");
+  const struct {
+    const char* text;
+    const char* reason;
+  } cases[] = {
+      {"episodes", "expected key.path=value"},
+      {"=5", "empty key"},
+      {"world..physics_rate=1", "empty segment in key 'world..physics_rate'"},
+      {".seed=1", "empty segment"},
+      {"seed.x=1", "seed is a single value ('1'), so it has no key 'x'"},
+      {"vehicle.start.x=1", "vehicle.start is a list; index it with a number, not 'x'"},
+      {"vehicle.start.5=1", "vehicle.start: no item 5 (the list has 3)"},
+      {"episodes=[1,", "cannot parse the value"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = load_error(file, {c.text});
+    const std::string prefix = std::string("--set ") + c.text + ": ";
+    EXPECT_EQ(message.substr(0, prefix.size()), prefix) << message;
+    EXPECT_NE(message.find(c.reason), std::string::npos) << message;
+  }
+}
+
+// ---- locations and error_at -----------------------------------------------------------------
+
+TEST_F(ScenarioTest, LocationsPointAtTheFields) {
+  const std::string file = write("loc.yaml",
+                                 "name: loc\n"                               // 1
+                                 "world:\n"                                  // 2
+                                 "  bounds:\n"                               // 3
+                                 "    min: [-5, -5, 0]\n"                    // 4
+                                 "  obstacles:\n"                            // 5
+                                 "    count: 4\n"                            // 6
+                                 "    placed:\n"                             // 7
+                                 "      - {center: [3, 3, 3], radius: 1}\n"  // 8
+                                 "vehicle:\n"                                // 9
+                                 "  goal: [4, -4, 4]\n");                    // 10
+  const Scenario s = load_scenario(file);
+  EXPECT_EQ(s.locations.at("world.bounds"), file + ":3");
+  EXPECT_EQ(s.locations.at("world.obstacles.count"), file + ":6");
+  EXPECT_EQ(s.locations.at("world.obstacles.placed"), file + ":7");
+  EXPECT_EQ(s.locations.at("vehicle.start"), file + ":9");  // not given: its section
+  EXPECT_EQ(s.locations.at("vehicle.goal"), file + ":10");
+  EXPECT_EQ(s.locations.at("task.decision_rate"), file + ":1");  // no task section at all
+  EXPECT_EQ(s.error_at("world.obstacles.count", "too many to place"),
+            file + ":6: world.obstacles.count: too many to place");
+  EXPECT_EQ(s.error_at("world.obstacles.placed.0", "overlaps"),
+            file + ":7: world.obstacles.placed.0: overlaps");
+  EXPECT_EQ(s.error_at("nowhere.at_all", "odd"), file + ": nowhere.at_all: odd");
+}
+
+TEST(Locations, OverridesReplaceFileLines) {
+  const Scenario s =
+      load_scenario(source_path("scenarios/default.yaml"), {"world.obstacles.count=9"});
+  EXPECT_EQ(s.locations.at("world.obstacles.count"), "--set world.obstacles.count=9");
+  EXPECT_EQ(s.error_at("world.obstacles.count", "cannot place 9 spheres"),
+            "--set world.obstacles.count=9: world.obstacles.count: cannot place 9 spheres");
+  EXPECT_EQ(s.locations.at("vehicle.start"), source_path("scenarios/default.yaml") + ":18");
+}
+
+// ---- resolved YAML --------------------------------------------------------------------------
+
+TEST_F(ScenarioTest, ResolvedYamlFillsDefaults) {
+  const Scenario s = load_scenario(write("d.yaml", "{}\n"));
+  const YAML::Node resolved = YAML::Load(resolved_yaml(s));
+  EXPECT_EQ(resolved["name"].as<std::string>(), "d");
+  EXPECT_EQ(resolved["world"]["physics_rate"].as<double>(), 100.0);
+  EXPECT_EQ(resolved["world"]["bounds"]["max"][2].as<double>(), 10.0);
+  EXPECT_EQ(resolved["world"]["obstacles"]["placement_tries"].as<int>(), 1000);
+  EXPECT_EQ(resolved["vehicle"]["goal"].as<std::string>(), "random");
+  EXPECT_EQ(resolved["task"]["max_steps"].as<int>(), 150);
+  EXPECT_EQ(resolved["sensor"]["rays"].as<int>(), 26);
+  EXPECT_FALSE(resolved["planner"].IsDefined());
+}
+
+TEST_F(ScenarioTest, ResolvedYamlRoundTrips) {
+  std::vector<std::string> files = {
+      source_path("scenarios/default.yaml"), source_path("scenarios/paper.yaml"),
+      source_path("scenarios/moving.yaml"), source_path("tests/data/tiny.yaml"),
+      write("rich.yaml",
+            "name: 'odd: name'\n"
+            "seed: 18446744073709551615\n"
+            "world:\n"
+            "  bounds: {min: [-3.25, -1e-3, 0.1], max: [3, 4, 5.7]}\n"
+            "  physics_rate: 240\n"
+            "  map_resolution: 0.1\n"
+            "  obstacles:\n"
+            "    count: 2\n"
+            "    radius: 0.3\n"
+            "    speed: [0.1, 0.7]\n"
+            "    motion: random_walk\n"
+            "    placed:\n"
+            "      - {center: [1, 1, 1], radius: 0.3, motion: linear, velocity: [0.1, 0.2, 0.3]}\n"
+            "      - {center: [-1, 1, 1], radius: 0.3, motion: linear, speed: 0.4}\n"
+            "vehicle:\n"
+            "  start: [0, 1, 3]\n"
+            "  goal: [2.5, 3.5, 4.5]\n"
+            "  friction: 0.7\n"
+            "task: {decision_rate: 3, safety_distance: 0}\n"
+            "planner:\n"
+            "  kind: greedy\n"
+            "  clearance: map\n"
+            "  nested: {a: [1, 2]}\n")};
+  for (const auto& file : files) {
+    SCOPED_TRACE(file);
+    const Scenario original = load_scenario(file);
+    const std::string text = resolved_yaml(original);
+    const Scenario reloaded = load_scenario(write("resolved.yaml", text));
+    expect_same(original, reloaded);
+    EXPECT_EQ(resolved_yaml(reloaded), text);
+  }
+}
+
+// ---- ConfigNode on its own ------------------------------------------------------------------
+
+TEST(ConfigNode, ScalarsAndBooleans) {
+  const ConfigNode root = ConfigNode::root(
+      YAML::Load("a: yes\nb: 'true'\nc: maybe\nd: -3\ne: 1.5\nf: [1, 2]\n"), "c.yaml");
+  EXPECT_TRUE(root.boolean("a", false));
+  EXPECT_TRUE(root.boolean("missing", true));
+  EXPECT_THROW(root.boolean("b", false), InputError);  // quoted: a string
+  EXPECT_THROW(root.boolean("c", false), InputError);
+  EXPECT_EQ(root.child("d").as_int(), -3);
+  EXPECT_EQ(root.non_negative_int("missing_int", 7), 7);
+  EXPECT_EQ(root.child("e").as_range().lo, 1.5);
+  EXPECT_EQ(root.child("f").as_range().hi, 2.0);
+  try {
+    root.non_negative_int("d", 0);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "c.yaml:4: d: must be >= 0, got -3");
+  }
+  try {
+    root.child("f").element(2);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "c.yaml:6: f: has no item 2 (it has 2)");
+  }
+  try {
+    root.child("absent");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "c.yaml:1: absent: required key is missing");
+  }
+  root.finish();  // every key was read
+}
+
+TEST(ConfigNode, OverrideLocations) {
+  const ConfigNode root =
+      ConfigNode::root(YAML::Load("a:\n  b: 1\n  c: 2\n"), "o.yaml", {{"a.b", "--set a.b=1"}});
+  const ConfigNode a = root.child("a");
+  EXPECT_EQ(a.child("b").location(), "--set a.b=1");
+  EXPECT_EQ(a.child("c").location(), "o.yaml:3");
+  EXPECT_EQ(root.location(), "o.yaml:1");
+  EXPECT_EQ(a.child("b").describe(), "'1'");
+  EXPECT_EQ(a.describe(), "a map");
+}
+
+}  // namespace
+}  // namespace quadplan

@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include "planners/registry.hpp"
+
+namespace quadplan {
+namespace {
+
+ConfigNode section(const std::string& yaml) {
+  return ConfigNode::root(YAML::Load(yaml), "test.yaml");
+}
+
+// At 2 Hz a depth-3 search sees 1.5 s ahead, longer than the vehicle needs to stop from its
+// cruising speed (about 1.3 s from 2 m/s at beta = 1 m/s^2); at 5 Hz it sees only 0.6 s.
+Scenario straight_line() {
+  Scenario s;
+  s.vehicle.start = {-6, 0, 5};
+  s.vehicle.goal = Eigen::Vector3d(6, 0, 5);
+  s.task.decision_rate = 2;
+  s.task.max_steps = 60;
+  return s;
+}
+
+// Flies one episode with `planner`; returns the outcome and the actions taken.
+std::pair<Outcome, std::vector<int>> fly(const Scenario& scenario, Planner& planner) {
+  Environment env(scenario);
+  env.set_clearance_source(planner.clearance_source());
+  planner.reset(1);
+  const Observation* obs = &env.reset(1);
+  std::vector<int> actions;
+  for (;;) {
+    const int a = planner.decide(*obs);
+    EXPECT_GE(a, 0);
+    EXPECT_LT(a, kActionCount);
+    actions.push_back(a);
+    const StepResult r = env.step(a);
+    obs = &env.observation();
+    if (r.terminated || r.truncated) return {r.outcome, actions};
+  }
+}
+
+struct Case {
+  const char* yaml;
+  bool avoids_obstacles;
+  const char* name;
+};
+
+class EveryPlanner : public ::testing::TestWithParam<Case> {};
+
+TEST_P(EveryPlanner, ReachesTheGoalInFreeSpace) {
+  if (std::string(GetParam().yaml).find("hover") != std::string::npos) GTEST_SKIP();
+  auto planner = make_planner(section(GetParam().yaml));
+  EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kReached);
+}
+
+TEST_P(EveryPlanner, AvoidsAnObstacleOnTheStraightLine) {
+  if (!GetParam().avoids_obstacles) GTEST_SKIP();
+  Scenario s = straight_line();
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 1.5, MotionKind::kStatic, 0, {}});
+  auto planner = make_planner(section(GetParam().yaml));
+  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
+}
+
+TEST_P(EveryPlanner, AvoidsAMovingObstacleCrossingThePath) {
+  if (!GetParam().avoids_obstacles) GTEST_SKIP();
+  Scenario s = straight_line();
+  // Crosses the line x = 0 at the time the vehicle would be there.
+  s.world.obstacles.placed.push_back(
+      {Eigen::Vector3d(0, -5, 5), 1.0, MotionKind::kLinear, 0, Eigen::Vector3d(0, 1.0, 0)});
+  auto planner = make_planner(section(GetParam().yaml));
+  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
+}
+
+TEST_P(EveryPlanner, SameSeedSameActions) {
+  Scenario s = straight_line();
+  s.world.obstacles.count = 10;
+  s.world.obstacles.motion = MotionKind::kRandomWalk;
+  s.world.obstacles.speed = {0.2, 0.8};
+  auto a = make_planner(section(GetParam().yaml));
+  auto b = make_planner(section(GetParam().yaml));
+  EXPECT_EQ(fly(s, *a).second, fly(s, *b).second);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Registered, EveryPlanner,
+    ::testing::Values(Case{"{kind: hover}", false, "hover"},
+                      Case{"{kind: greedy}", false, "greedy"},
+                      Case{"{kind: uniform, depth: 3}", true, "uniform"},
+                      Case{"{kind: uniform, depth: 3, clearance: map}", true, "uniform_map"}),
+    [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+TEST(Hover, NeverMoves) {
+  auto planner = make_planner(section("{kind: hover}"));
+  EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kTimeLimit);
+}
+
+TEST(Uniform, CountsEveryModelStep) {
+  auto planner = make_planner(section("{kind: uniform, depth: 3}"));
+  Environment env(straight_line());
+  planner->decide(env.reset(1));
+  EXPECT_EQ(planner->model_steps(), 7 + 49 + 343);
+}
+
+TEST(Registry, ListsTheKinds) {
+  const auto kinds = planner_kinds();
+  EXPECT_NE(std::find(kinds.begin(), kinds.end(), "uniform"), kinds.end());
+}
+
+TEST(Registry, RejectsUnknownKind) {
+  try {
+    make_planner(section("kind: astar\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.yaml:1: kind:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Registry, RejectsUnknownField) {
+  try {
+    make_planner(section("kind: uniform\ndepht: 4\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.yaml:2: depht:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Registry, RejectsBadValues) {
+  EXPECT_THROW(make_planner(section("{kind: uniform, depth: 0}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: uniform, depth: 12}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: uniform, gamma: 1.5}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: uniform, clearance: octree}")), InputError);
+  EXPECT_THROW(make_planner(section("[1, 2]")), InputError);
+}
+
+}  // namespace
+}  // namespace quadplan

@@ -1,0 +1,148 @@
+// The quadplan binary end to end: exit statuses, messages and the files a run writes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result quadplan(const std::string& args) {
+  const std::string command = std::string(QUADPLAN_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
+    r.out.append(buffer.data(), n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string tiny() {
+  return std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("quadplan-cli-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunWritesEveryOutput) {
+  const fs::path out = dir_ / "run";
+  const Result r = quadplan("run " + tiny() + " --out " + out.string() + " --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| tiny |"), std::string::npos) << r.out;
+  std::ifstream summary_file(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_file);
+  for (const char* key :
+       {"scenario", "planner", "episodes", "successes", "collisions", "timeouts", "out_of_bounds",
+        "success_fraction", "success_ci95", "mean_decision_time_s", "p50_decision_time_s",
+        "p99_decision_time_s", "mean_steps", "wall_time_s"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["episodes"], 2);
+  std::ifstream lines(out / "episodes.jsonl");
+  std::string line;
+  int index = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::json e = nlohmann::json::parse(line);
+    EXPECT_EQ(e["index"], index++);
+    for (const char* key : {"seed", "outcome", "steps", "return", "path_length", "min_clearance",
+                            "mean_decision_time_s", "max_decision_time_s"}) {
+      EXPECT_TRUE(e.contains(key)) << key;
+    }
+  }
+  EXPECT_EQ(index, 2);
+  EXPECT_TRUE(fs::exists(out / "trajectories" / "episode-0000.csv"));
+  EXPECT_TRUE(fs::exists(out / "trajectories" / "episode-0001-obstacles.csv"));
+  std::ifstream csv(out / "trajectories" / "episode-0000.csv");
+  std::getline(csv, line);
+  EXPECT_EQ(line, "step,time,x,y,z,vx,vy,vz,action,reward,clearance");
+}
+
+TEST_F(Cli, RefusesANonEmptyOutputFolderUnlessForced) {
+  const fs::path out = dir_ / "run";
+  fs::create_directories(out);
+  write("run/keep.txt", "x");
+  Result r = quadplan("run " + tiny() + " --out " + out.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("not empty"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  r = quadplan("run " + tiny() + " --out " + out.string() + " --force");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+}
+
+TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {
+  const std::string bad_rate = write("bad.yaml", "name: bad\nworld:\n  physics_rate: -5\n");
+  const std::string typo = write("typo.yaml", "name: typo\nvehicle:\n  frcition: 0.3\n");
+  const std::string crowded =
+      write("crowded.yaml",
+            "name: crowded\nworld:\n  obstacles:\n    count: 4000\n    radius: 1.0\n"
+            "    placement_tries: 50\n");
+  const std::string planner = write("planner.yaml", "name: p\nplanner: {kind: astar}\n");
+  struct Case {
+    std::string args;
+    std::string expected;  // a fragment of the message
+  };
+  const std::vector<Case> cases = {
+      {"run " + bad_rate, "bad.yaml:3: world.physics_rate:"},
+      {"run " + typo, "typo.yaml:3: vehicle.frcition:"},
+      {"run " + crowded, "crowded.yaml:4: world.obstacles.count:"},
+      {"run " + planner, "planner.yaml:2: planner.kind:"},
+      {"run " + (dir_ / "missing.yaml").string(), "missing.yaml"},
+      {"run " + tiny() + " --set planner.depth=-1", "--set planner.depth=-1"},
+      {"run " + tiny() + " --set nonsense", "--set nonsense"},
+      {"run " + tiny() + " --episodes 0", "--episodes"},
+      {"run " + tiny() + " --threads zero", "--threads"},
+      {"run " + tiny() + " --bogus", "bogus"},
+      {"launch " + tiny(), "subcommand"},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = dir_ / "out";
+    const Result r = quadplan(c.args + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+TEST_F(Cli, ValidatePrintsTheResolvedScenario) {
+  const Result r = quadplan("validate " + tiny() + " --set task.max_steps=7");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("max_steps: 7"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("physics_rate"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, HelpExitsZero) {
+  EXPECT_EQ(quadplan("--help").status, 0);
+  EXPECT_EQ(quadplan("run --help").status, 0);
+}
+
+}  // namespace

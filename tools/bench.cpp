@@ -1,0 +1,118 @@
+// Speed of the foundation, with Google Benchmark. Scenes come from the shipped scenario files, so
+// what is measured is also what is tested and run. Report medians of repetitions:
+//   build/bin/quadplan_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "agents/environment.hpp"
+#include "agents/scenario.hpp"
+#include "planners/registry.hpp"
+#include "world/random.hpp"
+#include "world/world.hpp"
+
+namespace quadplan {
+namespace {
+
+// scenarios/moving.yaml with `count` random spheres (plus its two placed ones).
+Scenario moving_scene(int count, std::vector<std::string> extra = {}) {
+  extra.push_back("world.obstacles.count=" + std::to_string(count));
+  return load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/moving.yaml", extra);
+}
+
+// One physics step of the Bullet world: obstacle motion, friction force, FCL refit.
+void BM_PhysicsStep(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  Scenario s = moving_scene(count, {"world.obstacles.placed=[]"});
+  World world(s.world, s.vehicle, s.sensor);
+  world.reset(make_layout(s.world, s.vehicle, episode_seed(s.seed, 0)));
+  const Eigen::Vector3d accel(0.3, 0.1, 0.0);
+  for (auto _ : state) {
+    world.step(accel);
+    benchmark::DoNotOptimize(world.vehicle_collides());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["obstacles"] = count;
+}
+BENCHMARK(BM_PhysicsStep)->Arg(0)->Arg(10)->Arg(50);
+
+// Planning-model steps: what tree searches do thousands of times per decision.
+void BM_PlanningModelStep(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  Scenario s = moving_scene(count, {"world.obstacles.placed=[]"});
+  Environment env(s);
+  const Observation& obs = env.reset(episode_seed(s.seed, 0));
+  const PlanningModel root = obs.model();
+  PlanningModel model = root;
+  int k = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    sum += model.step(k % kActionCount);
+    if (++k % 8 == 0) model = root;  // tree-search-like: short branches from the root
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlanningModelStep)->Arg(0)->Arg(25)->Arg(50);
+
+// The occupancy and distance map update at one decision, obstacles moving at up to 1 m/s.
+void BM_DistanceMapUpdate(benchmark::State& state) {
+  Scenario s = moving_scene(static_cast<int>(state.range(0)));
+  World world(s.world, s.vehicle, s.sensor);
+  world.enable_distance_map(true);
+  world.reset(make_layout(s.world, s.vehicle, episode_seed(s.seed, 0)));
+  const int physics_per_decision = static_cast<int>(s.world.physics_rate / s.task.decision_rate);
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (int i = 0; i < physics_per_decision; ++i) world.step(Eigen::Vector3d::Zero());
+    state.ResumeTiming();
+    world.sync_map();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DistanceMapUpdate)->Arg(25)->Unit(benchmark::kMillisecond);
+
+// The first full distance-map build of an episode (static obstacles: paid once per episode).
+void BM_DistanceMapBuild(benchmark::State& state) {
+  Scenario s = moving_scene(25);
+  World world(s.world, s.vehicle, s.sensor);
+  world.enable_distance_map(true);
+  const EpisodeLayout layout = make_layout(s.world, s.vehicle, episode_seed(s.seed, 0));
+  for (auto _ : state) world.reset(layout);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DistanceMapBuild)->Unit(benchmark::kMillisecond);
+
+// One whole environment decision step: 20 physics steps, the map sync and the range scan.
+void BM_EnvironmentStep(benchmark::State& state) {
+  Scenario s = moving_scene(25, {"task.max_steps=1000000"});
+  Environment env(s);
+  env.reset(episode_seed(s.seed, 0));
+  int k = 0;
+  for (auto _ : state) {
+    const StepResult r = env.step(k++ % 2 ? kPlusX : kMinusX);  // stays near the start
+    if (r.terminated) env.reset(episode_seed(s.seed, k));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_EnvironmentStep)->Unit(benchmark::kMicrosecond);
+
+// Decisions of the seed's uniform look-ahead planner at depth 3 (399 model steps each).
+void BM_UniformDecision(benchmark::State& state) {
+  Scenario s = moving_scene(25);
+  Environment env(s);
+  const Observation& obs = env.reset(episode_seed(s.seed, 0));
+  auto planner = make_planner(ConfigNode::root(YAML::Load("{kind: uniform, depth: 3}"), "bench"));
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(planner->decide(obs));
+    steps += planner->model_steps();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["model_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UniformDecision)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace quadplan
+
+BENCHMARK_MAIN();

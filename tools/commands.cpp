@@ -1,0 +1,133 @@
+#include "tools/commands.hpp"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include "agents/scenario.hpp"
+#include "planners/registry.hpp"
+#include "tools/outputs.hpp"
+#include "tools/runner.hpp"
+
+namespace quadplan {
+namespace fs = std::filesystem;
+namespace {
+
+struct RunArgs {
+  std::string scenario;
+  std::string out;
+  int episodes = 0;     // 0: the scenario's
+  long long seed = -1;  // -1: the scenario's
+  int threads = 1;
+  std::vector<std::string> sets;
+  bool force = false;
+  bool quiet = false;
+};
+
+// --episodes and --seed are overrides like --set, so they get the file's checks.
+std::vector<std::string> overrides_of(const RunArgs& args) {
+  std::vector<std::string> overrides = args.sets;
+  if (args.episodes != 0) overrides.push_back("episodes=" + std::to_string(args.episodes));
+  if (args.seed != -1) overrides.push_back("seed=" + std::to_string(args.seed));
+  return overrides;
+}
+
+// A one-line progress bar on stderr, only when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void update(int done, int total) {
+    if (!enabled_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int width = 30, filled = total > 0 ? done * width / total : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d episodes", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::mutex mutex_;
+};
+
+int command_run(const RunArgs& args) {
+  const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
+  make_planner(scenario.planner);  // reject a bad planner section before anything runs
+  const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
+  check_output_dir(out, args.force);
+
+  Progress progress(!args.quiet);
+  RunOptions options;
+  options.threads = args.threads;
+  options.on_episode_done = [&](int done, int total) { progress.update(done, total); };
+  const auto begin = std::chrono::steady_clock::now();
+  const std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const Summary summary = summarize(episodes, wall);
+  write_run(out, scenario, episodes, summary, args.threads);
+  std::cout << summary_table(scenario, summary);
+  std::cout << "results in " << out.string() << "/\n";
+  return 0;
+}
+
+int command_validate(const RunArgs& args) {
+  const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
+  make_planner(scenario.planner);
+  check_layouts(scenario);
+  std::cout << resolved_yaml(scenario) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main_command(int argc, char** argv) {
+  CLI::App app{"quadplan: quadrotor path planning among moving sphere obstacles"};
+  app.require_subcommand(1);
+  RunArgs args;
+
+  CLI::App* run = app.add_subcommand("run", "run a scenario's episodes headless");
+  run->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
+  run->add_option("--out", args.out, "output folder (default out/<scenario name>)");
+  run->add_option("--episodes", args.episodes, "number of episodes")->check(CLI::PositiveNumber);
+  run->add_option("--seed", args.seed, "scenario seed")->check(CLI::NonNegativeNumber);
+  run->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 256));
+  run->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
+  run->add_flag("--force", args.force, "replace a non-empty output folder");
+  run->add_flag("--quiet", args.quiet, "no progress bar");
+
+  CLI::App* validate = app.add_subcommand("validate", "check a scenario and print it resolved");
+  validate->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
+  validate->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "quadplan: " << e.what() << " (see quadplan --help)\n";
+    return 2;
+  }
+
+  try {
+    if (run->parsed()) return command_run(args);
+    if (validate->parsed()) return command_validate(args);
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "quadplan: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace quadplan

@@ -1,0 +1,194 @@
+#include "tools/outputs.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "agents/config_node.hpp"
+
+namespace quadplan {
+namespace fs = std::filesystem;
+namespace {
+
+std::string planner_kind(const Scenario& scenario) {
+  if (!scenario.planner || !scenario.planner->yaml()["kind"]) return "uniform";
+  return scenario.planner->yaml()["kind"].as<std::string>("?");
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+std::string trajectory_csv(const EpisodeResult& e) {
+  std::ostringstream out;
+  out << std::setprecision(9);
+  out << "step,time,x,y,z,vx,vy,vz,action,reward,clearance\n";
+  for (std::size_t k = 0; k < e.trajectory.size(); ++k) {
+    const TrajectoryRow& r = e.trajectory[k];
+    out << k << ',' << r.time << ',' << r.position.x() << ',' << r.position.y() << ','
+        << r.position.z() << ',' << r.velocity.x() << ',' << r.velocity.y() << ',' << r.velocity.z()
+        << ',';
+    if (r.action >= 0)
+      out << action_name(r.action) << ',' << r.reward << ',' << r.clearance;
+    else
+      out << ",,";
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string obstacles_csv(const EpisodeResult& e) {
+  std::ostringstream out;
+  out << std::setprecision(9);
+  out << "step,time,obstacle,x,y,z,radius\n";
+  const std::size_t n = e.obstacle_radii.size();
+  for (std::size_t k = 0; k < e.trajectory.size(); ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& c = e.obstacle_centers[k * n + i];
+      out << k << ',' << e.trajectory[k].time << ',' << i << ',' << c.x() << ',' << c.y() << ','
+          << c.z() << ',' << e.obstacle_radii[i] << '\n';
+    }
+  }
+  return out.str();
+}
+
+// YAML scalars carry no type: numbers and booleans are recognised by their text.
+nlohmann::json to_json(const YAML::Node& node) {
+  if (node.IsMap()) {
+    nlohmann::json object = nlohmann::json::object();
+    for (const auto& item : node) object[item.first.as<std::string>()] = to_json(item.second);
+    return object;
+  }
+  if (node.IsSequence()) {
+    nlohmann::json array = nlohmann::json::array();
+    for (const auto& item : node) array.push_back(to_json(item));
+    return array;
+  }
+  if (!node.IsScalar()) return nullptr;
+  const std::string text = node.Scalar();
+  if (text == "true" || text == "false") return text == "true";
+  std::istringstream in(text);
+  double number;
+  if (in >> number && in.eof()) return number;
+  return text;
+}
+
+std::string hex(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+}  // namespace
+
+void check_output_dir(const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir.string() + ": --out exists and is not a folder");
+  }
+  if (!force && !fs::is_empty(dir, ec)) {
+    throw InputError(dir.string() + ": --out folder is not empty (use --force to replace it)");
+  }
+}
+
+nlohmann::json summary_json(const Scenario& scenario, const Summary& s, int threads) {
+  return {
+      {"scenario", scenario.name},
+      {"scenario_file", scenario.file},
+      {"planner", planner_kind(scenario)},
+      {"planner_config",
+       scenario.planner ? to_json(scenario.planner->yaml()) : nlohmann::json::object()},
+      {"seed", scenario.seed},
+      {"threads", threads},
+      {"episodes", s.episodes},
+      {"successes", s.successes},
+      {"collisions", s.collisions},
+      {"timeouts", s.timeouts},
+      {"out_of_bounds", s.out_of_bounds},
+      {"success_fraction", s.success_fraction},
+      {"success_ci95", {s.success_ci95_low, s.success_ci95_high}},
+      {"mean_decision_time_s", s.mean_decision_time_s},
+      {"p50_decision_time_s", s.p50_decision_time_s},
+      {"p99_decision_time_s", s.p99_decision_time_s},
+      {"mean_steps", s.mean_steps},
+      {"mean_return", s.mean_return},
+      {"mean_path_length_m", s.mean_path_length},
+      {"wall_time_s", s.wall_time_s},
+  };
+}
+
+nlohmann::json episode_json(const EpisodeResult& e) {
+  double mean = 0.0, max = 0.0;
+  for (double t : e.decision_times_s) {
+    mean += t;
+    max = std::max(max, t);
+  }
+  if (!e.decision_times_s.empty()) mean /= e.decision_times_s.size();
+  return {
+      {"index", e.index},
+      {"seed", e.seed},
+      {"outcome", outcome_name(e.outcome)},
+      {"steps", e.steps},
+      {"return", e.episode_return},
+      {"path_length", e.path_length},
+      {"min_clearance", e.min_clearance},
+      {"mean_decision_time_s", mean},
+      {"max_decision_time_s", max},
+      {"start", {e.start.x(), e.start.y(), e.start.z()}},
+      {"goal", {e.goal.x(), e.goal.y(), e.goal.z()}},
+      {"trajectory_hash", hex(e.trajectory_hash)},
+  };
+}
+
+void write_run(const fs::path& dir, const Scenario& scenario,
+               const std::vector<EpisodeResult>& episodes, const Summary& summary, int threads) {
+  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  fs::create_directories(parent);
+  const fs::path temp = parent / (dir.filename().string() + ".partial-" + std::to_string(getpid()));
+  fs::remove_all(temp);
+  try {
+    fs::create_directories(temp / "trajectories");
+    write_file(temp / "summary.json", summary_json(scenario, summary, threads).dump(2) + "\n");
+    std::string lines;
+    for (const EpisodeResult& e : episodes) lines += episode_json(e).dump() + "\n";
+    write_file(temp / "episodes.jsonl", lines);
+    for (const EpisodeResult& e : episodes) {
+      char name[32];
+      std::snprintf(name, sizeof name, "episode-%04d", e.index);
+      write_file(temp / "trajectories" / (std::string(name) + ".csv"), trajectory_csv(e));
+      write_file(temp / "trajectories" / (std::string(name) + "-obstacles.csv"), obstacles_csv(e));
+    }
+    write_file(temp / "scenario.yaml", resolved_yaml(scenario));
+    fs::remove_all(dir);  // checked empty, or --force
+    fs::rename(temp, dir);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(temp, ec);
+    throw;
+  }
+}
+
+std::string summary_table(const Scenario& scenario, const Summary& s) {
+  std::ostringstream out;
+  char line[512];
+  out << "| scenario | planner | episodes | success | 95% CI | collision | out of bounds | "
+         "time limit | mean decision (ms) | p99 decision (ms) | mean steps | wall (s) |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::snprintf(line, sizeof line,
+                "| %s | %s | %d | %.3f | %.3f-%.3f | %d | %d | %d | %.3f | %.3f | %.1f | %.2f |\n",
+                scenario.name.c_str(), planner_kind(scenario).c_str(), s.episodes,
+                s.success_fraction, s.success_ci95_low, s.success_ci95_high, s.collisions,
+                s.out_of_bounds, s.timeouts, s.mean_decision_time_s * 1e3,
+                s.p99_decision_time_s * 1e3, s.mean_steps, s.wall_time_s);
+  out << line;
+  return out.str();
+}
+
+}  // namespace quadplan

@@ -1,0 +1,176 @@
+#include "tools/runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "planners/registry.hpp"
+#include "world/random.hpp"
+
+namespace quadplan {
+namespace {
+
+class Hasher {
+ public:
+  void add(double x) {
+    auto q = static_cast<std::uint64_t>(std::llround(x * 1e6));
+    for (int i = 0; i < 8; ++i, q >>= 8) {
+      h_ ^= q & 0xff;
+      h_ *= 0x100000001b3ULL;
+    }
+  }
+  void add(const Eigen::Vector3d& v) {
+    for (int a = 0; a < 3; ++a) add(v[a]);
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+void record(EpisodeResult& r, const Observation& o, const World& world) {
+  r.trajectory.push_back({o.time, o.vehicle.position, o.vehicle.velocity, -1, 0.0, 0.0});
+  for (const Obstacle& ob : world.obstacles()) r.obstacle_centers.push_back(ob.center);
+}
+
+EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+  using Clock = std::chrono::steady_clock;
+  EpisodeResult r;
+  r.index = index;
+  r.seed = episode_seed(scenario.seed, static_cast<std::uint64_t>(index));
+  planner.reset(r.seed);
+  const Observation* obs = &env.reset(r.seed);
+  r.start = obs->vehicle.position;
+  r.goal = obs->goal;
+  for (const Obstacle& ob : env.world().obstacles()) r.obstacle_radii.push_back(ob.radius);
+  r.min_clearance = env.world().clearance();
+  r.trajectory.reserve(scenario.task.max_steps + 1);
+  r.decision_times_s.reserve(scenario.task.max_steps);
+  record(r, *obs, env.world());
+
+  for (;;) {
+    const auto begin = Clock::now();
+    const int action = planner.decide(*obs);
+    r.decision_times_s.push_back(std::chrono::duration<double>(Clock::now() - begin).count());
+    const Eigen::Vector3d before = obs->vehicle.position;
+    const StepResult step = env.step(action);
+    obs = &env.observation();
+    TrajectoryRow& row = r.trajectory.back();
+    row.action = action;
+    row.reward = step.reward;
+    row.clearance = step.clearance;
+    r.episode_return += step.reward;
+    r.path_length += (obs->vehicle.position - before).norm();
+    r.min_clearance = std::min(r.min_clearance, step.min_clearance);
+    ++r.steps;
+    record(r, *obs, env.world());
+    if (step.terminated || step.truncated) {
+      r.outcome = step.outcome;
+      break;
+    }
+  }
+
+  Hasher h;
+  for (const TrajectoryRow& row : r.trajectory) {
+    h.add(row.time);
+    h.add(row.position);
+    h.add(row.velocity);
+    h.add(row.action);
+  }
+  for (const Eigen::Vector3d& c : r.obstacle_centers) h.add(c);
+  r.trajectory_hash = h.value();
+  return r;
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::ceil(q * values.size())) - (q > 0 ? 1 : 0);
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
+}
+
+}  // namespace
+
+std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options) {
+  check_layouts(scenario);
+  const int threads = std::max(1, std::min(options.threads, scenario.episodes));
+  // Planners are built here, on one thread: reading the section is not thread-safe.
+  std::vector<std::unique_ptr<Planner>> planners;
+  for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner));
+
+  std::vector<EpisodeResult> results(scenario.episodes);
+  std::atomic<int> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&](int t) {
+    try {
+      Environment env(scenario);
+      env.set_clearance_source(planners[t]->clearance_source());
+      for (int i = next++; i < scenario.episodes; i = next++) {
+        results[i] = run_one(scenario, i, env, *planners[t]);
+        const int finished = ++done;
+        if (options.on_episode_done) options.on_episode_done(finished, scenario.episodes);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = scenario.episodes;  // stop the other workers
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
+  work(0);
+  for (auto& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+std::pair<double, double> wilson_interval(int successes, int trials) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, n = trials, p = successes / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z / (1 + z * z / n) * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s) {
+  Summary s;
+  s.episodes = static_cast<int>(episodes.size());
+  s.wall_time_s = wall_time_s;
+  std::vector<double> times;
+  double time_sum = 0.0;
+  for (const EpisodeResult& e : episodes) {
+    s.successes += e.outcome == Outcome::kReached;
+    s.collisions += e.outcome == Outcome::kCollision;
+    s.timeouts += e.outcome == Outcome::kTimeLimit;
+    s.out_of_bounds += e.outcome == Outcome::kOutOfBounds;
+    s.mean_steps += e.steps;
+    s.mean_return += e.episode_return;
+    s.mean_path_length += e.path_length;
+    for (double t : e.decision_times_s) time_sum += t;
+    times.insert(times.end(), e.decision_times_s.begin(), e.decision_times_s.end());
+  }
+  if (s.episodes > 0) {
+    s.success_fraction = static_cast<double>(s.successes) / s.episodes;
+    s.mean_steps /= s.episodes;
+    s.mean_return /= s.episodes;
+    s.mean_path_length /= s.episodes;
+  }
+  std::tie(s.success_ci95_low, s.success_ci95_high) = wilson_interval(s.successes, s.episodes);
+  if (!times.empty()) s.mean_decision_time_s = time_sum / times.size();
+  s.p50_decision_time_s = percentile(times, 0.5);
+  s.p99_decision_time_s = percentile(times, 0.99);
+  return s;
+}
+
+std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const EpisodeResult& e : episodes) h = mix64(h ^ e.trajectory_hash);
+  return h;
+}
+
+}  // namespace quadplan

@@ -1,0 +1,79 @@
+// Runs a scenario's episodes, in parallel if asked, with results identical for any thread count:
+// each episode depends only on its own seed.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "agents/environment.hpp"
+#include "agents/scenario.hpp"
+
+namespace quadplan {
+
+// The vehicle at one decision: the state the planner saw, what it chose and what it got.
+struct TrajectoryRow {
+  double time = 0.0;  // s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  int action = -1;         // -1 on the final row (no decision taken there)
+  double reward = 0.0;     // reward of the step that followed
+  double clearance = 0.0;  // m at the end of that step
+};
+
+struct EpisodeResult {
+  int index = 0;
+  std::uint64_t seed = 0;
+  Outcome outcome = Outcome::kRunning;
+  int steps = 0;
+  double episode_return = 0.0;
+  double path_length = 0.0;    // m
+  double min_clearance = 0.0;  // m, over every physics step
+  std::vector<double> decision_times_s;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  std::vector<TrajectoryRow> trajectory;  // steps + 1 rows
+  std::vector<double> obstacle_radii;
+  std::vector<Eigen::Vector3d> obstacle_centers;  // (steps + 1) x obstacles, row-major
+  std::uint64_t trajectory_hash = 0;              // of the rows and obstacle centres
+  bool success() const { return outcome == Outcome::kReached; }
+};
+
+struct Summary {
+  int episodes = 0;
+  int successes = 0;
+  int collisions = 0;
+  int timeouts = 0;
+  int out_of_bounds = 0;
+  double success_fraction = 0.0;
+  double success_ci95_low = 0.0;  // Wilson score interval
+  double success_ci95_high = 0.0;
+  double mean_decision_time_s = 0.0;  // over every decision of every episode
+  double p50_decision_time_s = 0.0;
+  double p99_decision_time_s = 0.0;
+  double mean_steps = 0.0;
+  double mean_return = 0.0;
+  double mean_path_length = 0.0;  // m
+  double wall_time_s = 0.0;
+};
+
+struct RunOptions {
+  int threads = 1;
+  // Called from worker threads after each finished episode, with the count done so far.
+  std::function<void(int done, int total)> on_episode_done;
+};
+
+// Runs all episodes of the scenario with its planner. Throws InputError for a bad planner
+// section or an impossible layout, before any episode runs.
+std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
+Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s);
+
+// FNV-1a over positions rounded to micrometres: a golden value for determinism tests.
+std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes);
+
+// Wilson score interval of a binomial proportion at 95%.
+std::pair<double, double> wilson_interval(int successes, int trials);
+
+}  // namespace quadplan

@@ -1,0 +1,58 @@
+// The obstacles as an OctoMap occupancy tree, with a DynamicEDT3D distance map over it and a
+// ray-casting range sensor. Updated at the decision rate: only the voxels a moved sphere gained
+// or lost are written, and the distance map repairs itself incrementally from those changes.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "world/obstacles.hpp"
+
+namespace quadplan {
+
+struct OccupancyMapConfig {
+  Bounds bounds;
+  double resolution = 0.2;    // m, voxel edge
+  double max_distance = 3.0;  // m, distances are capped here (cost grows fast with it)
+};
+
+class OccupancyMap {
+ public:
+  explicit OccupancyMap(const OccupancyMapConfig& config);
+  ~OccupancyMap();
+  OccupancyMap(const OccupancyMap&) = delete;
+  OccupancyMap& operator=(const OccupancyMap&) = delete;
+
+  // Rebuilds the tree for a new episode. The distance map is rebuilt on the next refresh.
+  void reset(const std::vector<Obstacle>& obstacles);
+  // Writes the voxels that moved spheres gained or lost since the last call.
+  void update(const std::vector<Obstacle>& obstacles);
+  // Brings the distance map up to date with the tree (full build after reset, else incremental).
+  void refresh_distances();
+
+  // Obstacle-free distance from `p` to the nearest occupied voxel's surface, m, capped at
+  // max_distance; 0 inside an obstacle. Needs refresh_distances() after the last change.
+  double distance(const Eigen::Vector3d& p) const;
+  bool distances_fresh() const { return distances_fresh_; }
+
+  // Distance along the unit `direction` from `origin` to the first occupied voxel, or
+  // `max_range` when none is hit before it.
+  double cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                  double max_range) const;
+
+  std::size_t occupied_voxels() const;
+  double resolution() const { return config_.resolution; }
+
+ private:
+  struct Impl;
+  OccupancyMapConfig config_;
+  std::unique_ptr<Impl> impl_;
+  bool distances_fresh_ = false;
+};
+
+// `count` unit directions spread evenly over the sphere (a Fibonacci lattice).
+std::vector<Eigen::Vector3d> sphere_directions(int count);
+
+}  // namespace quadplan
