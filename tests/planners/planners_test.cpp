@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cctype>
+
 #include "planners/registry.hpp"
 
 namespace quadplan {
@@ -38,55 +40,62 @@ std::pair<Outcome, std::vector<int>> fly(const Scenario& scenario, Planner& plan
   }
 }
 
-struct Case {
-  const char* yaml;
-  bool avoids_obstacles;
-  const char* name;
-};
-
-class EveryPlanner : public ::testing::TestWithParam<Case> {};
-
-TEST_P(EveryPlanner, ReachesTheGoalInFreeSpace) {
-  if (std::string(GetParam().yaml).find("hover") != std::string::npos) GTEST_SKIP();
-  auto planner = make_planner(section(GetParam().yaml));
-  EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kReached);
+// The conformance suite: one line per registered planner in the lists at the bottom.
+std::string name_of(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name;
+  for (char c : info.param) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return name;
 }
 
-TEST_P(EveryPlanner, AvoidsAnObstacleOnTheStraightLine) {
-  if (!GetParam().avoids_obstacles) GTEST_SKIP();
-  Scenario s = straight_line();
-  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 1.5, MotionKind::kStatic, 0, {}});
-  auto planner = make_planner(section(GetParam().yaml));
-  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
-}
-
-TEST_P(EveryPlanner, AvoidsAMovingObstacleCrossingThePath) {
-  if (!GetParam().avoids_obstacles) GTEST_SKIP();
-  Scenario s = straight_line();
-  // Crosses the line x = 0 at the time the vehicle would be there.
-  s.world.obstacles.placed.push_back(
-      {Eigen::Vector3d(0, -5, 5), 1.0, MotionKind::kLinear, 0, Eigen::Vector3d(0, 1.0, 0)});
-  auto planner = make_planner(section(GetParam().yaml));
-  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
-}
+class EveryPlanner : public ::testing::TestWithParam<std::string> {};
+class GoalSeekingPlanner : public ::testing::TestWithParam<std::string> {};
+class AvoidingPlanner : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryPlanner, SameSeedSameActions) {
   Scenario s = straight_line();
   s.world.obstacles.count = 10;
   s.world.obstacles.motion = MotionKind::kRandomWalk;
   s.world.obstacles.speed = {0.2, 0.8};
-  auto a = make_planner(section(GetParam().yaml));
-  auto b = make_planner(section(GetParam().yaml));
+  auto a = make_planner(section(GetParam()));
+  auto b = make_planner(section(GetParam()));
   EXPECT_EQ(fly(s, *a).second, fly(s, *b).second);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Registered, EveryPlanner,
-    ::testing::Values(Case{"{kind: hover}", false, "hover"},
-                      Case{"{kind: greedy}", false, "greedy"},
-                      Case{"{kind: uniform, depth: 3}", true, "uniform"},
-                      Case{"{kind: uniform, depth: 3, clearance: map}", true, "uniform_map"}),
-    [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+TEST_P(GoalSeekingPlanner, ReachesTheGoalInFreeSpace) {
+  auto planner = make_planner(section(GetParam()));
+  EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kReached);
+}
+
+TEST_P(AvoidingPlanner, AvoidsAnObstacleOnTheStraightLine) {
+  Scenario s = straight_line();
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 1.5, MotionKind::kStatic, 0, {}});
+  auto planner = make_planner(section(GetParam()));
+  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
+}
+
+TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
+  Scenario s = straight_line();
+  // Crosses the line x = 0 at about the time the vehicle would be there.
+  s.world.obstacles.placed.push_back(
+      {Eigen::Vector3d(0, -5, 5), 1.0, MotionKind::kLinear, 0, Eigen::Vector3d(0, 1.0, 0)});
+  auto planner = make_planner(section(GetParam()));
+  EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryPlanner,
+                         ::testing::Values("{kind: hover}", "{kind: greedy}",
+                                           "{kind: uniform, depth: 3}",
+                                           "{kind: uniform, depth: 3, clearance: map}"),
+                         name_of);
+INSTANTIATE_TEST_SUITE_P(Registered, GoalSeekingPlanner,
+                         ::testing::Values("{kind: greedy}", "{kind: uniform, depth: 3}",
+                                           "{kind: uniform, depth: 3, clearance: map}"),
+                         name_of);
+// Greedy looks one step ahead, too short to steer round anything at speed: not listed.
+INSTANTIATE_TEST_SUITE_P(Registered, AvoidingPlanner,
+                         ::testing::Values("{kind: uniform, depth: 3}",
+                                           "{kind: uniform, depth: 3, clearance: map}"),
+                         name_of);
 
 TEST(Hover, NeverMoves) {
   auto planner = make_planner(section("{kind: hover}"));
