@@ -308,6 +308,8 @@ void read_world(const ConfigNode& root, Scenario& s) {
   s.locations["world"] = node.location();
   s.locations["world.bounds"] = bounds.location();
   s.locations["world.physics_rate"] = field_location(node, "physics_rate");
+  s.locations["world.map_resolution"] = field_location(node, "map_resolution");
+  s.locations["world.map_max_distance"] = field_location(node, "map_max_distance");
   s.locations["world.obstacles"] = obstacles.location();
   for (const char* key : {"count", "radius", "clearance", "motion", "speed", "orbit_radius",
                           "walk_time_constant", "placement_tries", "placed"}) {
@@ -409,6 +411,14 @@ void read_task(const ConfigNode& root, Scenario& s) {
             "per decision), got " +
                 format_number(s.world.physics_rate) + " / " + format_number(task.decision_rate) +
                 " = " + format_number(ratio));
+  }
+
+  // The distance map clamps at its cap: below safety + radius it could not tell safe from not.
+  const double needed = task.safety_distance + s.vehicle.radius;
+  if (s.world.map_max_distance < needed) {
+    fail_at(s.locations.at("world.map_max_distance"), "world.map_max_distance",
+            "must be at least task.safety_distance + vehicle.radius = " + format_number(needed) +
+                " m, got " + format_number(s.world.map_max_distance));
   }
 
   s.locations["task"] = node.location();

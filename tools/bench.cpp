@@ -3,6 +3,8 @@
 //   build/bin/quadplan_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
@@ -15,6 +17,8 @@ namespace {
 // scenarios/moving.yaml with `count` random spheres (plus its two placed ones).
 Scenario moving_scene(int count, std::vector<std::string> extra = {}) {
   extra.push_back("world.obstacles.count=" + std::to_string(count));
+  if (const char* cap = std::getenv("CAP"))
+    extra.push_back(std::string("world.map_max_distance=") + cap);
   return load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/moving.yaml", extra);
 }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <unordered_map>
 
 namespace quadplan {
 namespace {
@@ -16,6 +15,12 @@ octomap::point3d to_point(const Eigen::Vector3d& v) {
                           static_cast<float>(v.z()));
 }
 
+using Key = octomap::OcTreeKey;
+
+bool key_less(const Key& a, const Key& b) {
+  return a[0] != b[0] ? a[0] < b[0] : (a[1] != b[1] ? a[1] < b[1] : a[2] < b[2]);
+}
+
 }  // namespace
 
 struct OccupancyMap::Impl {
@@ -23,42 +28,85 @@ struct OccupancyMap::Impl {
 
   octomap::OcTree tree;
   std::unique_ptr<DynamicEDTOctomap> edt;
-  // How many spheres cover each voxel: a voxel is occupied while its count is positive, so
-  // overlapping spheres moving apart never free each other's voxels.
-  std::unordered_map<octomap::OcTreeKey, int, octomap::OcTreeKey::KeyHash> cover;
-  std::vector<std::vector<octomap::OcTreeKey>> sphere_keys;  // voxels of each sphere
-  std::vector<Eigen::Vector3d> sphere_centers;               // where they were voxelised
-  std::vector<octomap::OcTreeKey> scratch;
+  // Each sphere's voxels (sorted), and the centre and radius they were computed from. The
+  // tree's occupied voxels are always the union of these lists.
+  std::vector<std::vector<Key>> sphere_keys;
+  std::vector<Eigen::Vector3d> sphere_centers;
+  std::vector<double> sphere_radii;
+  std::vector<Key> scratch;
+  std::size_t changed_since_refresh = 0;
 
-  // The voxels whose centres lie inside the sphere.
-  void voxelise(const Eigen::Vector3d& c, double r, std::vector<octomap::OcTreeKey>& out) {
+  // The one test of "voxel k belongs to the sphere (c, r)": its centre lies inside.
+  bool inside(const Key& k, const Eigen::Vector3d& c, double r) const {
+    const double dx = tree.keyToCoord(k[0]) - c.x();
+    const double dy = tree.keyToCoord(k[1]) - c.y();
+    const double dz = tree.keyToCoord(k[2]) - c.z();
+    return dx * dx + dy * dy + dz * dz <= r * r;
+  }
+
+  // The sphere's voxels in (x, y, z) key order; each column's z range is solved directly.
+  void voxelise(const Eigen::Vector3d& c, double r, std::vector<Key>& out) const {
     out.clear();
-    octomap::OcTreeKey lo, hi;
+    Key lo, hi;
     if (!tree.coordToKeyChecked(to_point(c.array() - r), lo) ||
         !tree.coordToKeyChecked(to_point(c.array() + r), hi)) {
       return;  // outside the tree's addressable space; never for spheres inside the bounds
     }
-    octomap::OcTreeKey k;
+    Key k;
     for (k[0] = lo[0]; k[0] <= hi[0]; ++k[0]) {
+      const double dx = tree.keyToCoord(k[0]) - c.x();
       for (k[1] = lo[1]; k[1] <= hi[1]; ++k[1]) {
-        for (k[2] = lo[2]; k[2] <= hi[2]; ++k[2]) {
-          const octomap::point3d p = tree.keyToCoord(k);
-          const Eigen::Vector3d q(p.x(), p.y(), p.z());
-          if ((q - c).squaredNorm() <= r * r) out.push_back(k);
+        const double dy = tree.keyToCoord(k[1]) - c.y();
+        const double rest = r * r - dx * dx - dy * dy;
+        if (rest < 0) continue;
+        const double half = std::sqrt(rest);
+        // One voxel of slack each way; inside() decides, so rounding here cannot matter.
+        const int z0 = std::max<int>(lo[2], tree.coordToKey(c.z() - half) - 1);
+        const int z1 = std::min<int>(hi[2], tree.coordToKey(c.z() + half) + 1);
+        for (int z = z0; z <= z1; ++z) {
+          k[2] = static_cast<octomap::key_type>(z);
+          if (inside(k, c, r)) out.push_back(k);
         }
       }
     }
   }
 
-  void add(const octomap::OcTreeKey& k) {
-    if (++cover[k] == 1) tree.setNodeValue(k, tree.getClampingThresMaxLog(), true);
-  }
-  void remove(const octomap::OcTreeKey& k) {
-    auto it = cover.find(k);
-    if (--it->second == 0) {
-      cover.erase(it);
-      tree.setNodeValue(k, tree.getClampingThresMinLog(), true);
+  bool covered_by_other(const Key& k, std::size_t self) const {
+    for (std::size_t j = 0; j < sphere_keys.size(); ++j) {
+      if (j != self && inside(k, sphere_centers[j], sphere_radii[j])) return true;
     }
+    return false;
+  }
+
+  void set(const Key& k, bool occupied) {
+    tree.setNodeValue(k, occupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog(),
+                      true);  // lazy: inner nodes are never read, every query goes to the leaves
+  }
+
+  // Moves sphere i's voxels from its old list to `now`; returns how many voxels changed.
+  std::size_t move(std::size_t i, std::vector<Key>& now) {
+    const std::vector<Key>& before = sphere_keys[i];
+    std::size_t changed = 0;
+    auto b = before.cbegin();
+    auto n = now.cbegin();
+    while (b != before.cend() || n != now.cend()) {
+      if (n == now.cend() || (b != before.cend() && key_less(*b, *n))) {
+        if (!covered_by_other(*b, i)) {  // left behind, and no other sphere holds it
+          set(*b, false);
+          ++changed;
+        }
+        ++b;
+      } else if (b == before.cend() || key_less(*n, *b)) {
+        set(*n, true);  // newly covered
+        ++changed;
+        ++n;
+      } else {
+        ++b;
+        ++n;
+      }
+    }
+    std::swap(sphere_keys[i], now);
+    return changed;
   }
 };
 
@@ -72,40 +120,45 @@ void OccupancyMap::reset(const std::vector<Obstacle>& obstacles) {
   Impl& m = *impl_;
   m.sphere_keys.resize(obstacles.size());
   m.sphere_centers.resize(obstacles.size());
+  m.sphere_radii.resize(obstacles.size());
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     m.voxelise(obstacles[i].center, obstacles[i].radius, m.sphere_keys[i]);
     m.sphere_centers[i] = obstacles[i].center;
-    for (const auto& k : m.sphere_keys[i]) m.add(k);
+    m.sphere_radii[i] = obstacles[i].radius;
+    for (const Key& k : m.sphere_keys[i]) m.set(k, true);
   }
-  // Inner nodes are left stale (lazy writes): every query here goes down to the leaves.
   distances_fresh_ = false;
 }
 
 void OccupancyMap::update(const std::vector<Obstacle>& obstacles) {
   Impl& m = *impl_;
-  bool changed = false;
+  std::size_t changed = 0;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     if (obstacles[i].center == m.sphere_centers[i]) continue;
     m.voxelise(obstacles[i].center, obstacles[i].radius, m.scratch);
     m.sphere_centers[i] = obstacles[i].center;
-    if (m.scratch == m.sphere_keys[i]) continue;  // moved less than a voxel
-    for (const auto& k : m.scratch) m.add(k);     // add first: shared voxels never flicker
-    for (const auto& k : m.sphere_keys[i]) m.remove(k);
-    std::swap(m.scratch, m.sphere_keys[i]);
-    changed = true;
+    changed += m.move(i, m.scratch);
   }
-  if (changed) distances_fresh_ = false;
+  m.changed_since_refresh += changed;
+  if (changed > 0) distances_fresh_ = false;
 }
 
 void OccupancyMap::refresh_distances() {
   if (distances_fresh_) return;
   Impl& m = *impl_;
-  if (!m.edt) {
+  // DynamicEDT3D repairs itself per changed voxel, at about 40 us each here (25 spheres moving
+  // 0.2 m change ~12k voxels: 0.5 s), while a fresh build costs ~45-120 ms whatever changed:
+  // past this many changes, building anew is the faster way to the same distances.
+  constexpr std::size_t kIncrementalLimit = 2000;
+  if (!m.edt || m.changed_since_refresh > kIncrementalLimit) {
+    m.edt.reset();
+    m.tree.resetChangeDetection();
     m.edt = std::make_unique<DynamicEDTOctomap>(static_cast<float>(config_.max_distance), &m.tree,
                                                 to_point(config_.bounds.min),
                                                 to_point(config_.bounds.max), false);
   }
-  m.edt->update();  // full on the first call, then from the tree's changed keys
+  m.edt->update();  // full after a build, else only from the tree's changed keys
+  m.changed_since_refresh = 0;
   distances_fresh_ = true;
 }
 
@@ -127,7 +180,10 @@ double OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector
 }
 
 std::size_t OccupancyMap::occupied_voxels() const {
-  return impl_->cover.size();
+  std::vector<Key> all;
+  for (const auto& keys : impl_->sphere_keys) all.insert(all.end(), keys.begin(), keys.end());
+  std::sort(all.begin(), all.end(), key_less);
+  return std::unique(all.begin(), all.end()) - all.begin();
 }
 
 std::vector<Eigen::Vector3d> sphere_directions(int count) {

@@ -52,7 +52,7 @@ struct WorldConfig {
   Bounds bounds;
   double physics_rate = 100.0;    // Hz
   double map_resolution = 0.2;    // m, OctoMap voxel edge
-  double map_max_distance = 3.0;  // m, distances in the distance map are capped here
+  double map_max_distance = 1.5;  // m, distance-map cap (>= safety + radius; cost grows fast)
   ObstacleFieldConfig obstacles;
 };
 

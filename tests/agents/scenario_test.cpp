@@ -307,6 +307,8 @@ const BadCase kBadCases[] = {
      "must be > 0, got 0"},
     {"map_max_distance_negative", "world:\n\n  map_max_distance: -1.5\n", 3,
      "world.map_max_distance", "must be > 0, got -1.5"},
+    {"map_max_distance_below_safety", "world:\n  map_max_distance: 1.0\n", 2,
+     "world.map_max_distance", "must be at least task.safety_distance + vehicle.radius = 1.3 m"},
     {"world_unknown", "world:\n  physics: 100\n", 2, "world.physics",
      "unknown key (known: bounds, obstacles, physics_rate, map_resolution, map_max_distance)"},
     {"bounds_not_increasing", "world:\n  bounds:\n    min: [0, 0, 5]\n    max: [10, 10, 5]\n", 2,

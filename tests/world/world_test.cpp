@@ -72,6 +72,7 @@ TEST(World, RangeScanSeesTheObstacle) {
 
 TEST(World, ObstaclesMoveAndTheMapFollows) {
   WorldConfig w;
+  w.map_max_distance = 3.0;  // both distances below stay under the cap
   World world(w, VehicleConfig{}, SensorConfig{});
   world.enable_distance_map(true);
   Obstacle o = sphere({0, 3.5, 2}, 1.0);
