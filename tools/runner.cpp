@@ -50,6 +50,7 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   r.min_clearance = env.world().clearance();
   r.trajectory.reserve(scenario.task.max_steps + 1);
   r.decision_times_s.reserve(scenario.task.max_steps);
+  r.obstacle_centers.reserve((scenario.task.max_steps + 1) * r.obstacle_radii.size());
   record(r, *obs, env.world());
 
   for (;;) {
