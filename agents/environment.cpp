@@ -132,13 +132,13 @@ void Environment::observe() {
   for (auto* v : {&c.cx, &c.cy, &c.cz, &c.vx, &c.vy, &c.vz, &c.reach}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const ObstacleView& ob = o.obstacles[i];
-    c.cx[i] = ob.center.x();
-    c.cy[i] = ob.center.y();
-    c.cz[i] = ob.center.z();
-    c.vx[i] = ob.velocity.x();
-    c.vy[i] = ob.velocity.y();
-    c.vz[i] = ob.velocity.z();
-    c.reach[i] = ob.radius + c.vehicle_radius;
+    c.cx[i] = static_cast<float>(ob.center.x());
+    c.cy[i] = static_cast<float>(ob.center.y());
+    c.cz[i] = static_cast<float>(ob.center.z());
+    c.vx[i] = static_cast<float>(ob.velocity.x());
+    c.vy[i] = static_cast<float>(ob.velocity.y());
+    c.vz[i] = static_cast<float>(ob.velocity.z());
+    c.reach[i] = static_cast<float>(ob.radius + c.vehicle_radius);
   }
   o.planning = &context_;
 }

@@ -14,18 +14,27 @@ int PlanningModel::proximity() const {
   }
   // Smallest (distance^2 - reach^2) against contact and against the safety margin.
   const std::size_t n = c.reach.size();
-  const double px = p_.x(), py = p_.y(), pz = p_.z(), t = t_, s = c.safety_distance;
-  bool contact = false, unsafe = false;
+  const float px = static_cast<float>(p_.x()), py = static_cast<float>(p_.y()),
+              pz = static_cast<float>(p_.z()), t = static_cast<float>(t_),
+              s = static_cast<float>(c.safety_distance);
+  const float* cx = c.cx.data();
+  const float* cy = c.cy.data();
+  const float* cz = c.cz.data();
+  const float* vx = c.vx.data();
+  const float* vy = c.vy.data();
+  const float* vz = c.vz.data();
+  const float* reach = c.reach.data();
+  int contact = 0, unsafe = 0;  // counts, not bools: integer sums vectorise
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = px - (c.cx[i] + c.vx[i] * t);
-    const double dy = py - (c.cy[i] + c.vy[i] * t);
-    const double dz = pz - (c.cz[i] + c.vz[i] * t);
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double r = c.reach[i];
-    contact |= d2 <= r * r;
-    unsafe |= d2 < (r + s) * (r + s);
+    const float dx = px - (cx[i] + vx[i] * t);
+    const float dy = py - (cy[i] + vy[i] * t);
+    const float dz = pz - (cz[i] + vz[i] * t);
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    const float r = reach[i];
+    contact += d2 <= r * r;
+    unsafe += d2 < (r + s) * (r + s);
   }
-  return contact ? 0 : (unsafe ? 1 : 2);
+  return contact > 0 ? 0 : (unsafe > 0 ? 1 : 2);
 }
 
 double PlanningModel::step(int action) {

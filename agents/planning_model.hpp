@@ -31,7 +31,8 @@ struct PlanningContext {
   const OccupancyMap* map = nullptr;  // fresh distance map, for kMap
   double vehicle_radius = 0.3;        // m
   // Obstacles at decision time: centre, velocity, and radius grown by the vehicle's radius.
-  std::vector<double> cx, cy, cz, vx, vy, vz, reach;
+  // Single precision (micrometres at these scales) doubles the spheres tested per instruction.
+  std::vector<float> cx, cy, cz, vx, vy, vz, reach;
 };
 
 class PlanningModel {

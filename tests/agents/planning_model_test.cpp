@@ -15,13 +15,13 @@ PlanningContext context_with_sphere(const Eigen::Vector3d& c, const Eigen::Vecto
   ctx.inner_bounds.min = {-10, -10, -10};
   ctx.inner_bounds.max = {10, 10, 10};
   ctx.vehicle_radius = 0.3;
-  ctx.cx = {c.x()};
-  ctx.cy = {c.y()};
-  ctx.cz = {c.z()};
-  ctx.vx = {v.x()};
-  ctx.vy = {v.y()};
-  ctx.vz = {v.z()};
-  ctx.reach = {r + ctx.vehicle_radius};
+  ctx.cx = {static_cast<float>(c.x())};
+  ctx.cy = {static_cast<float>(c.y())};
+  ctx.cz = {static_cast<float>(c.z())};
+  ctx.vx = {static_cast<float>(v.x())};
+  ctx.vy = {static_cast<float>(v.y())};
+  ctx.vz = {static_cast<float>(v.z())};
+  ctx.reach = {static_cast<float>(r + ctx.vehicle_radius)};
   return ctx;
 }
 
@@ -38,9 +38,9 @@ TEST(PlanningModel, PredictsMovingSphereAtConstantVelocity) {
   // A sphere 3 m away closing at 5 m/s reaches the hovering vehicle within 0.6 s.
   const PlanningContext ctx = context_with_sphere({3, 0, 0}, {-5, 0, 0}, 0.5);
   PlanningModel m(&ctx, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-  EXPECT_NEAR(m.clearance(), 3 - 0.8, 1e-12);
+  EXPECT_NEAR(m.clearance(), 3 - 0.8, 1e-6);
   m.step(kHover);
-  EXPECT_NEAR(m.clearance(), 2 - 0.8, 1e-12);
+  EXPECT_NEAR(m.clearance(), 2 - 0.8, 1e-6);
   EXPECT_EQ(m.step(kHover), 0.0);  // within the safety distance
   m.step(kHover);
   EXPECT_EQ(m.status(), PlanningModel::Status::kCrashed);
