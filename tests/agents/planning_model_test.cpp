@@ -74,7 +74,7 @@ TEST(PlanningModel, MapClearanceAgreesWithSpheres) {
   const Observation& o = env.reset(1);
   const PlanningModel m = o.model();
   const double exact = 2.5 - 1.0 - 0.3;
-  EXPECT_NEAR(m.clearance(), exact, 1.7320508 * s.world.map_resolution);
+  EXPECT_NEAR(m.clearance(), exact, s.world.map_resolution);  // within one voxel
 }
 
 }  // namespace

@@ -30,9 +30,9 @@ double analytic(const std::vector<Obstacle>& obstacles, const Eigen::Vector3d& p
   return std::max(0.0, d);
 }
 
-// A voxelised sphere's surface is off by up to half a voxel diagonal, and a query point is
-// rounded to its voxel's centre: together within one voxel diagonal (sqrt(3) edges).
-constexpr double kVoxelDiagonal = 1.7320508 * 0.2;
+// Within one voxel edge: the voxelised surface and the query point's rounding to its voxel
+// centre each err by up to half a voxel, and the half-voxel correction in distance() centres it.
+constexpr double kOneVoxel = 0.2;
 
 TEST(OccupancyMap, DistanceMatchesAnalyticWithinOneVoxel) {
   const std::vector<Obstacle> obstacles = {sphere({1, 0, 0}, 1.0), sphere({-2.5, 2, 1}, 0.6)};
@@ -46,7 +46,7 @@ TEST(OccupancyMap, DistanceMatchesAnalyticWithinOneVoxel) {
     const Eigen::Vector3d p(rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4));
     const double truth = analytic(obstacles, p);
     if (truth > 2.5) continue;  // beyond the cap
-    EXPECT_NEAR(map.distance(p), truth, kVoxelDiagonal) << p.transpose();
+    EXPECT_NEAR(map.distance(p), truth, kOneVoxel) << p.transpose();
     ++checked;
   }
   EXPECT_GT(checked, 200);
