@@ -36,7 +36,8 @@ Environment::Environment(const Scenario& scenario)
   distance_scale_ = (scenario.world.bounds.max - scenario.world.bounds.min).norm();
   ranges_.resize(scenario.sensor.rays);
 
-  context_.model = DiscreteModel::exact(vehicle.friction, vehicle.beta, period_);
+  context_.friction_min = vehicle.friction;
+  context_.friction_max = vehicle.friction_max.value_or(vehicle.friction);
   context_.period = period_;
   context_.beta = vehicle.beta;
   context_.goal_tolerance = task_.goal_tolerance;
@@ -64,6 +65,8 @@ const Observation& Environment::reset(std::uint64_t episode_seed) {
 
 const Observation& Environment::reset(const EpisodeLayout& layout) {
   world_->reset(layout);
+  context_.friction = world_->friction();
+  context_.model = DiscreteModel::exact(context_.friction, context_.beta, period_);
   outcome_ = Outcome::kRunning;
   observation_.step = 0;
   observe();

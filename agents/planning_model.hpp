@@ -20,7 +20,12 @@ enum class ClearanceSource {
 // Everything shared by all nodes of one decision's search. Spheres are kept as arrays of
 // coordinates so the clearance loop vectorises.
 struct PlanningContext {
-  DiscreteModel model;
+  DiscreteModel model;                                        // built from `friction`
+  Eigen::Vector3d friction = Eigen::Vector3d::Constant(0.3);  // this episode's true theta, 1/s
+  // The range the scenario draws theta from (equal ends: fixed). Planners that are not told the
+  // true value plan on its midpoint.
+  Eigen::Vector3d friction_min = Eigen::Vector3d::Constant(0.3);
+  Eigen::Vector3d friction_max = Eigen::Vector3d::Constant(0.3);
   double period = 0.2;  // s per step
   double beta = 1.0;    // m/s^2 per unit action
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();

@@ -28,9 +28,18 @@ std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section) 
   std::set<std::string> kinds;
   for (const auto& [kind, factory] : registry()) kinds.insert(kind);
   const std::string kind = section->choice("kind", "uniform", kinds);
+  section->string("label", kind);  // a name for tables (quadplan bench); no effect on planning
   std::unique_ptr<Planner> planner = registry().at(kind)(*section);
   section->finish();
   return planner;
+}
+
+std::string planner_label(const std::optional<ConfigNode>& section) {
+  if (!section || !section->is_map()) return "uniform";
+  const YAML::Node& node = section->yaml();
+  if (node["label"] && node["label"].IsScalar()) return node["label"].Scalar();
+  if (node["kind"] && node["kind"].IsScalar()) return node["kind"].Scalar();
+  return "uniform";
 }
 
 ClearanceSource read_clearance_source(const ConfigNode& section) {

@@ -15,6 +15,8 @@ namespace quadplan {
 // the default planner is `uniform` with its defaults.
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section);
 std::vector<std::string> planner_kinds();
+// The name a planner goes by in tables: its section's `label`, else its kind.
+std::string planner_label(const std::optional<ConfigNode>& section);
 
 // One registry entry: each planner's file defines its factory.
 using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);

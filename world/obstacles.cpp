@@ -11,6 +11,7 @@ namespace {
 // Streams of an episode's randomness, so that adding draws to one leaves the others unchanged.
 constexpr std::uint64_t kLayoutStream = 1;
 constexpr std::uint64_t kGoalStream = 2;
+constexpr std::uint64_t kFrictionStream = 3;
 constexpr std::uint64_t kWalkStreamBase = 1000;
 constexpr int kGoalTries = 10000;
 
@@ -93,6 +94,12 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
                           std::uint64_t seed) {
   EpisodeLayout layout;
   layout.start = vehicle.start;
+  layout.friction = vehicle.friction;
+  if (vehicle.friction_max) {
+    Rng rng(seed, kFrictionStream);
+    for (int a = 0; a < 3; ++a)
+      layout.friction[a] = rng.uniform(vehicle.friction[a], (*vehicle.friction_max)[a]);
+  }
   const Bounds& bounds = world.bounds;
   const ObstacleFieldConfig& field = world.obstacles;
 

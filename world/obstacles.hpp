@@ -32,6 +32,7 @@ struct Obstacle {
 struct EpisodeLayout {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  Eigen::Vector3d friction = Eigen::Vector3d::Constant(0.3);  // the vehicle's true theta, 1/s
   std::vector<Obstacle> obstacles;
 };
 

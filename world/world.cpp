@@ -15,6 +15,7 @@ World::~World() = default;
 void World::reset(const EpisodeLayout& layout) {
   obstacles_ = layout.obstacles;
   goal_ = layout.goal;
+  friction_ = layout.friction;
   time_ = 0.0;
   physics_.reset(layout.start, obstacles_);
   collision_.reset(vehicle_config_.radius, layout.start, obstacles_);
@@ -25,7 +26,7 @@ void World::reset(const EpisodeLayout& layout) {
 void World::step(const Eigen::Vector3d& accel_command) {
   const double dt = physics_.dt();
   for (Obstacle& o : obstacles_) advance(o, config_.bounds, dt);
-  physics_.step(accel_command, vehicle_config_.friction, obstacles_);
+  physics_.step(accel_command, friction_, obstacles_);
   collision_.update(physics_.vehicle().position, obstacles_);
   time_ += dt;
 }

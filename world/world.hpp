@@ -38,7 +38,7 @@ class World {
   VehicleState vehicle() const { return physics_.vehicle(); }
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   const Eigen::Vector3d& goal() const { return goal_; }
-  const Eigen::Vector3d& friction() const { return vehicle_config_.friction; }
+  const Eigen::Vector3d& friction() const { return friction_; }  // this episode's true theta
   const VehicleConfig& vehicle_config() const { return vehicle_config_; }
   const WorldConfig& config() const { return config_; }
 
@@ -61,6 +61,7 @@ class World {
   std::vector<Eigen::Vector3d> ray_directions_;
   std::vector<Obstacle> obstacles_;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d friction_ = Eigen::Vector3d::Zero();
   double time_ = 0.0;
   bool distance_map_enabled_ = false;
 };

@@ -62,8 +62,10 @@ struct VehicleConfig {
   double min_goal_distance = 8.0;           // m, for random goals
   double radius = 0.3;                      // m
   double mass = 1.0;                        // kg
-  Eigen::Vector3d friction{0.3, 0.3, 0.3};  // theta per axis, 1/s
-  double beta = 1.0;                        // m/s^2 per unit action
+  Eigen::Vector3d friction{0.3, 0.3, 0.3};  // theta per axis, 1/s (the lower end when drawn)
+  // Set: each episode draws theta per axis uniformly in [friction, friction_max].
+  std::optional<Eigen::Vector3d> friction_max;
+  double beta = 1.0;  // m/s^2 per unit action
 };
 
 struct SensorConfig {

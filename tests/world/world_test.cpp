@@ -25,7 +25,9 @@ TEST(World, VehicleFollowsFrictionModel) {
   VehicleConfig v;
   v.friction = {0.5, 0.2, 0.0};
   World world(w, v, SensorConfig{});
-  world.reset(layout_with({}));
+  EpisodeLayout layout = layout_with({});
+  layout.friction = v.friction;
+  world.reset(layout);
   for (int i = 0; i < 100; ++i) world.step(Eigen::Vector3d(1.0, -1.0, 0.5));
   EXPECT_NEAR(world.time(), 1.0, 1e-12);
   // v(t) = (a / theta)(1 - e^{-theta t}); frictionless axis: v = a t.
