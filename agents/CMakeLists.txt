@@ -3,5 +3,6 @@ add_library(quadplan_agents
   scenario.cpp
   quadrotor.cpp
   environment.cpp
-  planning_model.cpp)
+  planning_model.cpp
+  interval_model.cpp)
 target_link_libraries(quadplan_agents PUBLIC quadplan_world yaml-cpp)

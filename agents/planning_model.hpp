@@ -61,6 +61,11 @@ class PlanningModel {
   double time() const { return t_; }  // s after the decision
   Status status() const { return status_; }
   bool terminal() const { return status_ != Status::kFlying; }
+  // The reward of every step once terminal: 0 after a crash, 1 at the goal.
+  double absorbing_reward() const { return status_ == Status::kReached ? 1.0 : 0.0; }
+  // Moves this state's clock by `dt` s: a state predicted at the last decision, re-based on the
+  // next decision's snapshot (tree reuse).
+  void shift_time(double dt) { t_ += dt; }
   const PlanningContext& context() const { return *context_; }
 
  private:

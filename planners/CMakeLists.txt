@@ -1,5 +1,10 @@
 add_library(quadplan_planners
   registry.cpp
+  model_view.cpp
+  friction_estimator.cpp
+  opd.cpp
+  mcts.cpp
+  robust.cpp
   hover.cpp
   greedy.cpp
   uniform.cpp)

@@ -1,4 +1,5 @@
 // One-step look-ahead on the planning model: the action with the best immediate reward.
+#include "planners/model_view.hpp"
 #include "planners/registry.hpp"
 
 namespace quadplan {
@@ -6,10 +7,10 @@ namespace {
 
 class GreedyPlanner final : public Planner {
  public:
-  explicit GreedyPlanner(ClearanceSource source) : source_(source) {}
+  explicit GreedyPlanner(const ModelOptions& options) : view_(options) {}
 
   int decide(const Observation& observation) override {
-    const PlanningModel root = observation.model();
+    const PlanningModel root = view_.root(observation);
     int best_action = kHover;
     double best_reward = -1.0;
     for (int a = 0; a < kActionCount; ++a) {
@@ -22,17 +23,17 @@ class GreedyPlanner final : public Planner {
     }
     return best_action;
   }
-  ClearanceSource clearance_source() const override { return source_; }
+  ClearanceSource clearance_source() const override { return view_.options().clearance; }
   std::int64_t model_steps() const override { return kActionCount; }
 
  private:
-  ClearanceSource source_;
+  ModelView view_;
 };
 
 }  // namespace
 
 std::unique_ptr<Planner> make_greedy(const ConfigNode& section) {
-  return std::make_unique<GreedyPlanner>(read_clearance_source(section));
+  return std::make_unique<GreedyPlanner>(read_model_options(section));
 }
 
 }  // namespace quadplan

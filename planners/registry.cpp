@@ -7,9 +7,8 @@ namespace {
 
 const std::map<std::string, PlannerFactory>& registry() {
   static const std::map<std::string, PlannerFactory> factories = {
-      {"hover", make_hover},
-      {"greedy", make_greedy},
-      {"uniform", make_uniform},
+      {"hover", make_hover}, {"greedy", make_greedy}, {"uniform", make_uniform},
+      {"opd", make_opd},     {"mcts", make_mcts},     {"robust", make_robust},
   };
   return factories;
 }
@@ -40,12 +39,6 @@ std::string planner_label(const std::optional<ConfigNode>& section) {
   if (node["label"] && node["label"].IsScalar()) return node["label"].Scalar();
   if (node["kind"] && node["kind"].IsScalar()) return node["kind"].Scalar();
   return "uniform";
-}
-
-ClearanceSource read_clearance_source(const ConfigNode& section) {
-  return section.choice("clearance", "spheres", {"spheres", "map"}) == "map"
-             ? ClearanceSource::kMap
-             : ClearanceSource::kSpheres;
 }
 
 }  // namespace quadplan

@@ -23,8 +23,12 @@ using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);
 std::unique_ptr<Planner> make_hover(const ConfigNode& section);
 std::unique_ptr<Planner> make_greedy(const ConfigNode& section);
 std::unique_ptr<Planner> make_uniform(const ConfigNode& section);
+std::unique_ptr<Planner> make_opd(const ConfigNode& section);
+std::unique_ptr<Planner> make_mcts(const ConfigNode& section);
+std::unique_ptr<Planner> make_robust(const ConfigNode& section);
 
-// Reads the `clearance: spheres | map` field shared by model-based planners.
-ClearanceSource read_clearance_source(const ConfigNode& section);
+// Reads `budget`, `gamma` and `deadline_ms` over the given defaults (opd and robust share them).
+struct OpdLimits;
+OpdLimits read_opd_limits(const ConfigNode& section, OpdLimits defaults);
 
 }  // namespace quadplan

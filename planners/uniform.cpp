@@ -1,5 +1,6 @@
 // The seed's uniform look-ahead tree search: every action sequence to `depth`, then the first
 // action of the sequence with the best discounted reward sum.
+#include "planners/model_view.hpp"
 #include "planners/registry.hpp"
 
 namespace quadplan {
@@ -8,16 +9,16 @@ namespace {
 struct UniformParams {
   int depth = 3;       // decisions looked ahead (7^depth leaves)
   double gamma = 0.9;  // discount per decision, in (0, 1]
-  ClearanceSource clearance = ClearanceSource::kSpheres;
+  ModelOptions model;  // clearance source, friction knowledge
 };
 
 class UniformPlanner final : public Planner {
  public:
-  explicit UniformPlanner(const UniformParams& params) : params_(params) {}
+  explicit UniformPlanner(const UniformParams& params) : params_(params), view_(params.model) {}
 
   int decide(const Observation& observation) override {
     steps_ = 0;
-    const PlanningModel root = observation.model();
+    const PlanningModel root = view_.root(observation);
     int best_action = kHover;
     double best_value = -1.0;
     for (int a = 0; a < kActionCount; ++a) {
@@ -31,7 +32,7 @@ class UniformPlanner final : public Planner {
     }
     return best_action;
   }
-  ClearanceSource clearance_source() const override { return params_.clearance; }
+  ClearanceSource clearance_source() const override { return params_.model.clearance; }
   std::int64_t model_steps() const override { return steps_; }
 
  private:
@@ -57,6 +58,7 @@ class UniformPlanner final : public Planner {
   }
 
   UniformParams params_;
+  ModelView view_;
   std::int64_t steps_ = 0;
 };
 
@@ -68,7 +70,7 @@ std::unique_ptr<Planner> make_uniform(const ConfigNode& section) {
   if (params.depth > 8) section.child("depth").fail("must be at most 8 (7^depth leaves)");
   params.gamma = section.positive("gamma", params.gamma);
   if (params.gamma > 1.0) section.child("gamma").fail("must be in (0, 1]");
-  params.clearance = read_clearance_source(section);
+  params.model = read_model_options(section);
   return std::make_unique<UniformPlanner>(params);
 }
 

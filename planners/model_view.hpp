@@ -1,0 +1,31 @@
+// What a model-based planner plans on: the environment's planning context as it is, or a copy
+// planning on the nominal friction (the midpoint of the scenario's range) when the planner is
+// not told this episode's true value.
+#pragma once
+
+#include "agents/config_node.hpp"
+#include "agents/environment.hpp"
+
+namespace quadplan {
+
+struct ModelOptions {
+  ClearanceSource clearance = ClearanceSource::kSpheres;  // `clearance: spheres | map`
+  bool true_friction = false;  // `friction: true | nominal`; the same when theta is fixed
+};
+
+// Reads `clearance` and `friction`, the fields every model-based planner shares.
+ModelOptions read_model_options(const ConfigNode& section);
+
+class ModelView {
+ public:
+  explicit ModelView(const ModelOptions& options) : options_(options) {}
+  // The root state to plan from; valid until the next call.
+  PlanningModel root(const Observation& observation);
+  const ModelOptions& options() const { return options_; }
+
+ private:
+  ModelOptions options_;
+  PlanningContext nominal_;  // reused: copying into it allocates nothing after the first call
+};
+
+}  // namespace quadplan

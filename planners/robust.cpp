@@ -1,0 +1,119 @@
+// The robust-adaptive planner of Leurent et al. 2020 (the seed's first row): friction theta is
+// unknown, estimated from the transitions seen so far with a confidence box, and OPD plans on the
+// interval predictor for that box, scoring each node by its worst case. `mode: nominal` plans on
+// the point estimate instead.
+#include "agents/interval_model.hpp"
+#include "planners/friction_estimator.hpp"
+#include "planners/model_view.hpp"
+#include "planners/opd_tree.hpp"
+#include "planners/registry.hpp"
+
+namespace quadplan {
+namespace {
+
+struct RobustParams {
+  OpdLimits limits;                                            // budget, gamma, deadline_ms
+  Eigen::Vector3d theta_min = Eigen::Vector3d::Constant(0.1);  // prior box, 1/s
+  Eigen::Vector3d theta_max = Eigen::Vector3d::Constant(0.5);  // prior box, 1/s
+  FrictionEstimatorParams estimator;
+  bool nominal = false;  // plan on the point estimate, not the box
+  ClearanceSource clearance = ClearanceSource::kSpheres;
+};
+
+class RobustPlanner final : public Planner {
+ public:
+  explicit RobustPlanner(const RobustParams& params)
+      : params_(params), estimator_(params.estimator) {}
+
+  void reset(std::uint64_t) override {
+    estimator_.reset();
+    has_last_ = false;
+  }
+
+  int decide(const Observation& observation) override {
+    const PlanningContext& base = *observation.planning;
+    const Eigen::Vector3d& p = observation.vehicle.position;
+    const Eigen::Vector3d& v = observation.vehicle.velocity;
+    if (has_last_) {
+      estimator_.add(last_p_, last_v_, action_direction(last_action_), base.beta, base.period, p,
+                     v);
+    }
+    // The confidence box, within the prior.
+    const Eigen::Vector3d estimate = estimator_.estimate();
+    const Eigen::Vector3d half = estimator_.half_width();
+    theta_lo_ = (estimate - half).cwiseMax(params_.theta_min).cwiseMin(params_.theta_max);
+    theta_hi_ = (estimate + half).cwiseMin(params_.theta_max).cwiseMax(params_.theta_min);
+
+    int action;
+    if (params_.nominal) {
+      nominal_ = base;
+      nominal_.friction = 0.5 * (params_.theta_min + params_.theta_max);  // before any data
+      if (estimator_.transitions() > 0) {
+        nominal_.friction = estimate.cwiseMax(params_.theta_min).cwiseMin(params_.theta_max);
+      }
+      nominal_.model = DiscreteModel::exact(nominal_.friction, base.beta, base.period);
+      point_tree_.plan(PlanningModel(&nominal_, p, v), params_.limits);
+      action = point_tree_.best_action();
+      steps_ = point_tree_.model_steps();
+    } else {
+      interval_.base = &base;
+      interval_.set_theta_box(theta_lo_, theta_hi_);
+      box_tree_.plan(IntervalModel(&interval_, p, v), params_.limits);
+      action = box_tree_.best_action();
+      steps_ = box_tree_.model_steps();
+    }
+    last_p_ = p;
+    last_v_ = v;
+    last_action_ = action;
+    has_last_ = true;
+    return action;
+  }
+  ClearanceSource clearance_source() const override { return params_.clearance; }
+  std::int64_t model_steps() const override { return steps_; }
+
+ private:
+  RobustParams params_;
+  FrictionEstimator estimator_;
+  Eigen::Vector3d theta_lo_, theta_hi_;
+  Eigen::Vector3d last_p_, last_v_;
+  int last_action_ = kHover;
+  bool has_last_ = false;
+  IntervalContext interval_;
+  PlanningContext nominal_;
+  OpdTree<IntervalModel> box_tree_;
+  OpdTree<PlanningModel> point_tree_;
+  std::int64_t steps_ = 0;
+};
+
+Eigen::Vector3d read_theta(const ConfigNode& section, const std::string& key,
+                           const Eigen::Vector3d& fallback) {
+  const auto node = section.optional_child(key);
+  if (!node) return fallback;
+  const Eigen::Vector3d theta =
+      node->is_scalar() ? Eigen::Vector3d::Constant(node->as_number()) : node->as_vector3();
+  if ((theta.array() < 0).any()) node->fail("must be >= 0 on every axis");
+  return theta;
+}
+
+}  // namespace
+
+std::unique_ptr<Planner> make_robust(const ConfigNode& section) {
+  RobustParams params;
+  params.limits = read_opd_limits(section, params.limits);
+  params.theta_min = read_theta(section, "theta_min", params.theta_min);
+  params.theta_max = read_theta(section, "theta_max", params.theta_max);
+  if ((params.theta_min.array() > params.theta_max.array()).any()) {
+    section.child("theta_max").fail("must be >= theta_min on every axis");
+  }
+  FrictionEstimatorParams& e = params.estimator;
+  e.lambda = section.positive("lambda", e.lambda);
+  e.delta = section.positive("delta", e.delta);
+  if (e.delta >= 1.0) section.child("delta").fail("must be in (0, 1)");
+  e.parameter_bound = section.non_negative("parameter_bound", e.parameter_bound);
+  e.noise_std = section.non_negative("noise_std", e.noise_std);
+  params.nominal = section.choice("mode", "robust", {"robust", "nominal"}) == "nominal";
+  params.clearance = read_model_options(section).clearance;
+  return std::make_unique<RobustPlanner>(params);
+}
+
+}  // namespace quadplan
