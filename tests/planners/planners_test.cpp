@@ -82,19 +82,50 @@ TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
   EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
 }
 
+// The tree searches, one line each; the conformance tests below run over all of them.
+#define QUADPLAN_TREE_PLANNERS                                                        \
+  "{kind: uniform, depth: 3}", "{kind: uniform, depth: 3, clearance: map}",           \
+      "{kind: opd, budget: 2100}", "{kind: opd, budget: 2100, clearance: map}",       \
+      "{kind: opd, budget: 2100, reuse_subtree: true}", "{kind: mcts, budget: 2100}", \
+      "{kind: robust, budget: 2100}", "{kind: robust, budget: 2100, mode: nominal}"
+
 INSTANTIATE_TEST_SUITE_P(Registered, EveryPlanner,
                          ::testing::Values("{kind: hover}", "{kind: greedy}",
-                                           "{kind: uniform, depth: 3}",
-                                           "{kind: uniform, depth: 3, clearance: map}"),
+                                           QUADPLAN_TREE_PLANNERS),
                          name_of);
 INSTANTIATE_TEST_SUITE_P(Registered, GoalSeekingPlanner,
-                         ::testing::Values("{kind: greedy}", "{kind: uniform, depth: 3}",
-                                           "{kind: uniform, depth: 3, clearance: map}"),
-                         name_of);
+                         ::testing::Values("{kind: greedy}", QUADPLAN_TREE_PLANNERS), name_of);
 // Greedy looks one step ahead, too short to steer round anything at speed: not listed.
-INSTANTIATE_TEST_SUITE_P(Registered, AvoidingPlanner,
-                         ::testing::Values("{kind: uniform, depth: 3}",
-                                           "{kind: uniform, depth: 3, clearance: map}"),
+INSTANTIATE_TEST_SUITE_P(Registered, AvoidingPlanner, ::testing::Values(QUADPLAN_TREE_PLANNERS),
+                         name_of);
+
+class BudgetedPlanner : public ::testing::TestWithParam<std::string> {};
+
+// Budgets count planning-model steps; every decision stays within its budget of 700.
+TEST_P(BudgetedPlanner, RespectsTheBudget) {
+  Scenario s = straight_line();
+  s.world.obstacles.count = 8;
+  auto planner = make_planner(section(GetParam()));
+  Environment env(s);
+  env.set_clearance_source(planner->clearance_source());
+  planner->reset(1);
+  const Observation* obs = &env.reset(1);
+  for (int k = 0; k < 10; ++k) {
+    const int a = planner->decide(*obs);
+    EXPECT_LE(planner->model_steps(), 700);
+    // Far from the goal it uses most of it (near it, OPD may stop early: a path that reaches
+    // the goal, known exactly, beats every bound left).
+    if (k == 0) {
+      EXPECT_GE(planner->model_steps(), 600);
+    }
+    if (env.step(a).terminated) break;
+    obs = &env.observation();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, BudgetedPlanner,
+                         ::testing::Values("{kind: opd, budget: 700}", "{kind: mcts, budget: 700}",
+                                           "{kind: robust, budget: 700}"),
                          name_of);
 
 TEST(Hover, NeverMoves) {
@@ -130,6 +161,18 @@ TEST(Registry, RejectsUnknownField) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("test.yaml:2: depht:"), std::string::npos) << e.what();
   }
+}
+
+TEST(Registry, RejectsBadTreeValues) {
+  EXPECT_THROW(make_planner(section("{kind: opd, budget: 3}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: opd, gamma: 1.0}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: opd, reuse_subtree: maybe}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: mcts, rollout: greedy}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: mcts, exploration: -1}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: robust, theta_min: 0.5, theta_max: 0.1}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: robust, mode: optimistic}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: robust, delta: 1.5}")), InputError);
+  EXPECT_THROW(make_planner(section("{kind: uniform, friction: known}")), InputError);
 }
 
 TEST(Registry, RejectsBadValues) {
