@@ -99,12 +99,16 @@ void BM_EnvironmentStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EnvironmentStep)->Unit(benchmark::kMicrosecond);
 
-// Decisions of the seed's uniform look-ahead planner at depth 3 (399 model steps each).
-void BM_UniformDecision(benchmark::State& state) {
-  Scenario s = moving_scene(25);
+// Decision time against budget for each tree search on scenarios/paper.yaml's first episode
+// (30 static spheres), and the planning-model steps per second inside each planner, tree
+// bookkeeping included. Arg: budget in model steps (uniform: depth).
+void planner_decision(benchmark::State& state, const std::string& section) {
+  const Scenario s = load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/paper.yaml", {});
   Environment env(s);
+  auto planner = make_planner(ConfigNode::root(YAML::Load(section), "bench"));
+  env.set_clearance_source(planner->clearance_source());
+  planner->reset(1);
   const Observation& obs = env.reset(episode_seed(s.seed, 0));
-  auto planner = make_planner(ConfigNode::root(YAML::Load("{kind: uniform, depth: 3}"), "bench"));
   std::int64_t steps = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(planner->decide(obs));
@@ -114,7 +118,31 @@ void BM_UniformDecision(benchmark::State& state) {
   state.counters["model_steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_UniformDecision)->Unit(benchmark::kMicrosecond);
+
+void BM_UniformDecision(benchmark::State& state) {
+  planner_decision(state, "{kind: uniform, depth: " + std::to_string(state.range(0)) + "}");
+}
+BENCHMARK(BM_UniformDecision)->Arg(3)->Arg(4)->Arg(5)->Unit(benchmark::kMicrosecond);
+
+void BM_OpdDecision(benchmark::State& state) {
+  planner_decision(state, "{kind: opd, budget: " + std::to_string(state.range(0)) + "}");
+}
+BENCHMARK(BM_OpdDecision)
+    ->Arg(700)
+    ->Arg(7000)
+    ->Arg(21000)
+    ->Arg(70000)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_MctsDecision(benchmark::State& state) {
+  planner_decision(state, "{kind: mcts, budget: " + std::to_string(state.range(0)) + "}");
+}
+BENCHMARK(BM_MctsDecision)->Arg(700)->Arg(7000)->Arg(21000)->Unit(benchmark::kMicrosecond);
+
+void BM_RobustDecision(benchmark::State& state) {
+  planner_decision(state, "{kind: robust, budget: " + std::to_string(state.range(0)) + "}");
+}
+BENCHMARK(BM_RobustDecision)->Arg(700)->Arg(7000)->Arg(21000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace quadplan
