@@ -344,6 +344,48 @@ void check_inside_bounds(const Scenario& s, const Eigen::Vector3d& point,
   }
 }
 
+// A theta value: a number (the same on every axis) or [x, y, z], each >= 0.
+Eigen::Vector3d read_theta(const ConfigNode& node) {
+  if (node.is_scalar()) {
+    const double value = node.as_number();
+    if (!(value >= 0.0)) node.fail("must be >= 0, got " + node.yaml().Scalar());
+    return Eigen::Vector3d::Constant(value);
+  }
+  const Eigen::Vector3d theta = node.as_vector3();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(theta[axis] >= 0.0)) {
+      const ConfigNode item = node.element(axis);
+      item.fail("must be >= 0, got " + item.yaml().Scalar());
+    }
+  }
+  return theta;
+}
+
+// `friction`: a fixed theta, or {min, max} to draw theta per episode and axis in that range.
+void read_friction(const ConfigNode& node, VehicleConfig& vehicle) {
+  if (!node.is_map()) {
+    vehicle.friction = read_theta(node);
+    vehicle.friction_max.reset();
+    return;
+  }
+  // Both read before finish(), so a misspelt key is reported as such, not as a missing one.
+  const auto min = node.optional_child("min");
+  const auto max = node.optional_child("max");
+  node.finish();
+  const Eigen::Vector3d lo = read_theta(min ? *min : node.child("min"));
+  const ConfigNode max_node = max ? *max : node.child("max");
+  const Eigen::Vector3d hi = read_theta(max_node);
+  static const char* kAxes[] = {"x", "y", "z"};
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(lo[axis] <= hi[axis])) {
+      max_node.fail("must be >= min on every axis; " + std::string(kAxes[axis]) + ": " +
+                    format_number(hi[axis]) + " < " + format_number(lo[axis]));
+    }
+  }
+  vehicle.friction = lo;
+  vehicle.friction_max = hi;
+}
+
 void read_vehicle(const ConfigNode& root, Scenario& s) {
   VehicleConfig& vehicle = s.vehicle;
   const ConfigNode node = section(root, "vehicle");
@@ -360,21 +402,7 @@ void read_vehicle(const ConfigNode& root, Scenario& s) {
   vehicle.min_goal_distance = node.non_negative("min_goal_distance", vehicle.min_goal_distance);
   vehicle.radius = node.positive("radius", vehicle.radius);
   vehicle.mass = node.positive("mass", vehicle.mass);
-  if (const auto friction = node.optional_child("friction")) {
-    if (friction->is_scalar()) {
-      const double value = friction->as_number();
-      if (!(value >= 0.0)) friction->fail("must be >= 0, got " + friction->yaml().Scalar());
-      vehicle.friction = Eigen::Vector3d::Constant(value);
-    } else {
-      vehicle.friction = friction->as_vector3();
-      for (int axis = 0; axis < 3; ++axis) {
-        if (!(vehicle.friction[axis] >= 0.0)) {
-          const ConfigNode item = friction->element(axis);
-          item.fail("must be >= 0, got " + item.yaml().Scalar());
-        }
-      }
-    }
-  }
+  if (const auto friction = node.optional_child("friction")) read_friction(*friction, vehicle);
   vehicle.beta = node.positive("beta", vehicle.beta);
   node.finish();
 
@@ -437,6 +465,44 @@ void read_sensor(const ConfigNode& root, Scenario& s) {
   s.locations["sensor.range"] = field_location(node, "range");
 }
 
+// A label names a folder of `quadplan bench`'s output, so it must be a plain file name.
+void check_label(const ConfigNode& node, const std::string& label) {
+  if (label.empty()) node.fail("must not be empty");
+  if (label == "." || label == "..") node.fail("must not be '.' or '..' (it names a folder)");
+  for (const char c : label) {
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20) {
+      node.fail("must not contain '/', '\\' or control characters (it names a folder), got " +
+                node.describe());
+    }
+  }
+}
+
+// `compare`: planner sections for `quadplan bench`. Only the labels are read here; the planner
+// registry reads (and judges) the rest of each section, as it does for `planner`.
+std::vector<ConfigNode> read_compare(const ConfigNode& node) {
+  const std::string expected =
+      "expected a non-empty list of planner sections such as "
+      "[{label: fast, kind: uniform, depth: 2}, ...], got ";
+  if (!node.is_sequence() || node.size() == 0) node.fail(expected + node.describe());
+  std::vector<ConfigNode> sections;
+  std::map<std::string, std::size_t> first_index;  // label -> where it was first given
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const ConfigNode entry = node.element(i);
+    if (!entry.is_map()) {
+      entry.fail("expected a map such as {label: fast, kind: uniform}, got " + entry.describe());
+    }
+    const ConfigNode label_node = entry.child("label");
+    const std::string label = label_node.as_string();
+    check_label(label_node, label);
+    if (const auto [first, inserted] = first_index.emplace(label, i); !inserted) {
+      label_node.fail("duplicate label '" + label + "' (first given at compare." +
+                      std::to_string(first->second) + ".label)");
+    }
+    sections.push_back(entry);
+  }
+  return sections;
+}
+
 // ---- emitting -------------------------------------------------------------------------------
 
 void emit_number(YAML::Emitter& out, double value) {
@@ -494,6 +560,11 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
     }
     s.planner = *planner;
     s.locations["planner"] = planner->location();
+  }
+  if (const auto compare = root.optional_child("compare")) {
+    s.compare = read_compare(*compare);
+    s.locations["compare"] = compare->location();
+    for (const ConfigNode& section : s.compare) s.locations[section.path()] = section.location();
   }
   root.finish();
 
@@ -591,7 +662,15 @@ std::string resolved_yaml(const Scenario& s) {
   emit_key_number(out, "radius", v.radius);
   emit_key_number(out, "mass", v.mass);
   out << YAML::Key << "friction" << YAML::Value;
-  emit_vector(out, v.friction);
+  if (v.friction_max) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "min" << YAML::Value;
+    emit_vector(out, v.friction);
+    out << YAML::Key << "max" << YAML::Value;
+    emit_vector(out, *v.friction_max);
+    out << YAML::EndMap;
+  } else {
+    emit_vector(out, v.friction);
+  }
   emit_key_number(out, "beta", v.beta);
   out << YAML::EndMap;
 
@@ -609,6 +688,11 @@ std::string resolved_yaml(const Scenario& s) {
   out << YAML::EndMap;
 
   if (s.planner) out << YAML::Key << "planner" << YAML::Value << s.planner->yaml();
+  if (!s.compare.empty()) {
+    out << YAML::Key << "compare" << YAML::Value << YAML::BeginSeq;
+    for (const ConfigNode& section : s.compare) out << section.yaml();
+    out << YAML::EndSeq;
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

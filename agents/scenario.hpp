@@ -24,8 +24,11 @@ struct Scenario {
   SensorConfig sensor;
   // The planner section, kept as a node: the planner registry reads it (planners/registry.hpp).
   std::optional<ConfigNode> planner;
+  // The `compare:` sections for `quadplan bench`, each a planner section with a unique `label`
+  // (checked here); the registry reads the rest, as for `planner`. Empty when not given.
+  std::vector<ConfigNode> compare;
   // "FILE:LINE" (or the --set text) of fields that later checks blame, by key path:
-  // world.obstacles.count, world.obstacles.placed, vehicle.start, vehicle.goal.
+  // world.obstacles.count, world.obstacles.placed, vehicle.start, vehicle.goal, compare.
   std::map<std::string, std::string> locations;
 
   // "FILE:LINE: key.path: message", for errors found after loading.

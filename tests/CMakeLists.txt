@@ -8,7 +8,8 @@ function(quadplan_test name source)
   target_compile_definitions(${name} PRIVATE
     QUADPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QUADPLAN_BINARY="$<TARGET_FILE:quadplan>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Prefixed with the binary's name, so `ctest -R tools_` selects a binary's tests.
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
 quadplan_test(world_random_test world/random_test.cpp quadplan_world)

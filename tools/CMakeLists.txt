@@ -2,6 +2,8 @@
 add_library(quadplan_app
   runner.cpp
   outputs.cpp
+  progress.cpp
+  bench_command.cpp
   commands.cpp)
 target_link_libraries(quadplan_app PUBLIC quadplan_planners nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads)

@@ -1,17 +1,15 @@
 #include "tools/commands.hpp"
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <mutex>
 
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
+#include "tools/bench_command.hpp"
 #include "tools/outputs.hpp"
+#include "tools/progress.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan {
@@ -37,25 +35,6 @@ std::vector<std::string> overrides_of(const RunArgs& args) {
   return overrides;
 }
 
-// A one-line progress bar on stderr, only when it is a terminal.
-class Progress {
- public:
-  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
-  void update(int done, int total) {
-    if (!enabled_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const int width = 30, filled = total > 0 ? done * width / total : width;
-    std::fprintf(stderr, "\r[%s%s] %d/%d episodes", std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  bool enabled_;
-  std::mutex mutex_;
-};
-
 int command_run(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
   make_planner(scenario.planner);  // reject a bad planner section before anything runs
@@ -80,9 +59,26 @@ int command_run(const RunArgs& args) {
 int command_validate(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
   make_planner(scenario.planner);
+  // The compare: sections too: the loader reads only their labels.
+  for (const ConfigNode& section : scenario.compare) make_planner(section);
   check_layouts(scenario);
   std::cout << resolved_yaml(scenario) << "\n";
   return 0;
+}
+
+// The command as typed, quoted where a shell would need it, for the records bench keeps.
+std::string command_line(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                           "0123456789_-+=.,:/@%") == std::string::npos;
+    std::string quoted = "'";
+    for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (i == 0 ? "" : " ") + (plain ? arg : quoted + "'");
+  }
+  return line;
 }
 
 }  // namespace
@@ -106,6 +102,10 @@ int main_command(int argc, char** argv) {
   validate->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
   validate->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
 
+  BenchArgs bench_args;
+  CLI::App* bench = add_bench_command(app, bench_args);
+  bench_args.command_line = command_line(argc, argv);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -120,6 +120,7 @@ int main_command(int argc, char** argv) {
   try {
     if (run->parsed()) return command_run(args);
     if (validate->parsed()) return command_validate(args);
+    if (bench->parsed()) return command_bench(bench_args);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

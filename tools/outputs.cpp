@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -12,18 +13,6 @@
 namespace quadplan {
 namespace fs = std::filesystem;
 namespace {
-
-std::string planner_kind(const Scenario& scenario) {
-  if (!scenario.planner || !scenario.planner->yaml()["kind"]) return "uniform";
-  return scenario.planner->yaml()["kind"].as<std::string>("?");
-}
-
-void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
-}
 
 std::string trajectory_csv(const EpisodeResult& e) {
   std::ostringstream out;
@@ -58,7 +47,26 @@ std::string obstacles_csv(const EpisodeResult& e) {
   return out.str();
 }
 
-// YAML scalars carry no type: numbers and booleans are recognised by their text.
+std::string hex(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+}  // namespace
+
+std::string planner_kind(const Scenario& scenario) {
+  if (!scenario.planner || !scenario.planner->yaml()["kind"]) return "uniform";
+  return scenario.planner->yaml()["kind"].as<std::string>("?");
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
 nlohmann::json to_json(const YAML::Node& node) {
   if (node.IsMap()) {
     nlohmann::json object = nlohmann::json::object();
@@ -78,14 +86,6 @@ nlohmann::json to_json(const YAML::Node& node) {
   if (in >> number && in.eof()) return number;
   return text;
 }
-
-std::string hex(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
-
-}  // namespace
 
 void check_output_dir(const fs::path& dir, bool force) {
   std::error_code ec;
@@ -147,25 +147,14 @@ nlohmann::json episode_json(const EpisodeResult& e) {
   };
 }
 
-void write_run(const fs::path& dir, const Scenario& scenario,
-               const std::vector<EpisodeResult>& episodes, const Summary& summary, int threads) {
+void write_atomically(const fs::path& dir, const std::function<void(const fs::path&)>& fill) {
   const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
   fs::create_directories(parent);
   const fs::path temp = parent / (dir.filename().string() + ".partial-" + std::to_string(getpid()));
   fs::remove_all(temp);
   try {
-    fs::create_directories(temp / "trajectories");
-    write_file(temp / "summary.json", summary_json(scenario, summary, threads).dump(2) + "\n");
-    std::string lines;
-    for (const EpisodeResult& e : episodes) lines += episode_json(e).dump() + "\n";
-    write_file(temp / "episodes.jsonl", lines);
-    for (const EpisodeResult& e : episodes) {
-      char name[32];
-      std::snprintf(name, sizeof name, "episode-%04d", e.index);
-      write_file(temp / "trajectories" / (std::string(name) + ".csv"), trajectory_csv(e));
-      write_file(temp / "trajectories" / (std::string(name) + "-obstacles.csv"), obstacles_csv(e));
-    }
-    write_file(temp / "scenario.yaml", resolved_yaml(scenario));
+    fs::create_directories(temp);
+    fill(temp);
     fs::remove_all(dir);  // checked empty, or --force
     fs::rename(temp, dir);
   } catch (...) {
@@ -173,6 +162,30 @@ void write_run(const fs::path& dir, const Scenario& scenario,
     fs::remove_all(temp, ec);
     throw;
   }
+}
+
+void write_run_contents(const fs::path& folder, const Scenario& scenario,
+                        const std::vector<EpisodeResult>& episodes, const Summary& summary,
+                        int threads) {
+  fs::create_directories(folder / "trajectories");
+  write_file(folder / "summary.json", summary_json(scenario, summary, threads).dump(2) + "\n");
+  std::string lines;
+  for (const EpisodeResult& e : episodes) lines += episode_json(e).dump() + "\n";
+  write_file(folder / "episodes.jsonl", lines);
+  for (const EpisodeResult& e : episodes) {
+    char name[32];
+    std::snprintf(name, sizeof name, "episode-%04d", e.index);
+    write_file(folder / "trajectories" / (std::string(name) + ".csv"), trajectory_csv(e));
+    write_file(folder / "trajectories" / (std::string(name) + "-obstacles.csv"), obstacles_csv(e));
+  }
+  write_file(folder / "scenario.yaml", resolved_yaml(scenario));
+}
+
+void write_run(const fs::path& dir, const Scenario& scenario,
+               const std::vector<EpisodeResult>& episodes, const Summary& summary, int threads) {
+  write_atomically(dir, [&](const fs::path& temp) {
+    write_run_contents(temp, scenario, episodes, summary, threads);
+  });
 }
 
 std::string summary_table(const Scenario& scenario, const Summary& s) {

@@ -88,6 +88,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.vehicle.radius, b.vehicle.radius);
   EXPECT_EQ(a.vehicle.mass, b.vehicle.mass);
   EXPECT_EQ(a.vehicle.friction, b.vehicle.friction);
+  EXPECT_EQ(a.vehicle.friction_max, b.vehicle.friction_max);
   EXPECT_EQ(a.vehicle.beta, b.vehicle.beta);
   EXPECT_EQ(a.task.decision_rate, b.task.decision_rate);
   EXPECT_EQ(a.task.max_steps, b.task.max_steps);
@@ -98,6 +99,10 @@ void expect_same(const Scenario& a, const Scenario& b) {
   ASSERT_EQ(a.planner.has_value(), b.planner.has_value());
   if (a.planner) {
     EXPECT_EQ(YAML::Dump(a.planner->yaml()), YAML::Dump(b.planner->yaml()));
+  }
+  ASSERT_EQ(a.compare.size(), b.compare.size());
+  for (std::size_t i = 0; i < a.compare.size(); ++i) {
+    EXPECT_EQ(YAML::Dump(a.compare[i].yaml()), YAML::Dump(b.compare[i].yaml())) << i;
   }
 }
 
@@ -203,6 +208,7 @@ TEST_F(ScenarioTest, PartialSectionsKeepTheOtherDefaults) {
   EXPECT_EQ(s.world.obstacles.clearance, ObstacleFieldConfig{}.clearance);
   EXPECT_EQ(s.world.physics_rate, WorldConfig{}.physics_rate);
   EXPECT_EQ(s.vehicle.friction, Eigen::Vector3d::Constant(0.5));
+  EXPECT_FALSE(s.vehicle.friction_max.has_value());  // a number: fixed
   EXPECT_FALSE(s.vehicle.goal.has_value());
   EXPECT_EQ(s.vehicle.start, VehicleConfig{}.start);
   EXPECT_EQ(s.task.max_steps, TaskConfig{}.max_steps);
@@ -276,14 +282,34 @@ const BadCase kBadCases[] = {
     {"seed_word", "seed: lucky\n", 1, "seed", "expected a non-negative integer, got 'lucky'"},
     {"name_list", "name: [a]\n", 1, "name", "expected a string, got a list of 1 item"},
     {"name_empty", "name: ''\n", 1, "name", "must not be empty"},
-    {"unknown_top_level", "name: x\ncompare: {}\n", 2, "compare",
-     "unknown key (known: name, seed, episodes, world, vehicle, task, sensor, planner)"},
+    {"unknown_top_level", "name: x\ncomapre: {}\n", 2, "comapre",
+     "unknown key, did you mean 'compare'? (known: name, seed, episodes, world, vehicle, task, "
+     "sensor, planner, compare)"},
     {"misspelt_section", "vehicel:\n  start: [0, 0, 2]\n", 1, "vehicel",
      "unknown key, did you mean 'vehicle'?"},
     {"key_not_a_name", "world:\n  [a]: 1\n", 2, "world", "a key is a list of 1 item"},
     {"section_not_map", "world: [1, 2]\n", 1, "world", "expected a map, got a list of 2 items"},
     {"section_empty", "task:\n", 1, "task", "expected a map, got an empty value"},
     {"planner_not_map", "planner: uniform\n", 1, "planner", "expected a map"},
+    {"compare_not_list", "name: x\ncompare: {}\n", 2, "compare",
+     "expected a non-empty list of planner sections"},
+    {"compare_empty", "compare: []\n", 1, "compare", "expected a non-empty list"},
+    {"compare_item_not_map", "compare:\n  - {label: a}\n  - hover\n", 3, "compare.1",
+     "expected a map such as {label: fast, kind: uniform}, got 'hover'"},
+    {"compare_label_missing", "compare:\n  - {label: a, kind: hover}\n  - kind: greedy\n", 3,
+     "compare.1.label", "required key is missing"},
+    {"compare_label_empty", "compare:\n  - label: ''\n    kind: hover\n", 2, "compare.0.label",
+     "must not be empty"},
+    {"compare_label_not_string", "compare:\n  - label: [a]\n", 2, "compare.0.label",
+     "expected a string, got a list of 1 item"},
+    {"compare_label_slash", "compare:\n  - {label: a/b}\n", 2, "compare.0.label",
+     "must not contain '/'"},
+    {"compare_label_dots", "compare:\n  - {label: ..}\n", 2, "compare.0.label",
+     "must not be '.' or '..'"},
+    {"compare_label_duplicate",
+     "compare:\n  - {label: fast, kind: greedy}\n  - {label: slow, kind: uniform}\n"
+     "  - {label: fast, kind: uniform}\n",
+     4, "compare.2.label", "duplicate label 'fast' (first given at compare.0.label)"},
     {"duplicate_key", "world:\n  physics_rate: 100\n  physics_rate: 50\n", 3, "world.physics_rate",
      "duplicate key (first given on line 2)"},
     // world
@@ -427,6 +453,26 @@ const BadCase kBadCases[] = {
      "must be >= 0, got -1"},
     {"friction_word", "vehicle:\n  friction: sticky\n", 2, "vehicle.friction",
      "expected a number, got 'sticky'"},
+    {"friction_range_min_above_max", "vehicle:\n  friction: {min: 0.5, max: 0.2}\n", 2,
+     "vehicle.friction.max", "must be >= min on every axis; x: 0.2 < 0.5"},
+    {"friction_range_axis_above_max",
+     "vehicle:\n  friction:\n    min: [0.1, 0.4, 0.1]\n    max: 0.3\n", 4, "vehicle.friction.max",
+     "must be >= min on every axis; y: 0.3 < 0.4"},
+    {"friction_range_min_negative", "vehicle:\n  friction:\n    min: -0.1\n    max: 0.3\n", 3,
+     "vehicle.friction.min", "must be >= 0, got -0.1"},
+    {"friction_range_max_axis_negative",
+     "vehicle:\n  friction:\n    min: 0\n    max: [0.3, 0.3, -2]\n", 4, "vehicle.friction.max.2",
+     "must be >= 0, got -2"},
+    {"friction_range_missing_max", "vehicle:\n  friction: {min: 0.1}\n", 2, "vehicle.friction.max",
+     "required key is missing"},
+    {"friction_range_missing_min", "vehicle:\n  friction:\n    max: 0.4\n", 2,
+     "vehicle.friction.min", "required key is missing"},
+    {"friction_range_unknown_key", "vehicle:\n  friction:\n    min: 0.1\n    mx: 0.4\n", 4,
+     "vehicle.friction.mx", "unknown key, did you mean 'max'? (known: min, max)"},
+    {"friction_range_word", "vehicle:\n  friction: {min: 0.1, max: lots}\n", 2,
+     "vehicle.friction.max", "expected a number, got 'lots'"},
+    {"friction_range_short", "vehicle:\n  friction: {min: [0.1, 0.2], max: 0.4}\n", 2,
+     "vehicle.friction.min", "expected [x, y, z], got a list of 2 items"},
     {"beta_zero", "vehicle:\n  beta: 0\n", 2, "vehicle.beta", "must be > 0, got 0"},
     {"vehicle_unknown", "vehicle:\n  start: [0, 0, 2]\n  frction: 0.3\n", 3, "vehicle.frction",
      "unknown key, did you mean 'friction'? (known: start, goal, min_goal_distance, radius, mass, "
@@ -525,6 +571,85 @@ TEST_F(ScenarioTest, PlannerSectionIsLeftForTheRegistry) {
   }
 }
 
+TEST_F(ScenarioTest, FrictionRangeSetsBothEnds) {
+  const Scenario numbers =
+      load_scenario(write("range.yaml", "vehicle:\n  friction: {min: 0.2, max: 0.6}\n"));
+  EXPECT_EQ(numbers.vehicle.friction, Eigen::Vector3d::Constant(0.2));
+  ASSERT_TRUE(numbers.vehicle.friction_max.has_value());
+  EXPECT_EQ(*numbers.vehicle.friction_max, Eigen::Vector3d::Constant(0.6));
+
+  const Scenario mixed = load_scenario(
+      write("mixed.yaml", "vehicle:\n  friction:\n    min: [0.1, 0.2, 0]\n    max: 0.2\n"));
+  EXPECT_EQ(mixed.vehicle.friction, Eigen::Vector3d(0.1, 0.2, 0.0));
+  EXPECT_EQ(mixed.vehicle.friction_max, Eigen::Vector3d::Constant(0.2));  // min == max allowed
+
+  const Scenario fixed =
+      load_scenario(write("fixed.yaml", "vehicle: {friction: [0.1, 0.2, 0.3]}\n"));
+  EXPECT_FALSE(fixed.vehicle.friction_max.has_value());
+
+  // The resolved form keeps the range, so `scenario.yaml` of a run reloads to the same draw.
+  const YAML::Node resolved = YAML::Load(resolved_yaml(mixed));
+  EXPECT_EQ(resolved["vehicle"]["friction"]["min"][1].as<double>(), 0.2);
+  EXPECT_EQ(resolved["vehicle"]["friction"]["max"][2].as<double>(), 0.2);
+  EXPECT_TRUE(YAML::Load(resolved_yaml(fixed))["vehicle"]["friction"].IsSequence());
+}
+
+TEST_F(ScenarioTest, FrictionRangeFromTheCommandLine) {
+  const Scenario s = load_scenario(source_path("tests/data/tiny.yaml"),
+                                   {"vehicle.friction={min: 0.1, max: [0.5, 0.5, 0.2]}"});
+  EXPECT_EQ(s.vehicle.friction, Eigen::Vector3d::Constant(0.1));
+  EXPECT_EQ(s.vehicle.friction_max, Eigen::Vector3d(0.5, 0.5, 0.2));
+  // Setting the ends one by one creates the map; the check blames the end that is out of order.
+  EXPECT_EQ(load_error(source_path("tests/data/tiny.yaml"),
+                       {"vehicle.friction.max=0.05", "vehicle.friction.min=0.1"}),
+            "--set vehicle.friction.max=0.05: vehicle.friction.max: must be >= min on every axis; "
+            "x: 0.05 < 0.1");
+}
+
+// ---- the compare section --------------------------------------------------------------------
+
+TEST_F(ScenarioTest, CompareSectionsAreLeftForTheRegistry) {
+  const std::string file = write("compare.yaml",
+                                 "name: c\n"                          // 1
+                                 "compare:\n"                         // 2
+                                 "  - {label: still, kind: hover}\n"  // 3
+                                 "  - label: deep\n"                  // 4
+                                 "    kind: uniform\n"                // 5
+                                 "    dept: 4\n");                    // 6
+  const Scenario s = load_scenario(file);  // the loader reads labels only
+  EXPECT_FALSE(s.planner.has_value());
+  ASSERT_EQ(s.compare.size(), 2u);
+  EXPECT_EQ(s.compare[0].path(), "compare.0");
+  EXPECT_EQ(s.compare[1].string("label", ""), "deep");  // read again: still fine
+  EXPECT_EQ(s.compare[1].string("kind", ""), "uniform");
+  EXPECT_EQ(s.compare[1].positive_int("depth", 3), 3);
+  EXPECT_EQ(s.locations.at("compare"), file + ":2");
+  EXPECT_EQ(s.locations.at("compare.1"), file + ":4");
+  try {
+    s.compare[1].finish();
+    FAIL() << "finish() accepted a misspelt planner key";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file +
+                  ":6: compare.1.dept: unknown key, did you mean 'depth'? (known: label, kind, "
+                  "depth)");
+  }
+  const YAML::Node resolved = YAML::Load(resolved_yaml(s));
+  ASSERT_TRUE(resolved["compare"].IsSequence());
+  EXPECT_EQ(resolved["compare"][1]["dept"].as<int>(), 4);  // as given, for the registry to judge
+}
+
+TEST(Overrides, CompareEntriesCanBeSet) {
+  const std::string file = source_path("tests/data/tiny.yaml");
+  const Scenario s = load_scenario(
+      file, {"compare=[{label: a, kind: hover}, {label: b, kind: uniform}]", "compare.1.depth=2"});
+  ASSERT_EQ(s.compare.size(), 2u);
+  EXPECT_EQ(s.compare[1].positive_int("depth", 3), 2);
+  EXPECT_EQ(load_error(file, {"compare=[{label: a}, {label: a}]"}),
+            "--set compare=[{label: a}, {label: a}]: compare.1.label: duplicate label 'a' (first "
+            "given at compare.0.label)");
+}
+
 // ---- --set overrides ------------------------------------------------------------------------
 
 TEST(Overrides, ValuesReplaceTheFile) {
@@ -576,8 +701,10 @@ TEST(Overrides, BadValueNamesTheOverride) {
               "--set vehicle.frction=0.1: vehicle.frction: unknown key, did you mean 'friction'?",
               0),
       0u);
-  EXPECT_EQ(load_error(file, {"compare=true"}).rfind("--set compare=true: compare: unknown key", 0),
-            0u);
+  EXPECT_EQ(
+      load_error(file, {"compare=true"})
+          .rfind("--set compare=true: compare: expected a non-empty list of planner sections", 0),
+      0u);
 }
 
 TEST(Overrides, PlannerFieldsKeepTheOverrideLocation) {
@@ -668,8 +795,10 @@ TEST_F(ScenarioTest, ResolvedYamlFillsDefaults) {
 
 TEST_F(ScenarioTest, ResolvedYamlRoundTrips) {
   std::vector<std::string> files = {
-      source_path("scenarios/default.yaml"), source_path("scenarios/paper.yaml"),
-      source_path("scenarios/moving.yaml"), source_path("tests/data/tiny.yaml"),
+      source_path("scenarios/default.yaml"),
+      source_path("scenarios/paper.yaml"),
+      source_path("scenarios/moving.yaml"),
+      source_path("tests/data/tiny.yaml"),
       write("rich.yaml",
             "name: 'odd: name'\n"
             "seed: 18446744073709551615\n"
@@ -688,12 +817,18 @@ TEST_F(ScenarioTest, ResolvedYamlRoundTrips) {
             "vehicle:\n"
             "  start: [0, 1, 3]\n"
             "  goal: [2.5, 3.5, 4.5]\n"
-            "  friction: 0.7\n"
+            "  friction: {min: [0.1, 0.2, 0.3], max: 0.7}\n"
             "task: {decision_rate: 3, safety_distance: 0}\n"
             "planner:\n"
             "  kind: greedy\n"
             "  clearance: map\n"
-            "  nested: {a: [1, 2]}\n")};
+            "  nested: {a: [1, 2]}\n"
+            "compare:\n"
+            "  - {label: 'a: b', kind: hover}\n"
+            "  - label: deep\n"
+            "    kind: uniform\n"
+            "    depth: 4\n"),
+      write("fixed_friction.yaml", "vehicle: {friction: 0.7}\n")};
   for (const auto& file : files) {
     SCOPED_TRACE(file);
     const Scenario original = load_scenario(file);

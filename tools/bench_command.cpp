@@ -1,0 +1,382 @@
+#include "tools/bench_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "agents/scenario.hpp"
+#include "planners/registry.hpp"
+#include "tools/outputs.hpp"
+#include "tools/progress.hpp"
+#include "tools/runner.hpp"
+
+namespace quadplan {
+namespace fs = std::filesystem;
+namespace {
+
+// One compared planner's run.
+struct PlannerResult {
+  std::string label;
+  std::string kind;
+  Summary summary;
+  nlohmann::json entry;  // its element of bench.json's `planners`
+};
+
+// The whole comparison at one value of the sweep (the only one without a sweep).
+struct BenchPoint {
+  std::string value;   // the swept value as given; empty without a sweep
+  std::string folder;  // relative to DIR: "<key.path>=<value>", or "" without a sweep
+  Scenario scenario;   // loaded with the --set overrides and this value
+  std::vector<PlannerResult> results;
+};
+
+std::string trim(const std::string& text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string::npos) return "";
+  const auto end = text.find_last_not_of(" \t");
+  return text.substr(begin, end - begin + 1);
+}
+
+// Splits at commas outside brackets, braces and quotes; throws (with `bad`) when they do not
+// balance.
+std::vector<std::string> split_top_level(const std::string& text,
+                                         const std::function<void(const std::string&)>& bad) {
+  std::vector<std::string> parts(1);
+  std::string closers;  // the brackets still open, innermost last
+  char quote = 0;
+  for (const char c : text) {
+    if (quote != 0) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      closers.push_back(c == '[' ? ']' : '}');
+    } else if (c == ']' || c == '}') {
+      if (closers.empty() || closers.back() != c) bad(std::string("unexpected '") + c + "'");
+      closers.pop_back();
+    } else if (c == ',' && closers.empty()) {
+      parts.emplace_back();
+      continue;
+    }
+    parts.back() += c;
+  }
+  if (quote != 0) bad(std::string("unclosed ") + quote);
+  if (!closers.empty()) bad(std::string("missing '") + closers.back() + "'");
+  return parts;
+}
+
+// ---- loading and checking everything before anything runs -----------------------------------
+
+// --episodes is an override like --set, so it gets the file's checks.
+std::vector<std::string> base_overrides(const BenchArgs& args) {
+  std::vector<std::string> overrides = args.sets;
+  if (args.episodes != 0) overrides.push_back("episodes=" + std::to_string(args.episodes));
+  return overrides;
+}
+
+// Rejects what bench cannot run: no compare list, a bad planner field, an impossible layout.
+void check_point(const Scenario& scenario) {
+  if (scenario.compare.empty()) {
+    throw InputError(scenario.error_at(
+        "compare",
+        "missing; quadplan bench compares the planners listed there, e.g. compare: [{label: "
+        "still, kind: hover}, {label: deep, kind: uniform, depth: 4}]"));
+  }
+  for (const ConfigNode& section : scenario.compare) {
+    make_planner(section);
+    // Each label names a folder next to these files.
+    const std::string label = planner_label(section);
+    if (label == "table.md" || label == "bench.json") {
+      section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
+    }
+  }
+  check_layouts(scenario);
+}
+
+// The scenario at one swept value, which goes in as the last override. Messages about it then
+// say "--set key.path=value", which the user did not type: they say --sweep instead.
+Scenario load_swept(const BenchArgs& args, const std::string& swept) {
+  std::vector<std::string> overrides = base_overrides(args);
+  overrides.push_back(swept);
+  try {
+    Scenario scenario = load_scenario(args.scenario, overrides);
+    check_point(scenario);
+    return scenario;
+  } catch (const InputError& e) {
+    const std::string as_set = "--set " + swept, message = e.what();
+    if (message.rfind(as_set, 0) != 0) throw;
+    throw InputError("--sweep " + swept + message.substr(as_set.size()));
+  }
+}
+
+// Every scenario of the bench, loaded and checked: a bad one stops it before anything runs.
+std::vector<BenchPoint> load_points(const BenchArgs& args, const std::optional<Sweep>& sweep) {
+  std::vector<BenchPoint> points;
+  if (!sweep) {
+    points.push_back({"", "", load_scenario(args.scenario, base_overrides(args)), {}});
+    check_point(points.back().scenario);
+    return points;
+  }
+  for (const std::string& value : sweep->values) {
+    const std::string swept = sweep->key + "=" + value;
+    points.push_back({value, swept, load_swept(args, swept), {}});
+  }
+  return points;
+}
+
+// ---- running --------------------------------------------------------------------------------
+
+// Counts episodes across every run, so one bar covers the whole bench.
+struct BenchProgress {
+  Progress bar;
+  int done_before = 0;  // episodes of the runs already finished
+  int total = 0;
+};
+
+PlannerResult run_planner(const Scenario& point, const ConfigNode& section, const fs::path& folder,
+                          int threads, BenchProgress& progress) {
+  // The point's scenario with this planner: `scenario.yaml` then reruns it with `quadplan run`.
+  Scenario scenario = point;
+  scenario.planner = section;
+  scenario.compare.clear();
+
+  RunOptions options;
+  options.threads = threads;
+  options.on_episode_done = [&](int done, int) {
+    progress.bar.update(progress.done_before + done, progress.total);
+  };
+  const auto begin = std::chrono::steady_clock::now();
+  const std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  progress.done_before += scenario.episodes;
+
+  PlannerResult result;
+  result.label = planner_label(section);
+  result.kind = planner_kind(scenario);
+  result.summary = summarize(episodes, wall);
+  write_run_contents(folder / result.label, scenario, episodes, result.summary, threads);
+  result.entry = {
+      {"label", result.label}, {"kind", result.kind}, {"parameters", to_json(section.yaml())}};
+  result.entry.update(summary_json(scenario, result.summary, threads));
+  return result;
+}
+
+// ---- reporting ------------------------------------------------------------------------------
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon != std::string::npos) return trim(line.substr(colon + 1));
+  }
+  return "unknown";
+}
+
+nlohmann::json machine_json() {
+  return {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}};
+}
+
+// A table cell: a '|' in a label would end the cell.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string planner_table(const std::vector<PlannerResult>& results) {
+  std::ostringstream out;
+  out << "| label | kind | success | 95% CI | collisions | out of bounds | time limits | "
+         "mean decision (ms) | p99 decision (ms) | mean path length (m) | mean steps |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const PlannerResult& r : results) {
+    const Summary& s = r.summary;
+    char numbers[256];
+    std::snprintf(numbers, sizeof numbers,
+                  " %.3f | %.3f-%.3f | %d | %d | %d | %.3f | %.3f | %.2f | %.1f |\n",
+                  s.success_fraction, s.success_ci95_low, s.success_ci95_high, s.collisions,
+                  s.out_of_bounds, s.timeouts, s.mean_decision_time_s * 1e3,
+                  s.p99_decision_time_s * 1e3, s.mean_path_length, s.mean_steps);
+    out << "| " << cell(r.label) << " | " << cell(r.kind) << " |" << numbers;
+  }
+  return out.str();
+}
+
+// Rows: planners; columns: swept values; cells: success fraction. A sweep may change the
+// compare list itself, so rows are every label met, and a value without that label shows "-".
+std::string success_table(const std::vector<BenchPoint>& points) {
+  std::vector<std::string> labels;
+  for (const BenchPoint& p : points) {
+    for (const PlannerResult& r : p.results) {
+      if (std::find(labels.begin(), labels.end(), r.label) == labels.end()) {
+        labels.push_back(r.label);
+      }
+    }
+  }
+  std::ostringstream out;
+  out << "| label |";
+  for (const BenchPoint& p : points) out << ' ' << cell(p.folder) << " |";
+  out << "\n|---|";
+  for (std::size_t i = 0; i < points.size(); ++i) out << "---|";
+  out << '\n';
+  for (const std::string& label : labels) {
+    out << "| " << cell(label) << " |";
+    for (const BenchPoint& p : points) {
+      const auto found = std::find_if(p.results.begin(), p.results.end(),
+                                      [&](const PlannerResult& r) { return r.label == label; });
+      char number[32] = " - |";
+      if (found != p.results.end()) {
+        std::snprintf(number, sizeof number, " %.3f |", found->summary.success_fraction);
+      }
+      out << number;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string point_intro(const BenchPoint& point) {
+  const Scenario& s = point.scenario;
+  return std::to_string(s.episodes) + " episodes per planner from " + s.file + ", seed " +
+         std::to_string(s.seed) + ": every planner flies the same episodes.\n\n";
+}
+
+std::string footer(const BenchArgs& args) {
+  const nlohmann::json machine = machine_json();
+  return "\nMachine: " + machine["cpu"].get<std::string>() + ", " + machine["cores"].dump() +
+         " cores. Command: `" + args.command_line + "`\n";
+}
+
+std::string point_markdown(const BenchPoint& point, const BenchArgs& args) {
+  std::string title = "# quadplan bench: " + point.scenario.name;
+  if (!point.folder.empty()) title += ", " + point.folder;
+  return title + "\n\n" + point_intro(point) + planner_table(point.results) + footer(args);
+}
+
+std::string sweep_markdown(const std::vector<BenchPoint>& points, const Sweep& sweep,
+                           const BenchArgs& args) {
+  std::string text =
+      "# quadplan bench: " + points.front().scenario.name + ", sweeping " + sweep.key + "\n";
+  for (const BenchPoint& point : points) {
+    text += "\n## " + point.folder + "\n\n" + point_intro(point) + planner_table(point.results);
+  }
+  text += "\n## Success fraction\n\n" + success_table(points) + footer(args);
+  return text;
+}
+
+nlohmann::json planners_json(const BenchPoint& point) {
+  nlohmann::json planners = nlohmann::json::array();
+  for (const PlannerResult& r : point.results) planners.push_back(r.entry);
+  return planners;
+}
+
+nlohmann::json bench_json(const std::vector<BenchPoint>& points, const std::optional<Sweep>& sweep,
+                          const BenchArgs& args) {
+  const Scenario& first = points.front().scenario;
+  nlohmann::json json = {
+      {"scenario", first.name},       {"scenario_file", first.file}, {"seed", first.seed},
+      {"episodes", first.episodes},   {"threads", args.threads},     {"machine", machine_json()},
+      {"command", args.command_line},
+  };
+  if (!sweep) {
+    json["planners"] = planners_json(points.front());
+    return json;
+  }
+  nlohmann::json values = nlohmann::json::array(), results = nlohmann::json::array();
+  for (const BenchPoint& point : points) {
+    const nlohmann::json value = to_json(YAML::Load(point.value));
+    values.push_back(value);
+    results.push_back(
+        {{"value", value}, {"folder", point.folder}, {"planners", planners_json(point)}});
+  }
+  json["sweep"] = {{"key", sweep->key}, {"values", values}, {"results", results}};
+  return json;
+}
+
+}  // namespace
+
+Sweep parse_sweep(const std::string& text) {
+  const auto bad = [&](const std::string& message) {
+    throw InputError("--sweep " + text + ": " + message);
+  };
+  const auto equals = text.find('=');
+  if (equals == std::string::npos) bad("expected key.path=v1,v2,...");
+  Sweep sweep;
+  sweep.key = trim(text.substr(0, equals));
+  if (sweep.key.empty()) bad("empty key; expected key.path=v1,v2,...");
+  std::set<std::string> seen;
+  for (const std::string& part : split_top_level(text.substr(equals + 1), bad)) {
+    const std::string value = trim(part);
+    if (value.empty()) bad("empty value; expected key.path=v1,v2,...");
+    // Each value names a folder, DIR/<key.path>=<value>.
+    for (const char c : value) {
+      if (c == '/' || static_cast<unsigned char>(c) < 0x20) {
+        bad("value '" + value + "' cannot name a folder (it holds '/' or a control character)");
+      }
+    }
+    if (!seen.insert(value).second) bad("value '" + value + "' given twice");
+    sweep.values.push_back(value);
+  }
+  return sweep;
+}
+
+CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
+  CLI::App* bench = app.add_subcommand(
+      "bench", "run every planner of the scenario's compare: list on the same episodes");
+  bench->add_option("scenario", args.scenario, "scenario file (YAML) with a compare: list")
+      ->required();
+  bench->add_option("--out", args.out, "output folder (default out/<scenario name>-bench)");
+  bench->add_option("--episodes", args.episodes, "number of episodes")->check(CLI::PositiveNumber);
+  bench->add_option("--threads", args.threads, "worker threads per planner run")
+      ->check(CLI::Range(1, 256));
+  bench->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
+  bench->add_option("--sweep", args.sweep,
+                    "repeat the comparison for each value: key.path=v1,v2,...");
+  bench->add_flag("--force", args.force, "replace a non-empty output folder");
+  bench->add_flag("--quiet", args.quiet, "no progress bar");
+  return bench;
+}
+
+int command_bench(const BenchArgs& args) {
+  std::optional<Sweep> sweep;
+  if (!args.sweep.empty()) sweep = parse_sweep(args.sweep);
+  std::vector<BenchPoint> points = load_points(args, sweep);
+  const Scenario& first = points.front().scenario;
+  const fs::path out =
+      args.out.empty() ? fs::path("out") / (first.name + "-bench") : fs::path(args.out);
+  check_output_dir(out, args.force);
+
+  BenchProgress progress{Progress(!args.quiet)};
+  for (const BenchPoint& point : points) {
+    progress.total += point.scenario.episodes * static_cast<int>(point.scenario.compare.size());
+  }
+  std::string table;
+  write_atomically(out, [&](const fs::path& temp) {
+    for (BenchPoint& point : points) {
+      const fs::path folder = temp / point.folder;
+      for (const ConfigNode& section : point.scenario.compare) {
+        point.results.push_back(
+            run_planner(point.scenario, section, folder, args.threads, progress));
+      }
+      if (sweep) write_file(folder / "table.md", point_markdown(point, args));
+    }
+    table = sweep ? sweep_markdown(points, *sweep, args) : point_markdown(points.front(), args);
+    write_file(temp / "table.md", table);
+    write_file(temp / "bench.json", bench_json(points, sweep, args).dump(2) + "\n");
+  });
+  std::cout << table;
+  std::cout << "results in " << out.string() << "/\n";
+  return 0;
+}
+
+}  // namespace quadplan

@@ -1,0 +1,37 @@
+// `quadplan bench`: the planners of a scenario's `compare:` list on exactly the same episodes,
+// optionally repeated over the values of one swept field, into one folder written atomically.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+namespace quadplan {
+
+struct BenchArgs {
+  std::string scenario;
+  std::string out;   // empty: out/<scenario name>-bench
+  int episodes = 0;  // 0: the scenario's
+  int threads = 1;   // episodes run in parallel within each planner's run
+  std::vector<std::string> sets;
+  std::string sweep;  // "key.path=v1,v2,..."; empty: no sweep
+  bool force = false;
+  bool quiet = false;
+  std::string command_line;  // as typed, recorded in table.md and bench.json
+};
+
+// Registers the `bench` subcommand, filling `args` when parsed.
+CLI::App* add_bench_command(CLI::App& app, BenchArgs& args);
+
+// Runs the bench. Throws InputError for bad input, before anything runs or is written.
+int command_bench(const BenchArgs& args);
+
+// Splits "key.path=v1,v2,..." into the key and its values; commas inside brackets, braces or
+// quotes belong to the value ("a=[1,2],[3,4]" has two values). Throws InputError.
+struct Sweep {
+  std::string key;
+  std::vector<std::string> values;  // YAML text, trimmed, as given
+};
+Sweep parse_sweep(const std::string& text);
+
+}  // namespace quadplan

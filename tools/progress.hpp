@@ -1,0 +1,20 @@
+// A one-line progress bar on stderr for the commands that run episodes.
+#pragma once
+
+#include <mutex>
+
+namespace quadplan {
+
+// Draws only when enabled and stderr is a terminal, so piped or logged output stays clean.
+class Progress {
+ public:
+  explicit Progress(bool enabled);
+  // `done` of `total` episodes; safe to call from worker threads. Ends the line at the last one.
+  void update(int done, int total);
+
+ private:
+  bool enabled_;
+  std::mutex mutex_;
+};
+
+}  // namespace quadplan
