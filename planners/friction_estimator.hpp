@@ -17,8 +17,9 @@ struct FrictionEstimatorParams {
   double delta = 0.9;            // confidence level parameter of the ellipsoid
   double parameter_bound = 1.0;  // S: a bound on |theta|, 1/s
   // sigma of the regression's noise, m/s. Bullet's semi-implicit Euler at dt differs from the
-  // exact integral by theta dt (v+ - v): under 1e-3 m/s here, hence the default.
-  double noise_std = 1e-3;
+  // exact integral by theta dt |v+ - v|: up to ~2e-3 m/s at theta 0.5, dt 0.01 s and a 0.4 m/s
+  // change per decision, so 2e-3: an integrator bias, not noise, so not a strict guarantee.
+  double noise_std = 2e-3;
 };
 
 class FrictionEstimator {

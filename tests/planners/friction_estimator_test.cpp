@@ -37,7 +37,7 @@ TEST(FrictionEstimator, ConvergesOnARecordedTrajectory) {
   }
   EXPECT_EQ(estimator.transitions(), 24);
   EXPECT_LT((estimator.estimate() - s.vehicle.friction).cwiseAbs().maxCoeff(), 0.01);
-  EXPECT_LT(estimator.half_width().maxCoeff(), 0.1);
+  EXPECT_LT(estimator.half_width().maxCoeff(), 0.2);  // half the usual prior box [0.1, 0.5]
 }
 
 TEST(FrictionEstimator, WithoutDataTheBoxIsHuge) {
