@@ -128,6 +128,16 @@ INSTANTIATE_TEST_SUITE_P(Registered, BudgetedPlanner,
                                            "{kind: robust, budget: 700}"),
                          name_of);
 
+// The wall-clock deadline cuts a budget that would take seconds (70 M steps) to a few ms.
+TEST(Opd, DeadlineStopsTheSearchEarly) {
+  auto planner = make_planner(section("{kind: opd, budget: 70000000, deadline_ms: 2}"));
+  Environment env(straight_line());
+  const int action = planner->decide(env.reset(1));
+  EXPECT_GE(action, 0);
+  EXPECT_GT(planner->model_steps(), 0);
+  EXPECT_LT(planner->model_steps(), 70000000);
+}
+
 TEST(Hover, NeverMoves) {
   auto planner = make_planner(section("{kind: hover}"));
   EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kTimeLimit);
