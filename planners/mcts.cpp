@@ -37,6 +37,7 @@ std::unique_ptr<Planner> make_mcts(const ConfigNode& section) {
   limits.exploration = section.non_negative("exploration", limits.exploration);
   limits.random_rollout = section.choice("rollout", "random", {"random", "hover"}) == "random";
   limits.rollout_horizon = section.non_negative_int("rollout_horizon", limits.rollout_horizon);
+  limits.deadline_ms = section.non_negative("deadline_ms", limits.deadline_ms);
   return std::make_unique<MctsPlanner>(limits, read_model_options(section));
 }
 

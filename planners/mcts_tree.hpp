@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -22,6 +23,7 @@ struct MctsLimits {
   double exploration = 0.3;
   bool random_rollout = true;  // else rollouts hover
   int rollout_horizon = 10;    // model steps per rollout
+  double deadline_ms = 0.0;    // wall-clock limit per decision; 0: none (budget only)
 };
 
 template <class Model>
@@ -45,9 +47,15 @@ class MctsTree {
     steps_ = 0;
     // Every iteration normally costs a step; the iteration cap ends a search whose every
     // branch is terminal (nothing left to simulate).
+    const auto start = std::chrono::steady_clock::now();
     for (std::int64_t iteration = 0; steps_ < limits.budget && iteration < limits.budget;
          ++iteration) {
       iterate(rng);
+      if (limits.deadline_ms > 0 &&
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count() >= limits.deadline_ms) {
+        break;
+      }
     }
   }
 

@@ -138,6 +138,14 @@ TEST(Opd, DeadlineStopsTheSearchEarly) {
   EXPECT_LT(planner->model_steps(), 70000000);
 }
 
+TEST(Mcts, DeadlineStopsTheSearchEarly) {
+  auto planner = make_planner(section("{kind: mcts, budget: 70000000, deadline_ms: 2}"));
+  Environment env(straight_line());
+  planner->decide(env.reset(1));
+  EXPECT_GT(planner->model_steps(), 0);
+  EXPECT_LT(planner->model_steps(), 70000000);
+}
+
 TEST(Hover, NeverMoves) {
   auto planner = make_planner(section("{kind: hover}"));
   EXPECT_EQ(fly(straight_line(), *planner).first, Outcome::kTimeLimit);
