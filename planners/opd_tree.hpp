@@ -65,13 +65,17 @@ class OpdTree {
     }
   }
 
-  // The root action with the best lower bound (ties: the lower action, so hover first).
+  // The root action with the best lower bound. Ties go to the higher upper bound: inside the
+  // safety distance every reward is 0, and this still prefers a branch that may recover over
+  // one known to crash. Then the lower action, so hover first.
   int best_action() const {
     const Node& root = nodes_[0];
     if (root.first_child < 0) return kHover;
     int best = 0;
     for (int a = 1; a < kActionCount; ++a) {
-      if (nodes_[root.first_child + a].lower > nodes_[root.first_child + best].lower) best = a;
+      const Node& n = nodes_[root.first_child + a];
+      const Node& b = nodes_[root.first_child + best];
+      if (n.lower > b.lower || (n.lower == b.lower && n.upper > b.upper)) best = a;
     }
     return best;
   }
