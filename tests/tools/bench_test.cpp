@@ -1,7 +1,7 @@
 // `quadplan bench` end to end through the binary: the tables, bench.json, one run folder per
 // planner on the same episodes, sweeps, and bad inputs that exit 2 and write nothing.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,25 +18,13 @@
 #include "agents/config_node.hpp"
 #include "tools/bench_command.hpp"
 
+#include "tests/tools/run_quadplan.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result quadplan(const std::string& args) {
-  const std::string command = std::string(QUADPLAN_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    r.out.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using quadplan::testing::quadplan;
+using Result = quadplan::testing::CommandResult;
 
 std::string data(const std::string& name) {
   return std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/" + name;

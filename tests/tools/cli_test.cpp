@@ -1,6 +1,6 @@
 // The quadplan binary end to end: exit statuses, messages and the files a run writes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -9,25 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/tools/run_quadplan.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result quadplan(const std::string& args) {
-  const std::string command = std::string(QUADPLAN_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    r.out.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using quadplan::testing::quadplan;
+using Result = quadplan::testing::CommandResult;
 
 std::string tiny() {
   return std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
