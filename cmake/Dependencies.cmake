@@ -7,6 +7,10 @@ find_package(dynamicEDT3D REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Off-screen GL: OSMesa directly, never libGL (shared notes, OSMesa pitfalls).
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
 
 # Bullet's own CMake config is broken on Debian (relative include path, missing
 # BulletInverseDynamics): find the double-precision libraries directly.

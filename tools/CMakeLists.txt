@@ -4,8 +4,9 @@ add_library(quadplan_app
   outputs.cpp
   progress.cpp
   bench_command.cpp
+  render_command.cpp
   commands.cpp)
-target_link_libraries(quadplan_app PUBLIC quadplan_planners nlohmann_json::nlohmann_json
+target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads)
 
 add_executable(quadplan main.cpp)

@@ -10,6 +10,7 @@
 #include "tools/bench_command.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
+#include "tools/render_command.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan {
@@ -106,6 +107,9 @@ int main_command(int argc, char** argv) {
   CLI::App* bench = add_bench_command(app, bench_args);
   bench_args.command_line = command_line(argc, argv);
 
+  RenderArgs render_args;
+  CLI::App* render = add_render_command(app, render_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -121,6 +125,7 @@ int main_command(int argc, char** argv) {
     if (run->parsed()) return command_run(args);
     if (validate->parsed()) return command_validate(args);
     if (bench->parsed()) return command_bench(bench_args);
+    if (render->parsed()) return command_render(render_args);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -130,6 +130,17 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
   return results;
 }
 
+EpisodeResult run_episode(const Scenario& scenario, int index) {
+  // Episodes 0..index share the layout checks that run_episodes would make.
+  Scenario upto = scenario;
+  upto.episodes = index + 1;
+  check_layouts(upto);
+  const std::unique_ptr<Planner> planner = make_planner(upto.planner);
+  Environment env(upto);
+  env.set_clearance_source(planner->clearance_source());
+  return run_one(upto, index, env, *planner);
+}
+
 std::pair<double, double> wilson_interval(int successes, int trials) {
   if (trials <= 0) return {0.0, 1.0};
   const double z = 1.959963984540054, n = trials, p = successes / n;

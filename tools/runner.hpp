@@ -68,6 +68,8 @@ struct RunOptions {
 // Runs all episodes of the scenario with its planner. Throws InputError for a bad planner
 // section or an impossible layout, before any episode runs.
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
+// Runs episode `index` alone, exactly as run_episodes would (same seed, same planner state).
+EpisodeResult run_episode(const Scenario& scenario, int index);
 Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s);
 
 // FNV-1a over positions rounded to micrometres: a golden value for determinism tests.

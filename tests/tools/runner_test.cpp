@@ -50,6 +50,15 @@ TEST(Runner, EpisodesDoNotDependOnTheirNeighbours) {
   EXPECT_NE(four[0].trajectory_hash, four[1].trajectory_hash);
 }
 
+TEST(Runner, OneEpisodeAloneMatchesTheSameEpisodeInARun) {
+  const Scenario s = moving(3);
+  const auto all = run_episodes(s, RunOptions{});
+  const EpisodeResult alone = run_episode(s, 2);
+  EXPECT_EQ(alone.index, 2);
+  EXPECT_EQ(alone.trajectory_hash, all[2].trajectory_hash);
+  EXPECT_EQ(alone.steps, all[2].steps);
+}
+
 TEST(Runner, RecordsConsistentTrajectories) {
   const auto episodes = run_episodes(moving(2), RunOptions{});
   for (const EpisodeResult& e : episodes) {
