@@ -51,21 +51,8 @@ std::vector<nlohmann::json> episode_field(const fs::path& file, const std::strin
 
 const std::vector<std::string> kLabels = {"hover", "greedy", "uniform2"};
 
-class Bench : public ::testing::Test {
+class Bench : public quadplan::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("quadplan-bench-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
   // Nothing but the files a test wrote: no output folder, no temporary sibling left behind.
   void expect_only(const std::set<std::string>& names, const std::string& context) {
     for (const auto& entry : fs::directory_iterator(dir_)) {
@@ -73,7 +60,6 @@ class Bench : public ::testing::Test {
           << entry.path() << " after " << context;
     }
   }
-  fs::path dir_;
 };
 
 TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {

@@ -21,23 +21,7 @@ std::string tiny() {
   return std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
 }
 
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("quadplan-cli-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  fs::path dir_;
-};
+using Cli = quadplan::testing::TempDirTest;
 
 TEST_F(Cli, RunWritesEveryOutput) {
   const fs::path out = dir_ / "run";
