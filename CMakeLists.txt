@@ -12,6 +12,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(QUADPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUADPLAN_TESTS "Build the GoogleTest suite" ON)
 option(QUADPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(QUADPLAN_LEARNING "Build the learned planners (libtorch), loaded by the tools at run time" ON)
+# The learning module links the project's static libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_compile_options(-Wall -Wextra)
 if(QUADPLAN_SANITIZE)

@@ -18,6 +18,10 @@ struct ConfigNode::Shared {
   std::map<std::string, std::vector<std::string>> asked;
 };
 
+const std::string& ConfigNode::file() const {
+  return shared_->file;
+}
+
 namespace {
 
 std::string join_path(const std::string& parent, const std::string& key) {

@@ -32,6 +32,8 @@ class ConfigNode {
                          std::map<std::string, std::string> overrides = {});
 
   const std::string& path() const { return path_; }
+  // The document this node was read from (the scenario file), for paths relative to it.
+  const std::string& file() const;
   const YAML::Node& yaml() const { return node_; }
   bool has(const std::string& key) const;
   bool is_map() const { return node_.IsMap(); }

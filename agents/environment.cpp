@@ -119,6 +119,7 @@ void Environment::observe() {
     o.obstacles[i] = {obstacles[i].center, obstacles[i].velocity, obstacles[i].radius};
   }
 
+  o.scales = {speed_scale_, distance_scale_, sensor_range_};
   w.range_scan(ranges_);
   o.features.resize(feature_size());
   for (int a = 0; a < 3; ++a) {

@@ -23,6 +23,14 @@ struct ObstacleView {
   double radius = 0.0;                                 // m
 };
 
+// What the learned features are divided by, so a planner can build the same features for a
+// predicted state.
+struct FeatureScales {
+  double speed = 1.0;     // m/s, the terminal speed
+  double distance = 1.0;  // m, the box diagonal
+  double range = 10.0;    // m, the sensor range
+};
+
 struct Observation {
   int step = 0;       // decisions taken so far
   double time = 0.0;  // s
@@ -32,6 +40,7 @@ struct Observation {
   // For learned planners, fixed size 6 + rays: velocity / terminal speed, (goal - position) /
   // box diagonal, range readings / sensor range.
   std::vector<float> features;
+  FeatureScales scales;
   // The planning model at this decision; valid until the next step() or reset().
   const PlanningContext* planning = nullptr;
 

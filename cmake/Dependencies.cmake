@@ -28,3 +28,9 @@ target_link_libraries(quadplan_bullet INTERFACE
 add_library(quadplan_octomap INTERFACE)
 target_include_directories(quadplan_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
 target_link_libraries(quadplan_octomap INTERFACE ${DYNAMICEDT3D_LIBRARIES} ${OCTOMAP_LIBRARIES})
+
+if(QUADPLAN_LEARNING)
+  # Torch's config adds -D_GLIBCXX_USE_CXX11_ABI=1 (matches g++ 12) and its own C++14 flag, which
+  # our C++20 setting overrides.
+  find_package(Torch REQUIRED)
+endif()

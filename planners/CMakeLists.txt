@@ -9,3 +9,7 @@ add_library(quadplan_planners
   greedy.cpp
   uniform.cpp)
 target_link_libraries(quadplan_planners PUBLIC quadplan_agents)
+
+if(QUADPLAN_LEARNING)
+  add_subdirectory(learning)
+endif()

@@ -18,6 +18,9 @@ class Planner {
   virtual int decide(const Observation& observation) = 0;
   // Where the planning model takes clearance from; the environment refreshes the map for kMap.
   virtual ClearanceSource clearance_source() const { return ClearanceSource::kSpheres; }
+  // Throws InputError when the planner cannot drive this scenario (a learned model trained for
+  // another sensor, say). Called once before any episode.
+  virtual void check_scenario(const Scenario& scenario) const { (void)scenario; }
   // Planning-model steps simulated by the last decide(), for budgets and benchmarks.
   virtual std::int64_t model_steps() const { return 0; }
 };

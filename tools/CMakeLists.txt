@@ -5,12 +5,17 @@ add_library(quadplan_app
   progress.cpp
   bench_command.cpp
   render_command.cpp
+  learning_loader.cpp
+  train_command.cpp
   commands.cpp)
 target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json
-  CLI11::CLI11 Threads::Threads)
+  CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 
 add_executable(quadplan main.cpp)
 target_link_libraries(quadplan PRIVATE quadplan_app)
+if(QUADPLAN_LEARNING)
+  add_dependencies(quadplan quadplan_learning_module)
+endif()
 
 if(QUADPLAN_BENCHMARKS)
   find_package(benchmark REQUIRED)

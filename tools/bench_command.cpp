@@ -92,7 +92,7 @@ void check_point(const Scenario& scenario) {
         "still, kind: hover}, {label: deep, kind: uniform, depth: 4}]"));
   }
   for (const ConfigNode& section : scenario.compare) {
-    make_planner(section);
+    make_planner(section, scenario);
     // Each label names a folder next to these files.
     const std::string label = planner_label(section);
     if (label == "table.md" || label == "bench.json") {

@@ -12,6 +12,8 @@
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
 #include "tools/runner.hpp"
+#include "tools/learning_loader.hpp"
+#include "tools/train_command.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -38,7 +40,7 @@ std::vector<std::string> overrides_of(const RunArgs& args) {
 
 int command_run(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
-  make_planner(scenario.planner);  // reject a bad planner section before anything runs
+  make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
   const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
   check_output_dir(out, args.force);
 
@@ -59,9 +61,9 @@ int command_run(const RunArgs& args) {
 
 int command_validate(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
-  make_planner(scenario.planner);
+  make_planner(scenario.planner, scenario);
   // The compare: sections too: the loader reads only their labels.
-  for (const ConfigNode& section : scenario.compare) make_planner(section);
+  for (const ConfigNode& section : scenario.compare) make_planner(section, scenario);
   check_layouts(scenario);
   std::cout << resolved_yaml(scenario) << "\n";
   return 0;
@@ -110,6 +112,10 @@ int main_command(int argc, char** argv) {
   RenderArgs render_args;
   CLI::App* render = add_render_command(app, render_args);
 
+  learning::TrainOptions train_options;
+  CLI::App* train = add_train_command(app, train_options);
+  install_learned_planners();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -126,6 +132,7 @@ int main_command(int argc, char** argv) {
     if (validate->parsed()) return command_validate(args);
     if (bench->parsed()) return command_bench(bench_args);
     if (render->parsed()) return command_render(render_args);
+    if (train->parsed()) return command_train(train_options);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

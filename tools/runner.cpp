@@ -101,7 +101,7 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
   const int threads = std::max(1, std::min(options.threads, scenario.episodes));
   // Planners are built here, on one thread: reading the section is not thread-safe.
   std::vector<std::unique_ptr<Planner>> planners;
-  for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner));
+  for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
 
   std::vector<EpisodeResult> results(scenario.episodes);
   std::atomic<int> next{0}, done{0};
@@ -135,7 +135,7 @@ EpisodeResult run_episode(const Scenario& scenario, int index) {
   Scenario upto = scenario;
   upto.episodes = index + 1;
   check_layouts(upto);
-  const std::unique_ptr<Planner> planner = make_planner(upto.planner);
+  const std::unique_ptr<Planner> planner = make_planner(upto.planner, upto);
   Environment env(upto);
   env.set_clearance_source(planner->clearance_source());
   return run_one(upto, index, env, *planner);

@@ -163,6 +163,15 @@ TEST(Registry, ListsTheKinds) {
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "uniform"), kinds.end());
 }
 
+TEST(Registry, LearnedKindWithoutModuleNamesTheSection) {
+  try {
+    make_planner(section("kind: dqn\nmodel: m.pt\n"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("learning module"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Registry, RejectsUnknownKind) {
   try {
     make_planner(section("kind: astar\n"));

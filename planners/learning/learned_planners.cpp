@@ -1,0 +1,223 @@
+// The planners that act with a trained network: dqn and ppo (greedy on the network's output),
+// and hybrid (a uniform look-ahead on the planning model whose leaves the network values).
+#include <filesystem>
+
+#include "planners/learning/learning.hpp"
+#include "planners/learning/networks.hpp"
+#include "planners/model_view.hpp"
+#include "world/occupancy_map.hpp"
+
+namespace quadplan::learning {
+namespace fs = std::filesystem;
+namespace {
+
+// The `model` field: a path relative to the scenario file's folder.
+struct LoadedModel {
+  Model model;
+  std::string path;
+  std::string location;  // FILE:LINE of the field, for later messages
+};
+
+LoadedModel read_model(const ConfigNode& section, const std::set<std::string>& algos) {
+  if (!section.has("model")) section.fail("missing field `model` (path of a trained model file)");
+  const ConfigNode field = section.child("model");
+  fs::path path(field.as_string());
+  if (path.is_relative()) path = fs::path(section.file()).parent_path() / path;
+  LoadedModel loaded;
+  loaded.path = path.lexically_normal().string();
+  loaded.location = field.location();
+  try {
+    loaded.model = load_model(loaded.path);
+  } catch (const InputError& e) {
+    field.fail(e.what());
+  }
+  if (algos.count(loaded.model.spec.algo) == 0) {
+    field.fail(loaded.path + " holds a " + describe(loaded.model.spec) + ", not a " +
+               section.string("kind", "") + " model");
+  }
+  return loaded;
+}
+
+class NetworkPlanner : public Planner {
+ public:
+  explicit NetworkPlanner(LoadedModel loaded) : loaded_(std::move(loaded)) {}
+
+  void check_scenario(const Scenario& scenario) const override {
+    const int rays = loaded_.model.spec.rays;
+    if (scenario.sensor.rays != rays) {
+      throw InputError(loaded_.location + ": model: " + loaded_.path + " was trained with " +
+                       std::to_string(rays) + " range rays; the scenario's sensor.rays is " +
+                       std::to_string(scenario.sensor.rays));
+    }
+  }
+
+ protected:
+  LoadedModel loaded_;
+};
+
+// dqn: the action of highest Q-value; ppo: the policy's most likely action.
+class GreedyNetworkPlanner final : public NetworkPlanner {
+ public:
+  using NetworkPlanner::NetworkPlanner;
+
+  int decide(const Observation& observation) override {
+    const torch::InferenceMode no_autograd;
+    encode(observation, row_);
+    const NetOutput out = loaded_.model.evaluate({&row_});
+    return static_cast<int>(out.head.argmax(1).item<std::int64_t>());
+  }
+
+ private:
+  EncodedObservation row_;
+};
+
+struct HybridParams {
+  int depth = 2;       // decisions expanded on the planning model before the network's value
+  double gamma = 0.0;  // discount per decision; 0: the one the model was trained with
+  ModelOptions model;  // clearance source, friction knowledge
+};
+
+// Uniform look-ahead to `depth` on the exact planning model (rewards, collisions, the goal), then
+// every surviving leaf valued by the network in one batch: max Q for a dqn model, the critic's V
+// for a ppo model. The search keeps the near future exact; the network supplies the far one that
+// a deep tree would otherwise pay for.
+class HybridPlanner final : public NetworkPlanner {
+ public:
+  HybridPlanner(LoadedModel loaded, const HybridParams& params)
+      : NetworkPlanner(std::move(loaded)), params_(params), view_(params.model) {
+    if (params_.gamma == 0.0) params_.gamma = loaded_.model.spec.gamma;
+    directions_ = sphere_directions(loaded_.model.spec.rays);
+  }
+
+  int decide(const Observation& observation) override {
+    const torch::InferenceMode no_autograd;
+    steps_ = 0;
+    leaves_.clear();
+    const PlanningModel root = view_.root(observation);
+    for (int a = 0; a < kActionCount; ++a) expand(root, a, a, 0.0, 1.0, params_.depth);
+
+    // Value the leaves still flying with the network; terminal ones are absorbing.
+    rows_.resize(leaves_.size());
+    batch_.clear();
+    for (std::size_t i = 0; i < leaves_.size(); ++i) {
+      if (leaves_[i].state.terminal()) continue;
+      leaf_features(observation, leaves_[i].state, rows_[i]);
+      batch_.push_back(&rows_[i]);
+    }
+    std::vector<float> values;
+    if (!batch_.empty()) {
+      const NetOutput out = loaded_.model.evaluate(batch_);
+      const torch::Tensor v =
+          loaded_.model.spec.algo == "dqn" ? std::get<0>(out.head.max(1)) : out.value;
+      const torch::Tensor contiguous = v.contiguous();
+      values.assign(contiguous.data_ptr<float>(),
+                    contiguous.data_ptr<float>() + contiguous.numel());
+    }
+
+    std::array<double, kActionCount> best;
+    best.fill(-1e300);
+    std::size_t next_value = 0;
+    for (const Leaf& leaf : leaves_) {
+      const double tail = leaf.state.terminal()
+                              ? leaf.state.absorbing_reward() / (1.0 - params_.gamma)
+                              : values[next_value++];
+      best[leaf.first_action] =
+          std::max(best[leaf.first_action], leaf.reward_sum + leaf.discount * tail);
+    }
+    return static_cast<int>(std::max_element(best.begin(), best.end()) - best.begin());
+  }
+  ClearanceSource clearance_source() const override { return params_.model.clearance; }
+  std::int64_t model_steps() const override { return steps_; }
+
+ private:
+  struct Leaf {
+    PlanningModel state;
+    int first_action;
+    double reward_sum;  // discounted rewards on the way
+    double discount;    // gamma^depth
+  };
+
+  void expand(const PlanningModel& node, int action, int first, double sum, double discount,
+              int depth) {
+    PlanningModel child = node;
+    const double reward = child.step(action);
+    ++steps_;
+    sum += discount * reward;
+    discount *= params_.gamma;
+    if (depth == 1 || child.terminal()) {
+      // A terminal state repeats its reward, so the absorbing value covers the rest of the depth.
+      leaves_.push_back({child, first, sum, discount});
+      return;
+    }
+    for (int a = 0; a < kActionCount; ++a) expand(child, a, first, sum, discount, depth - 1);
+  }
+
+  // The features the environment would observe at a predicted state: the range readings by
+  // ray-sphere intersection with the obstacles where they will be then.
+  void leaf_features(const Observation& now, const PlanningModel& leaf,
+                     EncodedObservation& out) const {
+    const FeatureScales& s = now.scales;
+    const Eigen::Vector3d& p = leaf.position();
+    out.features.resize(kEgoFeatures + directions_.size());
+    for (int a = 0; a < 3; ++a) {
+      out.features[a] = static_cast<float>(leaf.velocity()[a] / s.speed);
+      out.features[3 + a] = static_cast<float>((now.goal[a] - p[a]) / s.distance);
+    }
+    for (std::size_t r = 0; r < directions_.size(); ++r) {
+      double range = s.range;
+      for (const ObstacleView& ob : now.obstacles) {
+        const Eigen::Vector3d center = ob.center + ob.velocity * leaf.time();
+        const Eigen::Vector3d offset = center - p;
+        const double along = offset.dot(directions_[r]);
+        const double miss2 = offset.squaredNorm() - along * along;
+        const double r2 = ob.radius * ob.radius;
+        if (miss2 > r2) continue;
+        const double hit = along - std::sqrt(r2 - miss2);
+        if (hit + 2.0 * std::sqrt(r2 - miss2) < 0.0) continue;  // behind the vehicle
+        range = std::min(range, std::max(0.0, hit));
+      }
+      out.features[kEgoFeatures + r] = static_cast<float>(range / s.range);
+    }
+    out.tokens.clear();
+    if (!loaded_.model.spec.uses_tokens()) return;
+    for (const ObstacleView& ob : now.obstacles) {
+      const Eigen::Vector3d offset = ob.center + ob.velocity * leaf.time() - p;
+      const Eigen::Vector3d relative_velocity = ob.velocity - leaf.velocity();
+      for (int a = 0; a < 3; ++a) out.tokens.push_back(static_cast<float>(offset[a] / s.range));
+      for (int a = 0; a < 3; ++a)
+        out.tokens.push_back(static_cast<float>(relative_velocity[a] / s.speed));
+      out.tokens.push_back(static_cast<float>(ob.radius / s.range));
+    }
+  }
+
+  HybridParams params_;
+  ModelView view_;
+  std::vector<Eigen::Vector3d> directions_;
+  std::vector<Leaf> leaves_;
+  std::vector<EncodedObservation> rows_;
+  std::vector<const EncodedObservation*> batch_;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_learned_planner(const ConfigNode& section) {
+  // One intra-op thread: the runner already gives each worker thread its own planner.
+  torch::set_num_threads(1);
+  const std::string kind = section.string("kind", "");
+  if (kind == "hybrid") {
+    LoadedModel loaded = read_model(section, {"dqn", "ppo"});
+    HybridParams params;
+    params.depth = section.positive_int("depth", params.depth);
+    if (params.depth > 4) section.child("depth").fail("at most 4 (7^depth leaves per decision)");
+    params.gamma = section.number("gamma", params.gamma);
+    if (section.has("gamma") && !(params.gamma > 0.0 && params.gamma < 1.0)) {
+      section.child("gamma").fail("must be in (0, 1)");
+    }
+    params.model = read_model_options(section);
+    return std::make_unique<HybridPlanner>(std::move(loaded), params);
+  }
+  return std::make_unique<GreedyNetworkPlanner>(read_model(section, {kind}));
+}
+
+}  // namespace quadplan::learning

@@ -1,0 +1,367 @@
+#include "planners/learning/networks.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "world/occupancy_map.hpp"
+
+namespace quadplan::learning {
+namespace fs = std::filesystem;
+namespace nn = torch::nn;
+
+void encode(const Observation& observation, EncodedObservation& out) {
+  out.features = observation.features;
+  out.tokens.resize(observation.obstacles.size() * kTokenFeatures);
+  const VehicleState& v = observation.vehicle;
+  const FeatureScales& s = observation.scales;
+  float* t = out.tokens.data();
+  for (const ObstacleView& ob : observation.obstacles) {
+    for (int a = 0; a < 3; ++a) {
+      t[a] = static_cast<float>((ob.center[a] - v.position[a]) / s.range);
+      t[3 + a] = static_cast<float>((ob.velocity[a] - v.velocity[a]) / s.speed);
+    }
+    t[6] = static_cast<float>(ob.radius / s.range);
+    t += kTokenFeatures;
+  }
+}
+
+NetInput make_input(const std::vector<const EncodedObservation*>& rows, bool with_tokens) {
+  const auto batch = static_cast<std::int64_t>(rows.size());
+  const auto size = static_cast<std::int64_t>(rows.front()->features.size());
+  NetInput input;
+  input.features = torch::empty({batch, size});
+  float* f = input.features.data_ptr<float>();
+  for (const EncodedObservation* row : rows)
+    f = std::copy(row->features.begin(), row->features.end(), f);
+  if (!with_tokens) return input;
+  int tokens = 0;
+  for (const EncodedObservation* row : rows) tokens = std::max(tokens, row->token_count());
+  input.tokens = torch::zeros({batch, tokens, kTokenFeatures});
+  input.padding = torch::ones({batch, tokens}, torch::kBool);
+  float* t = input.tokens.data_ptr<float>();
+  bool* pad = input.padding.data_ptr<bool>();
+  for (std::int64_t b = 0; b < batch; ++b) {
+    const EncodedObservation& row = *rows[b];
+    std::copy(row.tokens.begin(), row.tokens.end(), t + b * tokens * kTokenFeatures);
+    std::fill(pad + b * tokens, pad + b * tokens + row.token_count(), false);
+  }
+  return input;
+}
+
+std::vector<std::string> network_names(const std::string& algo) {
+  if (algo == "dqn") return {"mlp", "dueling", "ego_attention"};
+  if (algo == "ppo") return {"cnn", "vae", "dueling"};
+  return {};
+}
+
+namespace {
+
+nn::Sequential mlp(int in, int hidden, int out) {
+  return nn::Sequential(nn::Linear(in, hidden), nn::ReLU(), nn::Linear(hidden, hidden), nn::ReLU(),
+                        nn::Linear(hidden, out));
+}
+
+// DQN: features -> Q-values.
+class MlpNet final : public NetworkImpl {
+ public:
+  explicit MlpNet(const NetSpec& s)
+      : body_(register_module("body", mlp(s.feature_size(), s.hidden, kActionCount))) {}
+  NetOutput forward(const NetInput& input) override { return {body_->forward(input.features)}; }
+
+ private:
+  nn::Sequential body_;
+};
+
+// A shared trunk, then value and advantage streams. DQN combines them into Q = V + A - mean(A);
+// PPO takes the advantage stream as policy logits and the value stream as its critic.
+class DuelingNet final : public NetworkImpl {
+ public:
+  explicit DuelingNet(const NetSpec& s)
+      : for_dqn_(s.algo == "dqn"),
+        trunk_(register_module("trunk",
+                               nn::Sequential(nn::Linear(s.feature_size(), s.hidden), nn::ReLU(),
+                                              nn::Linear(s.hidden, s.hidden), nn::ReLU()))),
+        value_(register_module("value", nn::Sequential(nn::Linear(s.hidden, s.hidden), nn::ReLU(),
+                                                       nn::Linear(s.hidden, 1)))),
+        advantage_(
+            register_module("advantage", nn::Sequential(nn::Linear(s.hidden, s.hidden), nn::ReLU(),
+                                                        nn::Linear(s.hidden, kActionCount)))) {}
+
+  NetOutput forward(const NetInput& input) override {
+    const torch::Tensor h = trunk_->forward(input.features);
+    const torch::Tensor value = value_->forward(h);
+    const torch::Tensor advantage = advantage_->forward(h);
+    if (for_dqn_) return {value + advantage - advantage.mean(1, true)};
+    return {advantage, value.squeeze(1)};
+  }
+
+ private:
+  bool for_dqn_;
+  nn::Sequential trunk_, value_, advantage_;
+};
+
+// Ego-attention (Leurent & Mercat 2019): the vehicle's own features form the query, each obstacle
+// (and the vehicle itself, so a query always has a key) a key and value token; padding is masked,
+// so the network takes any number of obstacles.
+class EgoAttentionNet final : public NetworkImpl {
+ public:
+  explicit EgoAttentionNet(const NetSpec& s)
+      : ego_(register_module("ego", nn::Sequential(nn::Linear(kEgoFeatures, s.embed), nn::ReLU()))),
+        token_(register_module("token",
+                               nn::Sequential(nn::Linear(kTokenFeatures, s.embed), nn::ReLU()))),
+        attention_(register_module(
+            "attention", nn::MultiheadAttention(nn::MultiheadAttentionOptions(s.embed, s.heads)))),
+        head_(register_module("head", mlp(2 * s.embed, s.hidden, kActionCount))) {}
+
+  NetOutput forward(const NetInput& input) override {
+    const torch::Tensor ego = ego_->forward(input.features.slice(1, 0, kEgoFeatures));  // [B, E]
+    const std::int64_t batch = ego.size(0);
+    torch::Tensor keys = ego.unsqueeze(1);  // [B, 1, E]
+    torch::Tensor padding = torch::zeros({batch, 1}, torch::kBool);
+    if (input.tokens.defined() && input.tokens.size(1) > 0) {
+      keys = torch::cat({keys, token_->forward(input.tokens)}, 1);
+      padding = torch::cat({padding, input.padding}, 1);
+    }
+    // MultiheadAttention wants [length, batch, embed].
+    const torch::Tensor query = ego.unsqueeze(0);
+    const torch::Tensor kv = keys.transpose(0, 1);
+    const torch::Tensor attended =
+        std::get<0>(attention_->forward(query, kv, kv, padding)).squeeze(0);
+    return {head_->forward(torch::cat({ego, attended}, 1))};
+  }
+
+ private:
+  nn::Sequential ego_, token_;
+  nn::MultiheadAttention attention_;
+  nn::Sequential head_;
+};
+
+// The range readings resampled onto an azimuth x elevation grid (each cell takes its nearest
+// ray), convolved, then joined with the vehicle's own features.
+class CnnNet final : public NetworkImpl {
+ public:
+  explicit CnnNet(const NetSpec& s) : rows_(s.elevation_cells), cols_(s.azimuth_cells) {
+    const std::vector<Eigen::Vector3d> rays = sphere_directions(s.rays);
+    std::vector<std::int64_t> nearest;
+    for (int row = 0; row < rows_; ++row) {
+      const double elevation = std::numbers::pi * ((row + 0.5) / rows_ - 0.5);
+      for (int col = 0; col < cols_; ++col) {
+        const double azimuth = 2.0 * std::numbers::pi * (col + 0.5) / cols_;
+        const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth),
+                                std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+        std::int64_t best = 0;
+        for (std::size_t i = 1; i < rays.size(); ++i) {
+          if (rays[i].dot(d) > rays[best].dot(d)) best = static_cast<std::int64_t>(i);
+        }
+        nearest.push_back(kEgoFeatures + best);
+      }
+    }
+    cells_ = register_buffer("cells", torch::tensor(nearest, torch::kLong));
+    conv_ = register_module(
+        "conv",
+        nn::Sequential(nn::Conv2d(nn::Conv2dOptions(1, 8, 3).padding(1)), nn::ReLU(),
+                       nn::Conv2d(nn::Conv2dOptions(8, 16, 3).padding(1)), nn::ReLU(),
+                       nn::Flatten(), nn::Linear(16 * rows_ * cols_, s.hidden), nn::ReLU()));
+    ego_ = register_module("ego", nn::Sequential(nn::Linear(kEgoFeatures, s.hidden), nn::ReLU()));
+    trunk_ =
+        register_module("trunk", nn::Sequential(nn::Linear(2 * s.hidden, s.hidden), nn::ReLU()));
+    policy_ = register_module("policy", nn::Linear(s.hidden, kActionCount));
+    value_ = register_module("value", nn::Linear(s.hidden, 1));
+  }
+
+  NetOutput forward(const NetInput& input) override {
+    const std::int64_t batch = input.features.size(0);
+    const torch::Tensor image =
+        input.features.index_select(1, cells_).view({batch, 1, rows_, cols_});
+    const torch::Tensor ego = ego_->forward(input.features.slice(1, 0, kEgoFeatures));
+    const torch::Tensor h = trunk_->forward(torch::cat({conv_->forward(image), ego}, 1));
+    return {policy_->forward(h), value_->forward(h).squeeze(1)};
+  }
+
+ private:
+  int rows_, cols_;
+  torch::Tensor cells_;
+  nn::Sequential conv_{nullptr}, ego_{nullptr}, trunk_{nullptr};
+  nn::Linear policy_{nullptr}, value_{nullptr};
+};
+
+// A variational autoencoder of the features; the policy and value heads read its latent mean.
+class VaeNet final : public NetworkImpl {
+ public:
+  explicit VaeNet(const NetSpec& s)
+      : encoder_(register_module(
+            "encoder", nn::Sequential(nn::Linear(s.feature_size(), s.hidden), nn::ReLU()))),
+        mu_(register_module("mu", nn::Linear(s.hidden, s.latent))),
+        logvar_(register_module("logvar", nn::Linear(s.hidden, s.latent))),
+        decoder_(register_module("decoder", mlp(s.latent, s.hidden, s.feature_size()))),
+        policy_(register_module("policy", mlp(s.latent, s.hidden, kActionCount))),
+        value_(register_module("value", mlp(s.latent, s.hidden, 1))) {}
+
+  NetOutput forward(const NetInput& input) override {
+    const torch::Tensor h = encoder_->forward(input.features);
+    NetOutput out;
+    out.mu = mu_->forward(h);
+    out.logvar = logvar_->forward(h).clamp(-10.0, 10.0);
+    // Sample while training (reparameterisation); use the mean when acting.
+    const torch::Tensor z =
+        is_training() ? out.mu + torch::randn_like(out.mu) * torch::exp(0.5 * out.logvar) : out.mu;
+    out.reconstruction = decoder_->forward(z);
+    out.head = policy_->forward(out.mu);
+    out.value = value_->forward(out.mu).squeeze(1);
+    return out;
+  }
+
+ private:
+  nn::Sequential encoder_;
+  nn::Linear mu_, logvar_;
+  nn::Sequential decoder_, policy_, value_;
+};
+
+}  // namespace
+
+Network make_network(const NetSpec& spec) {
+  const std::vector<std::string> names = network_names(spec.algo);
+  if (std::find(names.begin(), names.end(), spec.net) == names.end()) {
+    throw InputError("network " + spec.net + " is not one of " + spec.algo + "'s networks");
+  }
+  if (spec.net == "mlp") return std::make_shared<MlpNet>(spec);
+  if (spec.net == "dueling") return std::make_shared<DuelingNet>(spec);
+  if (spec.net == "ego_attention") return std::make_shared<EgoAttentionNet>(spec);
+  if (spec.net == "cnn") return std::make_shared<CnnNet>(spec);
+  return std::make_shared<VaeNet>(spec);
+}
+
+FeatureNormalizer FeatureNormalizer::identity(int size) {
+  return {torch::zeros({size}), torch::ones({size}), 0.0};
+}
+
+void FeatureNormalizer::update(const torch::Tensor& batch) {
+  // Chan et al.'s parallel update of mean and variance.
+  const double n = static_cast<double>(batch.size(0));
+  const torch::Tensor batch_mean = batch.mean(0);
+  const torch::Tensor batch_var = batch.var(0, false);
+  const double total = count + n;
+  const torch::Tensor delta = batch_mean - mean;
+  mean = mean + delta * (n / total);
+  var = (var * count + batch_var * n + delta.square() * (count * n / total)) / total;
+  count = total;
+}
+
+torch::Tensor FeatureNormalizer::apply(const torch::Tensor& features) const {
+  return ((features - mean) / torch::sqrt(var + 1e-8)).clamp(-10.0, 10.0);
+}
+
+NetOutput Model::evaluate(const std::vector<const EncodedObservation*>& rows) const {
+  NetInput input = make_input(rows, spec.uses_tokens());
+  input.features = normalizer.apply(input.features);
+  return net->forward(input);
+}
+
+Model make_model(const NetSpec& spec) {
+  return {spec, make_network(spec), FeatureNormalizer::identity(spec.feature_size())};
+}
+
+std::string describe(const NetSpec& spec) {
+  return spec.algo + "/" + spec.net + " with " + std::to_string(spec.rays) + " range rays";
+}
+
+namespace {
+
+constexpr const char* kMetaKey = "quadplan.meta";
+constexpr const char* kFormat = "quadplan-model-1";
+
+std::string meta_json(const Model& model) {
+  const NetSpec& s = model.spec;
+  const nlohmann::json meta = {{"format", kFormat},
+                               {"algo", s.algo},
+                               {"net", s.net},
+                               {"rays", s.rays},
+                               {"hidden", s.hidden},
+                               {"embed", s.embed},
+                               {"heads", s.heads},
+                               {"latent", s.latent},
+                               {"azimuth_cells", s.azimuth_cells},
+                               {"elevation_cells", s.elevation_cells},
+                               {"gamma", s.gamma},
+                               {"normalizer_count", model.normalizer.count}};
+  return meta.dump();
+}
+
+}  // namespace
+
+void save_model(const std::string& path, const Model& model) {
+  torch::serialize::OutputArchive archive;
+  model.net->save(archive);
+  archive.write(kMetaKey, c10::IValue(meta_json(model)));
+  archive.write("quadplan.feature_mean", model.normalizer.mean, true);
+  archive.write("quadplan.feature_var", model.normalizer.var, true);
+  const fs::path target(path);
+  const fs::path temp = target.parent_path() /
+                        ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  try {
+    archive.save_to(temp.string());
+  } catch (const c10::Error& e) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw std::runtime_error("cannot write " + path + ": " + e.what_without_backtrace());
+  }
+  fs::rename(temp, target);
+}
+
+Model load_model(const std::string& path) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) throw InputError(path + ": no such model file");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    throw InputError(path + ": not a model file (torch cannot read it)");
+  }
+  c10::IValue meta_value;
+  if (!archive.try_read(kMetaKey, meta_value) || !meta_value.isString()) {
+    throw InputError(path + ": not a quadplan model file (no " + kMetaKey + ")");
+  }
+  NetSpec s;
+  double normalizer_count = 0.0;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(meta_value.toStringRef());
+    if (meta.at("format") != kFormat)
+      throw InputError(path + ": unknown model format " + meta.at("format").dump());
+    s.algo = meta.at("algo");
+    s.net = meta.at("net");
+    s.rays = meta.at("rays");
+    s.hidden = meta.at("hidden");
+    s.embed = meta.at("embed");
+    s.heads = meta.at("heads");
+    s.latent = meta.at("latent");
+    s.azimuth_cells = meta.at("azimuth_cells");
+    s.elevation_cells = meta.at("elevation_cells");
+    s.gamma = meta.at("gamma");
+    normalizer_count = meta.at("normalizer_count");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": bad " + kMetaKey + " (" + e.what() + ")");
+  }
+  Model model;
+  try {
+    model = make_model(s);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  try {
+    model.net->load(archive);
+    archive.read("quadplan.feature_mean", model.normalizer.mean, true);
+    archive.read("quadplan.feature_var", model.normalizer.var, true);
+  } catch (const c10::Error&) {
+    throw InputError(path + ": its parameters do not fit " + describe(s));
+  }
+  model.normalizer.count = normalizer_count;
+  model.net->eval();
+  return model;
+}
+
+}  // namespace quadplan::learning

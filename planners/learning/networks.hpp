@@ -1,0 +1,92 @@
+// The seed's networks, their inputs, and model files. Includes torch: only the learning module's
+// own files include this header.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agents/environment.hpp"
+
+namespace quadplan::learning {
+
+inline constexpr int kEgoFeatures = 6;    // velocity and goal offset, the first features
+inline constexpr int kTokenFeatures = 7;  // per obstacle: relative position, velocity, radius
+
+// One observation as network input rows.
+struct EncodedObservation {
+  std::vector<float> features;  // Observation::features: 6 + rays
+  std::vector<float> tokens;    // kTokenFeatures per obstacle, relative to the vehicle
+  int token_count() const { return static_cast<int>(tokens.size()) / kTokenFeatures; }
+};
+void encode(const Observation& observation, EncodedObservation& out);
+
+// A batch. Tokens are padded to the batch's largest obstacle count; `padding` marks the fill.
+struct NetInput {
+  torch::Tensor features;  // [B, F]
+  torch::Tensor tokens;    // [B, K, 7]
+  torch::Tensor padding;   // [B, K] bool
+};
+NetInput make_input(const std::vector<const EncodedObservation*>& rows, bool with_tokens);
+
+struct NetOutput {
+  torch::Tensor head;                        // [B, 7]: Q-values (dqn) or policy logits (ppo)
+  torch::Tensor value;                       // [B]: state value (ppo nets)
+  torch::Tensor reconstruction, mu, logvar;  // vae only
+};
+
+// Everything needed to rebuild a network; stored in the model file.
+struct NetSpec {
+  std::string algo = "dqn";  // dqn or ppo
+  std::string net = "mlp";   // dqn: mlp, dueling, ego_attention; ppo: cnn, vae, dueling
+  int rays = 26;             // range readings in the features
+  int hidden = 64;           // units per hidden layer
+  int embed = 32;            // ego_attention: token embedding size
+  int heads = 2;             // ego_attention: attention heads
+  int latent = 16;           // vae: latent size
+  int azimuth_cells = 8;     // cnn: range image columns
+  int elevation_cells = 4;   // cnn: range image rows
+  double gamma = 0.95;       // discount it was trained with (hybrid values leaves with it)
+  int feature_size() const { return kEgoFeatures + rays; }
+  bool uses_tokens() const { return net == "ego_attention"; }
+};
+// The network names each algorithm accepts.
+std::vector<std::string> network_names(const std::string& algo);
+
+class NetworkImpl : public torch::nn::Module {
+ public:
+  virtual NetOutput forward(const NetInput& input) = 0;
+};
+using Network = std::shared_ptr<NetworkImpl>;
+Network make_network(const NetSpec& spec);
+
+// Running mean and variance of the features (ppo normalises its input; dqn keeps identity).
+struct FeatureNormalizer {
+  torch::Tensor mean;  // [F]
+  torch::Tensor var;   // [F]
+  double count = 0.0;
+  static FeatureNormalizer identity(int size);
+  void update(const torch::Tensor& batch);  // [N, F]
+  torch::Tensor apply(const torch::Tensor& features) const;
+};
+
+struct Model {
+  NetSpec spec;
+  Network net;
+  FeatureNormalizer normalizer;
+  // The network's output for encoded rows, normalisation included; no gradient when `train` off.
+  NetOutput evaluate(const std::vector<const EncodedObservation*>& rows) const;
+};
+Model make_model(const NetSpec& spec);
+
+// Written to a hidden file, then renamed. Throws std::runtime_error when it cannot.
+void save_model(const std::string& path, const Model& model);
+// Throws InputError("PATH: ...") for a missing, unreadable or foreign file.
+Model load_model(const std::string& path);
+
+// The same spec as text, for model files and error messages.
+std::string describe(const NetSpec& spec);
+
+}  // namespace quadplan::learning
