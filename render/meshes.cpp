@@ -21,28 +21,7 @@ void add_quad(Mesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::u
 
 }  // namespace
 
-Mesh unit_sphere(int slices, int stacks) {
-  Mesh m;
-  for (int i = 0; i <= stacks; ++i) {
-    const double theta = kPi * i / stacks;
-    for (int j = 0; j <= slices; ++j) {
-      const double phi = 2 * kPi * j / slices;
-      const double x = std::sin(theta) * std::cos(phi), y = std::sin(theta) * std::sin(phi);
-      const double z = std::cos(theta);
-      add_vertex(m, x, y, z, x, y, z);
-    }
-  }
-  const auto row = static_cast<std::uint32_t>(slices + 1);
-  for (int i = 0; i < stacks; ++i) {
-    for (int j = 0; j < slices; ++j) {
-      const std::uint32_t a = i * row + j;
-      add_quad(m, a, a + row, a + row + 1, a + 1);
-    }
-  }
-  return m;
-}
-
-Mesh unit_cylinder(int slices) {
+Mesh unit_cylinder(int slices, bool caps) {
   Mesh m;
   // The side: its own vertices, so normals are radial there and axial on the caps.
   for (int j = 0; j <= slices; ++j) {
@@ -54,7 +33,7 @@ Mesh unit_cylinder(int slices) {
     const auto a = static_cast<std::uint32_t>(2 * j);
     add_quad(m, a, a + 2, a + 3, a + 1);
   }
-  for (int cap = 0; cap < 2; ++cap) {
+  for (int cap = 0; caps && cap < 2; ++cap) {
     const double nz = cap == 0 ? -1.0 : 1.0;
     const std::uint32_t centre = vertex_count(m);
     add_vertex(m, 0, 0, cap, 0, 0, nz);

@@ -11,9 +11,8 @@ struct Mesh {
   std::vector<std::uint32_t> indices;  // triangles
 };
 
-// Unit sphere at the origin; `stacks` x `slices` quads (32 x 24 gives ~1.5 k triangles).
-Mesh unit_sphere(int slices, int stacks);
-// Capped cylinder of radius 1 from z = 0 to z = 1.
-Mesh unit_cylinder(int slices);
+// Cylinder of radius 1 from z = 0 to z = 1, closed at both ends if `caps`. (Spheres are not
+// meshes: they are ray-cast, see shader.hpp.)
+Mesh unit_cylinder(int slices, bool caps);
 
 }  // namespace quadplan::render

@@ -25,7 +25,6 @@ bool write_rows(std::FILE* file, const Image& image) {
   if (w.png == nullptr) return false;
   w.info = png_create_info_struct(w.png);
   if (w.info == nullptr) return false;
-  // Rows top-down for PNG: the image holds them bottom-up, as OpenGL wrote them.
   std::vector<png_bytep> rows(image.height);
   for (int y = 0; y < image.height; ++y) rows[y] = const_cast<png_bytep>(image.at(0, y));
   // libpng reports errors by longjmp to here: nothing with a destructor is created after it.

@@ -9,28 +9,38 @@
 
 namespace quadplan::render {
 
+// The seed's colour for planned trajectories.
+inline const Eigen::Vector3f kPathBlue{0.1f, 0.25f, 0.95f};
+
+struct Path {
+  std::vector<Eigen::Vector3d> points;  // m, in time order
+  Eigen::Vector3f color = kPathBlue;    // RGB in [0, 1]
+};
+
 struct Scene {
   Bounds bounds;
-  std::vector<Eigen::Vector3d> obstacle_centers;    // m, where they are at this instant
-  std::vector<double> obstacle_radii;               // m
-  Eigen::Vector3d start = Eigen::Vector3d::Zero();  // m
-  Eigen::Vector3d goal = Eigen::Vector3d::Zero();   // m
-  double goal_radius = 0.3;                         // m, drawn size of the goal sphere
-  std::vector<Eigen::Vector3d> trajectory;          // m, the path so far
+  std::vector<Eigen::Vector3d> obstacle_centers;  // m, where they are at this instant
+  std::vector<double> obstacle_radii;             // m
+  std::vector<Eigen::Vector3d> starts;            // m, small green markers
+  std::vector<Eigen::Vector3d> goals;             // m, black spheres
+  double goal_radius = 0.3;                       // m, drawn size of the goal spheres
+  std::vector<Path> paths;                        // the trajectories so far
   bool show_vehicle = true;
   Eigen::Vector3d vehicle_position = Eigen::Vector3d::Zero();  // m
   Eigen::Vector3d vehicle_velocity = Eigen::Vector3d::Zero();  // m/s, sets the heading
   double vehicle_radius = 0.3;                                 // m
+  // m; > 0 draws a translucent sphere of this radius round the vehicle (its safety distance).
+  double halo_radius = 0.0;
 };
 
-// RGB, 8 bits per channel, rows bottom-up as OpenGL gives them.
+// RGB, 8 bits per channel, rows top-down as PNG and ffmpeg take them.
 struct Image {
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> rgb;
   // The pixel at column x, row y counted from the top.
   const std::uint8_t* at(int x, int y) const {
-    return rgb.data() + (static_cast<std::size_t>(height - 1 - y) * width + x) * 3;
+    return rgb.data() + (static_cast<std::size_t>(y) * width + x) * 3;
   }
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "render/gl_context.hpp"
@@ -22,10 +23,9 @@ const Color kGridLine{0.62f, 0.63f, 0.62f};
 const Color kObstacle{0.85f, 0.08f, 0.06f};
 const Color kGoal{0.04f, 0.04f, 0.04f};
 const Color kStart{0.1f, 0.65f, 0.2f};
-const Color kPath{0.1f, 0.25f, 0.95f};
 const Color kBody{0.2f, 0.2f, 0.22f};
 const Color kRotor{0.95f, 0.55f, 0.1f};
-constexpr double kCoarseSphereMaxPx = 24.0;  // px, output image
+const Color kHalo{0.3f, 0.75f, 1.0f};
 
 // Model matrix of the unit cylinder stretched from a to b with this radius.
 Eigen::Matrix4d cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
@@ -42,44 +42,96 @@ Eigen::Matrix4d cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d
   return m;
 }
 
-Eigen::Matrix4d sphere_at(const Eigen::Vector3d& c, double r) {
-  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-  m.block<3, 3>(0, 0) *= r;
-  m.block<3, 1>(0, 3) = c;
-  return m;
-}
+// A framebuffer object with colour and depth renderbuffers.
+struct Target {
+  GLuint fbo = 0, color = 0, depth = 0;
+  void create(int w, int h, bool with_depth) {
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glGenRenderbuffers(1, &color);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    if (with_depth) {
+      glGenRenderbuffers(1, &depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, depth);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    }
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("OpenGL: cannot make a " + std::to_string(w) + "x" +
+                               std::to_string(h) + " framebuffer");
+    }
+  }
+};
 
 }  // namespace
 
 struct SceneRenderer::Gl {
-  GlContext context;
-  GLuint program = 0;
-  GLint u_view_projection = 0, u_eye = 0, u_light = 0, u_unlit = 0;
-  // llvmpipe is bound by triangle count: small spheres get the coarse mesh, which per-pixel
-  // lighting hides up to a radius of kCoarseSphereMaxPx on screen.
-  const Mesh sphere = unit_sphere(40, 24);
-  const Mesh coarse_sphere = unit_sphere(18, 10);
-  const Mesh cylinder = unit_cylinder(12);
-  GLuint vao = 0, vbo = 0, ebo = 0, flat_vao = 0, flat_vbo = 0;
-  std::size_t vbo_capacity = 0, ebo_capacity = 0;  // bytes
-  // This frame's solids, in world space: x y z nx ny nz r g b per vertex.
+  // All drawing goes to framebuffer objects, so OSMesa's own buffer stays tiny: it is copied
+  // out at every flush.
+  GlContext context{16, 16};
+  GLuint mesh_program = 0, sphere_program = 0;
+  struct Uniforms {
+    GLint view_projection = -1, eye = -1, forward = -1, up = -1, ortho = -1, light = -1;
+  } mesh_u, sphere_u;
+  GLint u_unlit = -1;
+  const Mesh cylinder = unit_cylinder(8, false);  // tubes and arms: their ends are hidden
+  const Mesh rotor = unit_cylinder(12, true);
+  Target scene, output;  // drawn at the supersampled size; box-filtered down to the image size
+  GLuint mesh_vao = 0, mesh_vbo = 0, mesh_ebo = 0, flat_vao = 0, flat_vbo = 0;
+  GLuint sphere_vao = 0, sphere_vbo = 0;
+  std::size_t mesh_vbo_capacity = 0, mesh_ebo_capacity = 0, sphere_vbo_capacity = 0;  // bytes
+  // This frame's meshes, in world space: x y z nx ny nz r g b per vertex.
   std::vector<float> vertices;
   std::vector<std::uint32_t> indices;
+  // This frame's spheres: x y z radius r g b a each; translucent ones apart, drawn last.
+  std::vector<float> spheres, translucent;
 
-  Gl(int w, int h) : context(w, h) {
-    program = build_phong_program();
-    u_view_projection = glGetUniformLocation(program, "u_view_projection");
-    u_eye = glGetUniformLocation(program, "u_eye");
-    u_light = glGetUniformLocation(program, "u_light_dir");
-    u_unlit = glGetUniformLocation(program, "u_unlit");
-    glGenVertexArrays(1, &vao);
-    glGenBuffers(1, &vbo);
-    glGenBuffers(1, &ebo);
-    glGenVertexArrays(1, &flat_vao);
-    glGenBuffers(1, &flat_vbo);
+  static Uniforms uniforms(GLuint program) {
+    Uniforms u;
+    u.view_projection = glGetUniformLocation(program, "u_view_projection");
+    u.eye = glGetUniformLocation(program, "u_eye");
+    u.forward = glGetUniformLocation(program, "u_forward");
+    u.up = glGetUniformLocation(program, "u_up");
+    u.ortho = glGetUniformLocation(program, "u_ortho");
+    u.light = glGetUniformLocation(program, "u_light_dir");
+    return u;
   }
 
-  // Queues a unit mesh placed by `model`; flush() draws everything queued.
+  Gl(int w, int h, int s) {
+    mesh_program = build_phong_program();
+    sphere_program = build_sphere_program();
+    mesh_u = uniforms(mesh_program);
+    sphere_u = uniforms(sphere_program);
+    u_unlit = glGetUniformLocation(mesh_program, "u_unlit");
+    glGenVertexArrays(1, &mesh_vao);
+    glGenBuffers(1, &mesh_vbo);
+    glGenBuffers(1, &mesh_ebo);
+    glGenVertexArrays(1, &flat_vao);
+    glGenBuffers(1, &flat_vbo);
+    glGenVertexArrays(1, &sphere_vao);
+    glGenBuffers(1, &sphere_vbo);
+    scene.create(w * s, h * s, true);
+    output = s == 1 ? scene : Target{};
+    if (s != 1) output.create(w, h, false);
+  }
+
+  void set_camera(GLuint program, const Uniforms& u, const Camera& cam) {
+    glUseProgram(program);
+    const Eigen::Matrix4f vp = cam.view_projection().cast<float>();
+    const Eigen::Vector3f eye = cam.eye.cast<float>(), forward = cam.forward().cast<float>(),
+                          up = cam.up().cast<float>();
+    const Eigen::Vector3f light = Eigen::Vector3f(0.6f, -0.9f, 1.6f).normalized();
+    glUniformMatrix4fv(u.view_projection, 1, GL_FALSE, vp.data());
+    glUniform3fv(u.eye, 1, eye.data());
+    glUniform3fv(u.forward, 1, forward.data());
+    if (u.up >= 0) glUniform3fv(u.up, 1, up.data());
+    glUniform1i(u.ortho, cam.orthographic ? 1 : 0);
+    glUniform3fv(u.light, 1, light.data());
+  }
+
+  // Queues a unit mesh placed by `model`; draw_meshes() draws everything queued.
   void add(const Mesh& mesh, const Eigen::Matrix4d& model, const Color& color) {
     const Eigen::Matrix3d linear = model.block<3, 3>(0, 0);
     const Eigen::Matrix3d normal = linear.inverse().transpose();
@@ -95,6 +147,16 @@ struct SceneRenderer::Gl {
     for (std::uint32_t index : mesh.indices) indices.push_back(base + index);
   }
 
+  // Queues a sphere; one whose inside holds the eye is left out (it would fill the screen).
+  void add_sphere(const Camera& cam, const Eigen::Vector3d& c, double r, const Color& color,
+                  float alpha = 1.0f) {
+    if (!cam.orthographic && (c - cam.eye).norm() <= r * 1.001) return;
+    std::vector<float>& out = alpha < 1.0f ? translucent : spheres;
+    for (double v : {c.x(), c.y(), c.z(), r}) out.push_back(static_cast<float>(v));
+    for (int k = 0; k < 3; ++k) out.push_back(color[k]);
+    out.push_back(alpha);
+  }
+
   // Reuses the buffer's storage while it is big enough: fresh storage every frame cost more in
   // page faults than the drawing itself.
   static void upload(GLenum target, const void* data, std::size_t bytes, std::size_t& capacity) {
@@ -105,13 +167,15 @@ struct SceneRenderer::Gl {
     glBufferSubData(target, 0, static_cast<GLsizeiptr>(bytes), data);
   }
 
-  void flush() {
-    glBindVertexArray(vao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo);
-    upload(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(float), vbo_capacity);
+  void draw_meshes() {
+    if (indices.empty()) return;
+    glUseProgram(mesh_program);
+    glBindVertexArray(mesh_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ebo);
+    upload(GL_ARRAY_BUFFER, vertices.data(), vertices.size() * sizeof(float), mesh_vbo_capacity);
     upload(GL_ELEMENT_ARRAY_BUFFER, indices.data(), indices.size() * sizeof(std::uint32_t),
-           ebo_capacity);
+           mesh_ebo_capacity);
     for (GLuint a = 0; a < 3; ++a) {
       glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float),
                             reinterpret_cast<void*>(3 * a * sizeof(float)));
@@ -121,6 +185,46 @@ struct SceneRenderer::Gl {
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
     vertices.clear();
     indices.clear();
+  }
+
+  // One instanced draw: four corners of a quad per sphere.
+  void draw_spheres(const std::vector<float>& data) {
+    if (data.empty()) return;
+    glUseProgram(sphere_program);
+    glBindVertexArray(sphere_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, sphere_vbo);
+    upload(GL_ARRAY_BUFFER, data.data(), data.size() * sizeof(float), sphere_vbo_capacity);
+    for (GLuint a = 0; a < 2; ++a) {
+      glVertexAttribPointer(a, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float),
+                            reinterpret_cast<void*>(4 * a * sizeof(float)));
+      glEnableVertexAttribArray(a);
+      glVertexAttribDivisor(a, 1);
+    }
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(data.size() / 8));
+  }
+
+  // Translucent spheres back to front, over everything opaque, without hiding what is behind
+  // one another.
+  void draw_translucent(const Camera& cam) {
+    const std::size_t n = translucent.size() / 8;
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    auto depth = [&](std::size_t i) {
+      const Eigen::Vector3d c(translucent[8 * i], translucent[8 * i + 1], translucent[8 * i + 2]);
+      return (c - cam.eye).dot(cam.forward());
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return depth(a) > depth(b); });
+    std::vector<float> sorted;
+    for (std::size_t i : order) {
+      sorted.insert(sorted.end(), translucent.begin() + 8 * i, translucent.begin() + 8 * i + 8);
+    }
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    draw_spheres(sorted);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
 
   // Flat-coloured primitives (the ground and its 1-pixel grid lines) from world points.
@@ -136,6 +240,7 @@ struct SceneRenderer::Gl {
     glDrawArrays(mode, 0, static_cast<GLsizei>(points.size() / 3));
   }
   void draw_ground(const Bounds& b, double spacing) {
+    glUseProgram(mesh_program);
     const double z = b.min.z();
     std::vector<float> quad;
     for (int k : {0, 1, 2, 0, 2, 3}) {
@@ -173,92 +278,99 @@ struct SceneRenderer::Gl {
 };
 
 SceneRenderer::SceneRenderer(const RenderParams& params) : params_(params) {
-  if (params.width <= 0 || params.height <= 0 || params.supersample < 1 ||
-      !(params.grid_spacing > 0)) {
-    throw std::runtime_error("render: width, height, supersample and grid spacing must be > 0");
+  if (params.width <= 0 || params.height <= 0 || !(params.grid_spacing > 0)) {
+    throw std::runtime_error("render: width, height and grid spacing must be > 0");
   }
-  gl_ = std::make_unique<Gl>(params.width * params.supersample, params.height * params.supersample);
+  if (params.supersample != 1 && params.supersample != 2) {
+    throw std::runtime_error("render: supersample must be 1 or 2");
+  }
+  gl_ = std::make_unique<Gl>(params.width, params.height, params.supersample);
 }
 
 SceneRenderer::~SceneRenderer() = default;
 
-Camera SceneRenderer::camera(const Bounds& bounds) const {
-  return fixed_camera(bounds, static_cast<double>(params_.width) / params_.height,
-                      params_.fov_y_deg);
+Camera SceneRenderer::camera(const Bounds& bounds, const CameraTarget& target) const {
+  return make_camera(params_.camera, bounds, static_cast<double>(params_.width) / params_.height,
+                     target);
 }
 
-Image SceneRenderer::render(const Scene& scene) {
+Image SceneRenderer::render(const Scene& scene, const CameraTarget& target) {
+  return render(scene, camera(scene.bounds, target));
+}
+
+Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   Gl& gl = *gl_;
   const int s = params_.supersample, w = params_.width * s, h = params_.height * s;
-  gl.context.make_current(w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl.scene.fbo);
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glClearColor(kSky.x(), kSky.y(), kSky.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(gl.program);
+  gl.set_camera(gl.mesh_program, gl.mesh_u, cam);
+  gl.set_camera(gl.sphere_program, gl.sphere_u, cam);
 
-  const Camera cam = camera(scene.bounds);
-  const Eigen::Matrix4f vp = cam.view_projection().cast<float>();
-  const Eigen::Vector3f eye = cam.eye.cast<float>();
-  const Eigen::Vector3f light = Eigen::Vector3f(0.6f, -0.9f, 1.6f).normalized();
-  glUniformMatrix4fv(gl.u_view_projection, 1, GL_FALSE, vp.data());
-  glUniform3fv(gl.u_eye, 1, eye.data());
-  glUniform3fv(gl.u_light, 1, light.data());
-
-  gl.draw_ground(scene.bounds, params_.grid_spacing);
-  // Pixels per metre at unit distance, for the level of detail of spheres.
-  const double px_per_m = cam.projection(1, 1) * params_.height / 2;
-  auto add_sphere = [&](const Eigen::Vector3d& c, double r, const Color& color) {
-    const double radius_px = r * px_per_m / std::max((c - cam.eye).norm(), 1e-6);
-    gl.add(radius_px > kCoarseSphereMaxPx ? gl.sphere : gl.coarse_sphere, sphere_at(c, r), color);
-  };
   for (std::size_t i = 0; i < scene.obstacle_centers.size(); ++i) {
-    add_sphere(scene.obstacle_centers[i], scene.obstacle_radii[i], kObstacle);
+    gl.add_sphere(cam, scene.obstacle_centers[i], scene.obstacle_radii[i], kObstacle);
   }
-  add_sphere(scene.goal, scene.goal_radius, kGoal);
-  add_sphere(scene.start, params_.start_radius, kStart);
-  const auto& path = scene.trajectory;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    if ((path[i] - path[i - 1]).norm() < 1e-9) continue;
-    gl.add(gl.cylinder, cylinder_between(path[i - 1], path[i], params_.path_radius), kPath);
+  for (const Eigen::Vector3d& g : scene.goals) gl.add_sphere(cam, g, scene.goal_radius, kGoal);
+  for (const Eigen::Vector3d& p : scene.starts) gl.add_sphere(cam, p, params_.start_radius, kStart);
+  const double tube = params_.path_radius;
+  for (const Path& path : scene.paths) {
+    const auto& p = path.points;
+    // Tubes without caps, with a sphere at every joint: round bends at a fraction of the cost.
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      gl.add_sphere(cam, p[i], tube, path.color);
+      if (i > 0 && (p[i] - p[i - 1]).norm() > 1e-9) {
+        gl.add(gl.cylinder, cylinder_between(p[i - 1], p[i], tube), path.color);
+      }
+    }
   }
   if (scene.show_vehicle) {
     // Upright, heading along the horizontal velocity: a body, four arms, four rotor discs.
     const Eigen::Vector3d p = scene.vehicle_position, v = scene.vehicle_velocity;
     const double r = scene.vehicle_radius;
     const double yaw = std::hypot(v.x(), v.y()) > 1e-6 ? std::atan2(v.y(), v.x()) : 0.0;
-    add_sphere(p, 0.35 * r, kBody);
+    gl.add_sphere(cam, p, 0.35 * r, kBody);
     for (int k = 0; k < 4; ++k) {
       const double a = yaw + (0.25 + 0.5 * k) * 3.14159265358979323846;
       const Eigen::Vector3d tip = p + 0.8 * r * Eigen::Vector3d(std::cos(a), std::sin(a), 0);
       gl.add(gl.cylinder, cylinder_between(p, tip, 0.06 * r), kBody);
-      gl.add(gl.cylinder, cylinder_between(tip, tip + Eigen::Vector3d(0, 0, 0.08 * r), 0.4 * r),
+      gl.add(gl.rotor, cylinder_between(tip, tip + Eigen::Vector3d(0, 0, 0.08 * r), 0.4 * r),
              kRotor);
     }
+    if (scene.halo_radius > 0) gl.add_sphere(cam, p, scene.halo_radius, kHalo, params_.halo_alpha);
   }
-  gl.flush();
-  glFinish();
+  gl.draw_spheres(gl.spheres);
+  gl.spheres.clear();
+  gl.draw_meshes();
+  // Last of the opaque things: where solids cover it, the depth test rejects its pixels before
+  // they are shaded (spheres write their depth per pixel, which rules that out for them).
+  gl.draw_ground(scene.bounds, params_.grid_spacing);
+  gl.draw_translucent(cam);
+  gl.translucent.clear();
 
-  // Box filter s x s blocks down to the output size, rounding to nearest: deterministic.
+  // 2x2 box filter: at exactly half the size, each bilinear sample falls on the corner shared by
+  // four source pixels and weighs them equally. The destination rows are flipped, so the pixels
+  // come back top-down, ready for PNG and ffmpeg.
+  const int ow = params_.width, oh = params_.height;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.scene.fbo);
+  if (s != 1) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.output.fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, oh, ow, 0, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.output.fbo);
+  }
   Image image;
-  image.width = params_.width;
-  image.height = params_.height;
-  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
-  const std::uint8_t* src = gl.context.pixels().data();
-  const int n = s * s;
-  std::vector<int> sums(static_cast<std::size_t>(image.width) * 4);
-  for (int y = 0; y < image.height; ++y) {
-    std::fill(sums.begin(), sums.end(), n / 2);
-    // Row by row, so the inner loop runs over contiguous memory.
-    for (int dy = 0; dy < s; ++dy) {
-      const std::uint8_t* row = src + static_cast<std::size_t>(y * s + dy) * w * 4;
-      for (int x = 0; x < w; ++x) {
-        for (int c = 0; c < 4; ++c) sums[(x / s) * 4 + c] += row[x * 4 + c];
-      }
-    }
-    std::uint8_t* out = image.rgb.data() + static_cast<std::size_t>(y) * image.width * 3;
-    for (int x = 0; x < image.width; ++x) {
-      for (int c = 0; c < 3; ++c) out[x * 3 + c] = static_cast<std::uint8_t>(sums[x * 4 + c] / n);
+  image.width = ow;
+  image.height = oh;
+  image.rgb.resize(static_cast<std::size_t>(ow) * oh * 3);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, ow, oh, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
+  if (s == 1) {
+    // Not flipped by a blit: flip here.
+    const std::size_t stride = static_cast<std::size_t>(ow) * 3;
+    for (int y = 0; y < oh / 2; ++y) {
+      std::uint8_t* a = image.rgb.data() + y * stride;
+      std::swap_ranges(a, a + stride, image.rgb.data() + (oh - 1 - y) * stride);
     }
   }
   return image;

@@ -9,7 +9,24 @@
 namespace quadplan::render {
 namespace {
 
-const char* const kVertex = R"(#version 330 core
+// Shared by both fragment shaders. The light comes from above and to the side of the camera, so
+// highlights sit off the spheres' centres and the projected centre keeps the object's own
+// colour. Orthographic views look along u_forward everywhere.
+const char* const kLighting = R"(
+uniform vec3 u_eye;
+uniform vec3 u_forward;
+uniform int u_ortho;
+uniform vec3 u_light_dir;
+vec3 view_dir(vec3 p) { return u_ortho == 1 ? u_forward : normalize(p - u_eye); }
+vec3 phong(vec3 color, vec3 n, vec3 dir) {
+  vec3 l = normalize(u_light_dir);
+  float diffuse = max(dot(n, l), 0.0);
+  float specular = diffuse > 0.0 ? pow(max(dot(n, normalize(l - dir)), 0.0), 32.0) : 0.0;
+  return min(color * (0.3 + 0.7 * diffuse) + vec3(0.3) * specular, vec3(1.0));
+}
+)";
+
+const char* const kMeshVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_color;
@@ -25,32 +42,75 @@ void main() {
 }
 )";
 
-// The light comes from above and to the side of the camera, so highlights sit off the
-// spheres' centres and the projected centre keeps the object's own colour.
-const char* const kFragment = R"(#version 330 core
+const char* const kMeshFragment = R"(
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_color;
-uniform vec3 u_eye;
-uniform vec3 u_light_dir;
 uniform int u_unlit;
 out vec4 frag_color;
 void main() {
   if (u_unlit == 1) { frag_color = vec4(v_color, 1.0); return; }
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
-  vec3 l = normalize(u_light_dir);
-  vec3 v = normalize(u_eye - v_world);
-  float diffuse = max(dot(n, l), 0.0);
-  float specular = diffuse > 0.0 ? pow(max(dot(n, normalize(l + v)), 0.0), 32.0) : 0.0;
-  vec3 c = v_color * (0.3 + 0.7 * diffuse) + vec3(0.3) * specular;
-  frag_color = vec4(min(c, vec3(1.0)), 1.0);
+  frag_color = vec4(phong(v_color, n, view_dir(v_world)), 1.0);
 }
 )";
 
-unsigned int compile(GLenum type, const char* source) {
+// The quad lies in the plane through the centre facing the eye. Under perspective the tangent
+// cone from the eye cuts that plane in a circle of radius r d / sqrt(d^2 - r^2), wider than r.
+const char* const kSphereVertex = R"(#version 330 core
+layout(location = 0) in vec4 a_sphere;
+layout(location = 1) in vec4 a_color;
+uniform mat4 u_view_projection;
+uniform vec3 u_eye;
+uniform vec3 u_forward;
+uniform vec3 u_up;
+uniform int u_ortho;
+out vec3 v_point;
+flat out vec4 v_sphere;
+flat out vec4 v_color;
+void main() {
+  vec3 c = a_sphere.xyz;
+  float r = a_sphere.w;
+  vec3 w = u_ortho == 1 ? -u_forward : normalize(u_eye - c);
+  vec3 right = normalize(cross(u_up, w));
+  vec3 up = cross(w, right);
+  float d2 = dot(u_eye - c, u_eye - c);
+  float half_size = u_ortho == 1 ? r : r * sqrt(d2 / max(d2 - r * r, 1e-6 * d2));
+  vec2 corner = vec2(float(gl_VertexID & 1), float((gl_VertexID >> 1) & 1)) * 2.0 - 1.0;
+  v_point = c + 1.01 * half_size * (corner.x * right + corner.y * up);
+  v_sphere = a_sphere;
+  v_color = a_color;
+  gl_Position = u_view_projection * vec4(v_point, 1.0);
+}
+)";
+
+// The view ray through this pixel, from the quad's point (close to the sphere, so the quadratic
+// keeps its precision in single floats), meets the sphere at its nearer root.
+const char* const kSphereFragment = R"(
+in vec3 v_point;
+flat in vec4 v_sphere;
+flat in vec4 v_color;
+uniform mat4 u_view_projection;
+out vec4 frag_color;
+void main() {
+  vec3 dir = view_dir(v_point);
+  vec3 oc = v_point - v_sphere.xyz;
+  float b = dot(oc, dir);
+  float h = b * b - (dot(oc, oc) - v_sphere.w * v_sphere.w);
+  if (h < 0.0) discard;
+  vec3 p = v_point + (-b - sqrt(h)) * dir;
+  vec3 n = (p - v_sphere.xyz) / v_sphere.w;
+  frag_color = vec4(phong(v_color.rgb, n, dir), v_color.a);
+  vec4 clip = u_view_projection * vec4(p, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+}
+)";
+
+unsigned int compile(GLenum type, const std::string& source) {
   const GLuint shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
   glCompileShader(shader);
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -62,12 +122,11 @@ unsigned int compile(GLenum type, const char* source) {
   return shader;
 }
 
-}  // namespace
-
-unsigned int build_phong_program() {
+unsigned int link(const std::string& vertex_source, const std::string& fragment_body) {
   const GLuint program = glCreateProgram();
-  const GLuint vertex = compile(GL_VERTEX_SHADER, kVertex);
-  const GLuint fragment = compile(GL_FRAGMENT_SHADER, kFragment);
+  const GLuint vertex = compile(GL_VERTEX_SHADER, vertex_source);
+  const GLuint fragment =
+      compile(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") + kLighting + fragment_body);
   glAttachShader(program, vertex);
   glAttachShader(program, fragment);
   glLinkProgram(program);
@@ -81,6 +140,16 @@ unsigned int build_phong_program() {
     throw std::runtime_error(std::string("GLSL link error: ") + log);
   }
   return program;
+}
+
+}  // namespace
+
+unsigned int build_phong_program() {
+  return link(kMeshVertex, kMeshFragment);
+}
+
+unsigned int build_sphere_program() {
+  return link(kSphereVertex, kSphereFragment);
 }
 
 }  // namespace quadplan::render

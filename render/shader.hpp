@@ -1,11 +1,14 @@
-// The one GLSL program every object is drawn with: Phong lighting, or flat colour for lines.
-// Vertices come in world space with a colour each (attributes 0 position, 1 normal, 2 colour),
-// so a whole frame's solids go in one draw call: llvmpipe's cost per call dominated otherwise.
+// The two GLSL programs: Phong-lit meshes (or flat colour for lines), and sphere impostors.
+// Mesh vertices come in world space with a colour each (attributes 0 position, 1 normal,
+// 2 colour), so a whole frame's solids go in one draw call: llvmpipe's cost per call dominated
+// otherwise. Spheres are one camera-facing quad each (instanced: attribute 0 centre and radius,
+// 1 colour with alpha), ray-cast per pixel: llvmpipe's cost was in the triangles of meshed spheres.
 #pragma once
 
 namespace quadplan::render {
 
-// Compiles and links the program; throws std::runtime_error with the GLSL log on failure.
+// Both throw std::runtime_error with the GLSL log on failure.
 unsigned int build_phong_program();
+unsigned int build_sphere_program();
 
 }  // namespace quadplan::render

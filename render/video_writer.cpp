@@ -39,15 +39,16 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
   // A dead ffmpeg must give an error from fwrite, not kill this process.
   signal(SIGPIPE, SIG_IGN);
   std::ostringstream cmd;
-  // Frames arrive bottom-up as OpenGL wrote them: vflip puts them upright.
   cmd << "ffmpeg -nostdin -hide_banner -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << width
       << "x" << height << " -r " << fps << " -i - ";
   if (format == VideoFormat::kMp4) {
     // yuv420p needs even sizes; H.264 in MP4 for players everywhere.
-    cmd << "-vf " << quoted("vflip,pad=ceil(iw/2)*2:ceil(ih/2)*2")
-        << " -pix_fmt yuv420p -c:v libx264 -f mp4 ";
+    // veryfast: on rendered episodes x264's default (medium) was slower for files no smaller;
+    // ultrafast was ~1.4x faster for files 5x bigger.
+    cmd << "-vf " << quoted("pad=ceil(iw/2)*2:ceil(ih/2)*2")
+        << " -pix_fmt yuv420p -c:v libx264 -preset veryfast -f mp4 ";
   } else {
-    cmd << "-vf " << quoted("vflip,split[a][b];[a]palettegen[p];[b][p]paletteuse") << " -f gif ";
+    cmd << "-vf " << quoted("split[a][b];[a]palettegen[p];[b][p]paletteuse") << " -f gif ";
   }
   cmd << quoted(temp_.string()) << " 2>" << quoted(log_.string());
   pipe_ = popen(cmd.str().c_str(), "w");

@@ -4,10 +4,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
+#include "render/scene_renderer.hpp"
+#include "render/video_writer.hpp"
+#include "tools/render_command.hpp"
+#include "tools/runner.hpp"
 #include "world/random.hpp"
 #include "world/world.hpp"
 
@@ -143,6 +148,55 @@ void BM_RobustDecision(benchmark::State& state) {
   planner_decision(state, "{kind: robust, budget: " + std::to_string(state.range(0)) + "}");
 }
 BENCHMARK(BM_RobustDecision)->Arg(700)->Arg(7000)->Arg(21000)->Unit(benchmark::kMicrosecond);
+
+// One recorded episode of scenarios/moving.yaml with 48 random spheres plus its 2 placed ones
+// (50 obstacles), for the rendering benchmarks.
+const EpisodeResult& render_episode(Scenario& scenario) {
+  static Scenario s = moving_scene(48);
+  static const EpisodeResult episode = run_episode(s, 0);
+  scenario = s;
+  return episode;
+}
+
+// One 640x480 frame of that episode with its whole trajectory: drawing, anti-aliasing and
+// reading the pixels back, what a still or each video frame costs. Arg: supersampling per axis
+// (2, the default, anti-aliases; 1 shows what it costs). Real time: llvmpipe draws on threads.
+void BM_RenderFrame(benchmark::State& state) {
+  Scenario s;
+  const EpisodeResult& episode = render_episode(s);
+  render::RenderParams params;
+  params.supersample = static_cast<int>(state.range(0));
+  render::SceneRenderer renderer(params);
+  const render::Scene scene = episode_scene(s, episode, episode.steps);
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.render(scene).rgb.data());
+  state.counters["frames_per_s"] =
+      benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["obstacles"] = static_cast<double>(scene.obstacle_centers.size());
+}
+BENCHMARK(BM_RenderFrame)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A 20 s video at 30 fps (600 frames, 640x480) of that episode encoded to MP4 through ffmpeg,
+// start and finish of ffmpeg included: real time is 20 s, the target is <= 2 s. Arg: supersampling.
+void BM_RenderVideo(benchmark::State& state) {
+  Scenario s;
+  const EpisodeResult& episode = render_episode(s);
+  render::RenderParams params;
+  params.supersample = static_cast<int>(state.range(0));
+  render::SceneRenderer renderer(params);
+  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-video.mp4";
+  constexpr int kFrames = 600;
+  for (auto _ : state) {
+    render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
+    for (int i = 0; i < kFrames; ++i) {
+      writer.add_frame(renderer.render(episode_scene(s, episode, i % (episode.steps + 1))));
+    }
+    writer.finish();
+  }
+  std::filesystem::remove(path);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderVideo)->Arg(2)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace quadplan

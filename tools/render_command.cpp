@@ -16,24 +16,6 @@ namespace quadplan {
 namespace fs = std::filesystem;
 namespace {
 
-// The scene at decision `k`: obstacles where they were then, the path up to there.
-render::Scene scene_at(const Scenario& scenario, const EpisodeResult& e, int k) {
-  render::Scene s;
-  s.bounds = scenario.world.bounds;
-  const std::size_t n = e.obstacle_radii.size();
-  s.obstacle_centers.assign(e.obstacle_centers.begin() + k * n,
-                            e.obstacle_centers.begin() + (k + 1) * n);
-  s.obstacle_radii = e.obstacle_radii;
-  s.start = e.start;
-  s.goal = e.goal;
-  s.goal_radius = scenario.task.goal_tolerance;
-  for (int i = 0; i <= k; ++i) s.trajectory.push_back(e.trajectory[i].position);
-  s.vehicle_position = e.trajectory[k].position;
-  s.vehicle_velocity = e.trajectory[k].velocity;
-  s.vehicle_radius = scenario.vehicle.radius;
-  return s;
-}
-
 std::optional<render::VideoFormat> video_format(const std::string& name) {
   if (name == "mp4") return render::VideoFormat::kMp4;
   if (name == "gif") return render::VideoFormat::kGif;
@@ -41,6 +23,24 @@ std::optional<render::VideoFormat> video_format(const std::string& name) {
 }
 
 }  // namespace
+
+render::Scene episode_scene(const Scenario& scenario, const EpisodeResult& e, int k) {
+  render::Scene s;
+  s.bounds = scenario.world.bounds;
+  const std::size_t n = e.obstacle_radii.size();
+  s.obstacle_centers.assign(e.obstacle_centers.begin() + k * n,
+                            e.obstacle_centers.begin() + (k + 1) * n);
+  s.obstacle_radii = e.obstacle_radii;
+  s.starts = {e.start};
+  s.goals = {e.goal};
+  s.goal_radius = scenario.task.goal_tolerance;
+  s.paths.emplace_back();
+  for (int i = 0; i <= k; ++i) s.paths[0].points.push_back(e.trajectory[i].position);
+  s.vehicle_position = e.trajectory[k].position;
+  s.vehicle_velocity = e.trajectory[k].velocity;
+  s.vehicle_radius = scenario.vehicle.radius;
+  return s;
+}
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   CLI::App* cmd = app.add_subcommand("render", "simulate one episode and draw it (PNG, video)");
@@ -59,7 +59,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
 
 int command_render(const RenderArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, args.sets);
-  make_planner(scenario.planner);  // reject a bad planner section before anything runs
+  make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
   const fs::path out =
       args.out.empty() ? fs::path("out") / (scenario.name + "-render") : fs::path(args.out);
   const EpisodeResult episode = run_episode(scenario, args.episode);
@@ -75,13 +75,13 @@ int command_render(const RenderArgs& args) {
     const double fps = args.fps > 0 ? args.fps : scenario.task.decision_rate;
     render::VideoWriter writer(video, *format, args.width, args.height, fps);
     for (int k = 0; k <= episode.steps; ++k) {
-      writer.add_frame(renderer.render(scene_at(scenario, episode, k)));
+      writer.add_frame(renderer.render(episode_scene(scenario, episode, k)));
     }
     writer.finish();
     std::cout << "video in " << video.string() << "\n";
   }
   const fs::path png = out / (stem + ".png");
-  render::write_png(png, renderer.render(scene_at(scenario, episode, episode.steps)));
+  render::write_png(png, renderer.render(episode_scene(scenario, episode, episode.steps)));
   std::cout << "image in " << png.string() << " (" << outcome_name(episode.outcome) << " after "
             << episode.steps << " decisions)\n";
   return 0;

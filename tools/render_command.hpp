@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "agents/scenario.hpp"
+#include "render/scene.hpp"
+#include "tools/runner.hpp"
+
 namespace quadplan {
 
 struct RenderArgs {
@@ -17,6 +21,10 @@ struct RenderArgs {
   double fps = 0.0;            // frames/s of the video; 0: the scenario's decision rate
   std::vector<std::string> sets;
 };
+
+// The scene at decision `k` of a recorded episode: obstacles where they were then, the path up to
+// there, the vehicle at that decision.
+render::Scene episode_scene(const Scenario& scenario, const EpisodeResult& episode, int k);
 
 // Registers the `render` subcommand, filling `args` when parsed.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);

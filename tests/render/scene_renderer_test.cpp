@@ -13,11 +13,12 @@ Scene known_scene() {
   Scene s;
   s.obstacle_centers = {{3.0, 2.0, 4.0}};
   s.obstacle_radii = {1.5};
-  s.start = {-6.0, -6.0, 2.0};
-  s.goal = {6.0, -4.0, 3.0};
+  s.starts = {{-6.0, -6.0, 2.0}};
+  s.goals = {{6.0, -4.0, 3.0}};
   s.goal_radius = 0.6;
-  for (int i = 0; i <= 20; ++i) s.trajectory.push_back({-6.0 + 0.4 * i, -6.0, 2.0});
-  s.vehicle_position = s.trajectory.back();
+  s.paths.emplace_back();
+  for (int i = 0; i <= 20; ++i) s.paths[0].points.push_back({-6.0 + 0.4 * i, -6.0, 2.0});
+  s.vehicle_position = s.paths[0].points.back();
   s.vehicle_velocity = {1.0, 0.0, 0.0};
   return s;
 }
@@ -69,13 +70,13 @@ TEST_F(SceneRendererTest, ObstacleCentreIsRed) {
 }
 
 TEST_F(SceneRendererTest, GoalIsDark) {
-  const Rgb c = pixel(*image_, project(known_scene().goal));
+  const Rgb c = pixel(*image_, project(known_scene().goals[0]));
   EXPECT_LT(std::max({c.r, c.g, c.b}), 60);
 }
 
 TEST_F(SceneRendererTest, TrajectoryMidpointIsBlue) {
   const Scene s = known_scene();
-  const Eigen::Vector3d mid = (s.trajectory.front() + s.trajectory.back()) / 2;
+  const Eigen::Vector3d mid = (s.paths[0].points.front() + s.paths[0].points.back()) / 2;
   const Rgb c = pixel(*image_, project(mid));
   EXPECT_GT(c.b, c.r + 40);
   EXPECT_GT(c.b, c.g + 40);

@@ -33,9 +33,10 @@ Scene moving_scene(int k) {
   Scene s;
   s.obstacle_centers = {{2.0, 0.5 * k - 2.0, 3.0}};
   s.obstacle_radii = {1.0};
-  s.goal = {6.0, 6.0, 3.0};
-  for (int i = 0; i <= k; ++i) s.trajectory.push_back({-6.0 + i, -6.0 + i, 2.0});
-  s.vehicle_position = s.trajectory.back();
+  s.goals = {{6.0, 6.0, 3.0}};
+  s.paths.emplace_back();
+  for (int i = 0; i <= k; ++i) s.paths[0].points.push_back({-6.0 + i, -6.0 + i, 2.0});
+  s.vehicle_position = s.paths[0].points.back();
   return s;
 }
 
