@@ -126,6 +126,7 @@ int greedy_action(const Model& model, const EncodedObservation& row) {
 
 int train_dqn(TrainSetup& setup) {
   const DqnParams params = read_params(setup.params, setup.options.steps);
+  prepare_output(setup);
   NetSpec spec;
   spec.algo = "dqn";
   spec.net = setup.options.net;

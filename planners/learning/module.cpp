@@ -114,6 +114,12 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
   return checkpoint;
 }
 
+void prepare_output(const TrainSetup& setup) {
+  fs::create_directories(setup.out);
+  std::ofstream resolved(setup.out / "scenario.yaml");
+  resolved << resolved_yaml(setup.scenario) << "\n";
+}
+
 namespace {
 
 ConfigNode read_params(const std::vector<std::string>& params) {
@@ -161,11 +167,6 @@ int train(const TrainOptions& options) {
   } else if (fs::exists(setup.out) && !fs::is_empty(setup.out)) {
     throw InputError(setup.out.string() +
                      ": output folder exists and is not empty (use --resume to continue)");
-  }
-  fs::create_directories(setup.out);
-  {
-    std::ofstream resolved(setup.out / "scenario.yaml");
-    resolved << resolved_yaml(setup.scenario) << "\n";
   }
   // One intra-op thread: results do not depend on the machine, and environments use the cores.
   torch::set_num_threads(1);

@@ -80,6 +80,7 @@ struct Slot {
 
 int train_ppo(TrainSetup& setup) {
   const PpoParams params = read_params(setup.params, setup.options.steps);
+  prepare_output(setup);
   NetSpec spec;
   spec.algo = "ppo";
   spec.net = setup.options.net;

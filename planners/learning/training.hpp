@@ -21,6 +21,10 @@ struct TrainSetup {
   ConfigNode params;  // the --param values as a map; each algorithm reads and finishes it
 };
 
+// Creates the output folder and writes scenario.yaml: trainers call it once their parameters
+// have been read, so bad input leaves nothing behind.
+void prepare_output(const TrainSetup& setup);
+
 // Training episodes come from a seed stream of their own, so a model never trains on the
 // episodes `quadplan run` evaluates it on.
 std::uint64_t training_episode_seed(std::uint64_t seed, std::uint64_t index);
