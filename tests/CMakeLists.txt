@@ -33,6 +33,8 @@ quadplan_test(render_scene_renderer_test render/scene_renderer_test.cpp quadplan
 quadplan_test(render_video_writer_test render/video_writer_test.cpp quadplan_render)
 quadplan_test(tools_render_cli_test tools/render_cli_test.cpp quadplan_app)
 if(QUADPLAN_LEARNING)
-  # The only test binary linking libtorch (its start-up costs about a second).
+  # The only test binary linking libtorch (its start-up costs about a second); the CLI tests
+  # reach the module through the quadplan binary.
   quadplan_test(planners_learning_test planners/learning/learning_test.cpp quadplan_learning)
+  quadplan_test(tools_learning_cli_test tools/learning_cli_test.cpp quadplan_app)
 endif()

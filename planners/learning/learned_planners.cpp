@@ -163,20 +163,28 @@ class HybridPlanner final : public NetworkPlanner {
       out.features[a] = static_cast<float>(leaf.velocity()[a] / s.speed);
       out.features[3 + a] = static_cast<float>((now.goal[a] - p[a]) / s.distance);
     }
+    // Obstacles relative to the leaf once, then every ray against them.
+    const std::size_t n = now.obstacles.size();
+    offsets_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const ObstacleView& ob = now.obstacles[i];
+      const Eigen::Vector3d o = ob.center + ob.velocity * leaf.time() - p;
+      offsets_[i] = {o.cast<float>(), static_cast<float>(o.squaredNorm() - ob.radius * ob.radius)};
+    }
+    const auto max_range = static_cast<float>(s.range);
     for (std::size_t r = 0; r < directions_.size(); ++r) {
-      double range = s.range;
-      for (const ObstacleView& ob : now.obstacles) {
-        const Eigen::Vector3d center = ob.center + ob.velocity * leaf.time();
-        const Eigen::Vector3d offset = center - p;
-        const double along = offset.dot(directions_[r]);
-        const double miss2 = offset.squaredNorm() - along * along;
-        const double r2 = ob.radius * ob.radius;
-        if (miss2 > r2) continue;
-        const double hit = along - std::sqrt(r2 - miss2);
-        if (hit + 2.0 * std::sqrt(r2 - miss2) < 0.0) continue;  // behind the vehicle
-        range = std::min(range, std::max(0.0, hit));
+      const Eigen::Vector3f d = directions_[r].cast<float>();
+      float range = max_range;
+      for (const Offset& o : offsets_) {
+        const float along = o.offset.dot(d);
+        // |o + t d|^2 = r^2 has real roots when along^2 >= |o|^2 - r^2.
+        const float h2 = along * along - o.excess;
+        if (h2 < 0.0f) continue;
+        const float h = std::sqrt(h2);
+        if (along + h < 0.0f) continue;  // behind the vehicle
+        range = std::min(range, std::max(0.0f, along - h));
       }
-      out.features[kEgoFeatures + r] = static_cast<float>(range / s.range);
+      out.features[kEgoFeatures + r] = range / max_range;
     }
     out.tokens.clear();
     if (!loaded_.model.spec.uses_tokens()) return;
@@ -192,7 +200,12 @@ class HybridPlanner final : public NetworkPlanner {
 
   HybridParams params_;
   ModelView view_;
+  struct Offset {
+    Eigen::Vector3f offset;  // obstacle centre minus leaf position, m
+    float excess;            // |offset|^2 - radius^2
+  };
   std::vector<Eigen::Vector3d> directions_;
+  mutable std::vector<Offset> offsets_;
   std::vector<Leaf> leaves_;
   std::vector<EncodedObservation> rows_;
   std::vector<const EncodedObservation*> batch_;
