@@ -122,7 +122,10 @@ struct SceneRenderer::Gl {
     const Eigen::Matrix4f vp = cam.view_projection().cast<float>();
     const Eigen::Vector3f eye = cam.eye.cast<float>(), forward = cam.forward().cast<float>(),
                           up = cam.up().cast<float>();
-    const Eigen::Vector3f light = Eigen::Vector3f(0.6f, -0.9f, 1.6f).normalized();
+    // A light fixed to the camera, above it and to its right: whatever the view, highlights sit
+    // off the spheres' projected centres and no side that faces the camera is in shadow.
+    const Eigen::Vector3f right = forward.cross(up);
+    const Eigen::Vector3f light = (0.4f * right + 0.6f * up - 0.7f * forward).normalized();
     glUniformMatrix4fv(u.view_projection, 1, GL_FALSE, vp.data());
     glUniform3fv(u.eye, 1, eye.data());
     glUniform3fv(u.forward, 1, forward.data());

@@ -10,8 +10,8 @@ namespace quadplan::render {
 namespace {
 
 // Shared by both fragment shaders. The light comes from above and to the side of the camera, so
-// highlights sit off the spheres' centres and the projected centre keeps the object's own
-// colour. Orthographic views look along u_forward everywhere.
+// the projected centre of a sphere keeps the object's own colour. Orthographic views look along
+// u_forward everywhere.
 const char* const kLighting = R"(
 uniform vec3 u_eye;
 uniform vec3 u_forward;

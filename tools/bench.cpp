@@ -11,6 +11,7 @@
 #include "planners/registry.hpp"
 #include "render/scene_renderer.hpp"
 #include "render/video_writer.hpp"
+#include "tools/learning_loader.hpp"
 #include "tools/render_command.hpp"
 #include "tools/runner.hpp"
 #include "world/random.hpp"
@@ -148,6 +149,32 @@ void BM_RobustDecision(benchmark::State& state) {
   planner_decision(state, "{kind: robust, budget: " + std::to_string(state.range(0)) + "}");
 }
 BENCHMARK(BM_RobustDecision)->Arg(700)->Arg(7000)->Arg(21000)->Unit(benchmark::kMicrosecond);
+
+// Learned planners with the shipped models (scenarios/models/), through the learning module as
+// quadplan loads it. Torch allocates its tensors per call; these include that.
+void learned_decision(benchmark::State& state, const std::string& kind, const std::string& model,
+                      const std::string& extra = "") {
+  install_learned_planners();
+  const std::string path = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/models/" + model + ".pt";
+  try {
+    planner_decision(state, "{kind: " + kind + ", model: " + path + extra + "}");
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+BENCHMARK_CAPTURE(learned_decision, dqn_mlp, "dqn", "dqn-mlp")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, dqn_dueling, "dqn", "dqn-dueling")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, dqn_ego_attention, "dqn", "dqn-ego_attention")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, ppo_cnn, "ppo", "ppo-cnn")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, ppo_vae, "ppo", "ppo-vae")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, ppo_dueling, "ppo", "ppo-dueling")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, hybrid_d1, "hybrid", "dqn-mlp", ", depth: 1")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(learned_decision, hybrid_d2, "hybrid", "dqn-mlp", ", depth: 2")
+    ->Unit(benchmark::kMicrosecond);
 
 // One recorded episode of scenarios/moving.yaml with 48 random spheres plus its 2 placed ones
 // (50 obstacles), for the rendering benchmarks.

@@ -2,18 +2,21 @@
 #pragma once
 
 #include <mutex>
+#include <string>
 
 namespace quadplan {
 
 // Draws only when enabled and stderr is a terminal, so piped or logged output stays clean.
 class Progress {
  public:
-  explicit Progress(bool enabled);
-  // `done` of `total` episodes; safe to call from worker threads. Ends the line at the last one.
+  // `unit` names what is counted.
+  explicit Progress(bool enabled, std::string unit = "episodes");
+  // `done` of `total`; safe to call from worker threads. Ends the line at the last one.
   void update(int done, int total);
 
  private:
   bool enabled_;
+  std::string unit_;
   std::mutex mutex_;
 };
 

@@ -1,16 +1,22 @@
 #include "tools/render_command.hpp"
 
-#include <filesystem>
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
-#include "agents/scenario.hpp"
+#include "agents/config_node.hpp"
+#include "agents/quadrotor.hpp"
 #include "planners/registry.hpp"
 #include "render/png_writer.hpp"
-#include "render/scene_renderer.hpp"
 #include "render/video_writer.hpp"
-#include "tools/runner.hpp"
+#include "tools/progress.hpp"
+#include "world/obstacles.hpp"
+#include "world/world.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -22,68 +28,446 @@ std::optional<render::VideoFormat> video_format(const std::string& name) {
   return std::nullopt;
 }
 
+// One frame: the vehicle and the obstacles at that instant, and the last decision before it.
+struct Frame {
+  Eigen::Vector3d position, velocity;
+  std::vector<Eigen::Vector3d> obstacles;
+  int decision = 0;
+};
+
+std::vector<Frame> decision_frames(const EpisodeResult& e) {
+  std::vector<Frame> frames;
+  const std::size_t n = e.obstacle_radii.size();
+  for (int k = 0; k < static_cast<int>(e.trajectory.size()); ++k) {
+    frames.push_back(
+        {e.trajectory[k].position,
+         e.trajectory[k].velocity,
+         {e.obstacle_centers.begin() + k * n, e.obstacle_centers.begin() + (k + 1) * n},
+         k});
+  }
+  return frames;
+}
+
+// Replays the recorded actions in a fresh world built from the episode's seed, exactly as the
+// environment stepped it, keeping every physics step. The replay must meet every recorded
+// decision state: a mismatch (an edited scenario, another build's physics) is an error, not a
+// wrong video.
+std::vector<Frame> physics_frames(const Scenario& s, const EpisodeResult& e) {
+  World world(s.world, s.vehicle, s.sensor);
+  world.reset(make_layout(s.world, s.vehicle, e.seed));
+  const int per_decision =
+      static_cast<int>(std::lround(s.world.physics_rate / s.task.decision_rate));
+  std::vector<Frame> frames;
+  auto keep = [&](int decision) {
+    Frame f{world.vehicle().position, world.vehicle().velocity, {}, decision};
+    for (const Obstacle& o : world.obstacles()) f.obstacles.push_back(o.center);
+    frames.push_back(std::move(f));
+  };
+  keep(0);
+  for (int k = 0; k < e.steps; ++k) {
+    const Eigen::Vector3d accel = s.vehicle.beta * action_direction(e.trajectory[k].action);
+    for (int i = 0; i < per_decision; ++i) {
+      world.step(accel);
+      keep(k);
+      // The environment stops stepping at the end of the episode, mid-decision if need be.
+      if (world.vehicle_collides() || !world.vehicle_in_bounds() ||
+          (world.vehicle().position - e.goal).norm() <= s.task.goal_tolerance) {
+        break;
+      }
+    }
+    frames.back().decision = k + 1;
+    if ((frames.back().position - e.trajectory[k + 1].position).norm() > 1e-6) {
+      throw InputError("episode " + std::to_string(e.index) + ": decision " +
+                       std::to_string(k + 1) +
+                       ": replaying the recorded actions does not reach the recorded position; "
+                       "was the scenario changed after the run?");
+    }
+  }
+  return frames;
+}
+
+render::Scene frame_scene(const Scenario& s, const EpisodeResult& e, const Frame& f, bool halo) {
+  render::Scene scene;
+  scene.bounds = s.world.bounds;
+  scene.obstacle_centers = f.obstacles;
+  scene.obstacle_radii = e.obstacle_radii;
+  scene.starts = {e.start};
+  scene.goals = {e.goal};
+  scene.goal_radius = s.task.goal_tolerance;
+  scene.paths.emplace_back();
+  auto& path = scene.paths[0].points;
+  for (int i = 0; i <= f.decision; ++i) path.push_back(e.trajectory[i].position);
+  if ((path.back() - f.position).norm() > 1e-9) path.push_back(f.position);
+  scene.vehicle_position = f.position;
+  scene.vehicle_velocity = f.velocity;
+  scene.vehicle_radius = s.vehicle.radius;
+  // The clearance counts from the vehicle's surface: an obstacle inside the halo is closer than
+  // the safety distance.
+  if (halo) scene.halo_radius = s.vehicle.radius + s.task.safety_distance;
+  return scene;
+}
+
+// Distinct hues, none of them the obstacles' red, the goals' black or the start's green.
+const Eigen::Vector3f kPalette[] = {
+    {0.10f, 0.25f, 0.95f}, {1.00f, 0.50f, 0.05f}, {0.58f, 0.40f, 0.74f}, {0.09f, 0.75f, 0.81f},
+    {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.74f, 0.74f, 0.13f}, {0.10f, 0.10f, 0.45f},
+    {0.40f, 0.60f, 1.00f}, {0.45f, 0.45f, 0.45f}};
+
+std::string episode_stem(int index) {
+  return "episode-" + std::to_string(index);
+}
+
+// --- Reading a run folder -------------------------------------------------------------------
+
+[[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
+  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+}
+
+std::vector<std::string> lines_of(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing (is this a quadplan run folder?)");
+  std::ifstream in(file);
+  if (!in) bad(file, 0, "cannot read");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+Eigen::Vector3d vector_field(const nlohmann::json& j, const char* key, const fs::path& file,
+                             int line) {
+  if (!j.contains(key)) bad(file, line, std::string(key) + ": missing");
+  const nlohmann::json& v = j[key];
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+      !v[2].is_number()) {
+    bad(file, line, std::string(key) + ": expected [x, y, z], got " + v.dump());
+  }
+  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+}
+
+template <typename T>
+T number_field(const nlohmann::json& j, const char* key, const fs::path& file, int line) {
+  if (!j.contains(key)) bad(file, line, std::string(key) + ": missing");
+  const nlohmann::json& v = j[key];
+  const bool ok = std::is_integral_v<T>
+                      ? (v.is_number_integer() &&
+                         (std::is_signed_v<T> || v.is_number_unsigned() || v.get<long long>() >= 0))
+                      : v.is_number();
+  if (!ok) bad(file, line, std::string(key) + ": expected a number, got " + v.dump());
+  return v.get<T>();
+}
+
+// One CSV file with an exact header; every row has that many fields.
+struct Csv {
+  fs::path file;
+  std::vector<std::vector<std::string>> rows;  // row i is on line i + 2
+  std::vector<std::string> header;
+
+  Csv(const fs::path& f, const std::string& expected_header) : file(f) {
+    const std::vector<std::string> lines = lines_of(f);
+    if (lines.empty() || lines[0] != expected_header) {
+      bad(f, 1, "header: expected '" + expected_header + "'");
+    }
+    header = split(expected_header);
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      if (lines[i].empty()) continue;
+      rows.push_back(split(lines[i]));
+      if (rows.back().size() != header.size()) {
+        bad(f, static_cast<int>(i) + 1,
+            "expected " + std::to_string(header.size()) + " fields, got " +
+                std::to_string(rows.back().size()));
+      }
+    }
+  }
+  static std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream in(line);
+    for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    return fields;
+  }
+  double number(std::size_t row, std::size_t column) const {
+    const std::string& text = rows[row][column];
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = std::string::npos;
+    }
+    if (used != text.size() || !std::isfinite(v)) {
+      bad(file, static_cast<int>(row) + 2,
+          header[column] + ": expected a number, got '" + text + "'");
+    }
+    return v;
+  }
+  int line(std::size_t row) const { return static_cast<int>(row) + 2; }
+};
+
+int action_index(const std::string& name) {
+  for (int a = 0; a < kActionCount; ++a) {
+    if (name == action_name(a)) return a;
+  }
+  return -1;
+}
+
+EpisodeResult read_episode(const fs::path& dir, const nlohmann::json& j, int line) {
+  const fs::path jsonl = dir / "episodes.jsonl";
+  EpisodeResult e;
+  e.index = number_field<int>(j, "index", jsonl, line);
+  e.seed = number_field<std::uint64_t>(j, "seed", jsonl, line);
+  e.steps = number_field<int>(j, "steps", jsonl, line);
+  e.start = vector_field(j, "start", jsonl, line);
+  e.goal = vector_field(j, "goal", jsonl, line);
+  const std::string outcome = j.value("outcome", "");
+  e.outcome = Outcome::kRunning;
+  for (Outcome o :
+       {Outcome::kReached, Outcome::kCollision, Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
+    if (outcome == outcome_name(o)) e.outcome = o;
+  }
+  if (e.outcome == Outcome::kRunning) bad(jsonl, line, "outcome: unknown '" + outcome + "'");
+  if (e.steps < 0) bad(jsonl, line, "steps: must be >= 0");
+  char name[32];
+  std::snprintf(name, sizeof name, "episode-%04d", e.index);
+
+  const Csv t(dir / "trajectories" / (std::string(name) + ".csv"),
+              "step,time,x,y,z,vx,vy,vz,action,reward,clearance");
+  if (static_cast<int>(t.rows.size()) != e.steps + 1) {
+    bad(t.file, 0,
+        "expected " + std::to_string(e.steps + 1) + " rows (steps + 1 in " + jsonl.string() +
+            "), got " + std::to_string(t.rows.size()));
+  }
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    TrajectoryRow row;
+    if (t.number(r, 0) != static_cast<double>(r))
+      bad(t.file, t.line(r), "step: expected " + std::to_string(r));
+    row.time = t.number(r, 1);
+    row.position = {t.number(r, 2), t.number(r, 3), t.number(r, 4)};
+    row.velocity = {t.number(r, 5), t.number(r, 6), t.number(r, 7)};
+    const bool last = r + 1 == t.rows.size();
+    row.action = last ? -1 : action_index(t.rows[r][8]);
+    if (!last && row.action < 0) {
+      bad(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
+    }
+    e.trajectory.push_back(row);
+  }
+
+  const Csv o(dir / "trajectories" / (std::string(name) + "-obstacles.csv"),
+              "step,time,obstacle,x,y,z,radius");
+  const std::size_t decisions = e.trajectory.size();
+  if (o.rows.size() % decisions != 0) {
+    bad(o.file, 0,
+        "expected a row per obstacle for each of the " + std::to_string(decisions) +
+            " decisions, got " + std::to_string(o.rows.size()) + " rows");
+  }
+  const std::size_t n = o.rows.size() / decisions;
+  for (std::size_t r = 0; r < o.rows.size(); ++r) {
+    if (o.number(r, 0) != static_cast<double>(r / n)) {
+      bad(o.file, o.line(r), "step: expected " + std::to_string(r / n));
+    }
+    if (o.number(r, 2) != static_cast<double>(r % n)) {
+      bad(o.file, o.line(r), "obstacle: expected " + std::to_string(r % n));
+    }
+    e.obstacle_centers.push_back({o.number(r, 3), o.number(r, 4), o.number(r, 5)});
+    if (r < n) {
+      const double radius = o.number(r, 6);
+      if (!(radius > 0)) bad(o.file, o.line(r), "radius: must be > 0");
+      e.obstacle_radii.push_back(radius);
+    }
+  }
+  return e;
+}
+
 }  // namespace
 
 render::Scene episode_scene(const Scenario& scenario, const EpisodeResult& e, int k) {
-  render::Scene s;
-  s.bounds = scenario.world.bounds;
-  const std::size_t n = e.obstacle_radii.size();
-  s.obstacle_centers.assign(e.obstacle_centers.begin() + k * n,
-                            e.obstacle_centers.begin() + (k + 1) * n);
-  s.obstacle_radii = e.obstacle_radii;
-  s.starts = {e.start};
-  s.goals = {e.goal};
-  s.goal_radius = scenario.task.goal_tolerance;
-  s.paths.emplace_back();
-  for (int i = 0; i <= k; ++i) s.paths[0].points.push_back(e.trajectory[i].position);
-  s.vehicle_position = e.trajectory[k].position;
-  s.vehicle_velocity = e.trajectory[k].velocity;
-  s.vehicle_radius = scenario.vehicle.radius;
-  return s;
+  return frame_scene(scenario, e, decision_frames(e)[k], false);
+}
+
+void render_episode(const Scenario& s, const EpisodeResult& e, const fs::path& dir,
+                    const EpisodeVideo& how, const std::function<void(int, int)>& progress) {
+  const std::vector<Frame> frames = how.physics_frames ? physics_frames(s, e) : decision_frames(e);
+  render::SceneRenderer renderer(how.params);
+  const int count = static_cast<int>(frames.size());
+  auto target = [&](int i) {
+    const double phase = count > 1 ? static_cast<double>(i) / (count - 1) : 0.0;
+    return render::CameraTarget{phase, frames[i].position, frames[i].velocity};
+  };
+  auto draw = [&](int i) {
+    return renderer.render(frame_scene(s, e, frames[i], how.halo), target(i));
+  };
+  fs::create_directories(dir);
+  const std::string stem = episode_stem(e.index);
+  if (const auto format = video_format(how.video)) {
+    const double real_time = how.physics_frames ? s.world.physics_rate : s.task.decision_rate;
+    render::VideoWriter writer(dir / (stem + "." + how.video), *format, how.params.width,
+                               how.params.height, how.fps > 0 ? how.fps : real_time);
+    for (int i = 0; i < count; ++i) {
+      writer.add_frame(draw(i));
+      if (progress) progress(i + 1, count + 1);
+    }
+    writer.finish();
+  }
+  render::write_png(dir / (stem + ".png"), draw(count - 1));
+  if (progress) progress(count + 1, count + 1);
+}
+
+render::Scene overlay_scene(const Scenario& s, const std::vector<EpisodeResult>& episodes) {
+  render::Scene scene;
+  scene.bounds = s.world.bounds;
+  scene.goal_radius = s.task.goal_tolerance;
+  scene.show_vehicle = false;
+  if (!episodes.empty()) {
+    const EpisodeResult& first = episodes.front();
+    scene.obstacle_radii = first.obstacle_radii;
+    scene.obstacle_centers.assign(first.obstacle_centers.begin(),
+                                  first.obstacle_centers.begin() + first.obstacle_radii.size());
+  }
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    const EpisodeResult& e = episodes[i];
+    if (std::find(scene.starts.begin(), scene.starts.end(), e.start) == scene.starts.end()) {
+      scene.starts.push_back(e.start);
+    }
+    scene.goals.push_back(e.goal);
+    render::Path path;
+    path.color = kPalette[i % std::size(kPalette)];
+    for (const TrajectoryRow& row : e.trajectory) path.points.push_back(row.position);
+    scene.paths.push_back(std::move(path));
+  }
+  return scene;
+}
+
+Scenario load_run_scenario(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir.string() + ": --from: no such folder (a quadplan run --out folder)");
+  }
+  const fs::path file = dir / "scenario.yaml";
+  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing (is this a quadplan run folder?)");
+  return load_scenario(file.string());
+}
+
+std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vector<int>& indices) {
+  const fs::path jsonl = dir / "episodes.jsonl";
+  const std::vector<std::string> lines = lines_of(jsonl);
+  std::vector<nlohmann::json> listed;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    nlohmann::json j = nlohmann::json::parse(lines[i], nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      bad(jsonl, static_cast<int>(i) + 1, "not a JSON object");
+    }
+    j["_line"] = static_cast<int>(i) + 1;
+    listed.push_back(std::move(j));
+  }
+  if (listed.empty()) bad(jsonl, 0, "no episodes");
+  std::vector<EpisodeResult> episodes;
+  if (indices.empty()) {
+    for (const auto& j : listed) episodes.push_back(read_episode(dir, j, j["_line"].get<int>()));
+    return episodes;
+  }
+  for (int index : indices) {
+    const auto it = std::find_if(listed.begin(), listed.end(), [&](const nlohmann::json& j) {
+      return j.contains("index") && j["index"] == index;
+    });
+    if (it == listed.end()) {
+      throw InputError("--episode " + std::to_string(index) + ": not in " + jsonl.string() +
+                       " (it lists " + std::to_string(listed.size()) + " episodes, indices " +
+                       listed.front().value("index", nlohmann::json()).dump() + " to " +
+                       listed.back().value("index", nlohmann::json()).dump() + ")");
+    }
+    episodes.push_back(read_episode(dir, *it, (*it)["_line"].get<int>()));
+  }
+  return episodes;
 }
 
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
-  CLI::App* cmd = app.add_subcommand("render", "simulate one episode and draw it (PNG, video)");
-  cmd->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "draw an episode (PNG, video): simulated from SCENARIO or read from --from RUN_DIR");
+  cmd->add_option("scenario", args.scenario, "scenario file (YAML)");
+  cmd->add_option("--from", args.from, "a quadplan run output folder to re-render");
   cmd->add_option("--episode", args.episode, "episode index")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--overlay", args.overlay, "every episode in one still (overlay.png)");
   cmd->add_option("--out", args.out, "output folder (default out/<scenario name>-render)");
   cmd->add_option("--width", args.width, "image width, px")->check(CLI::Range(16, 8192));
   cmd->add_option("--height", args.height, "image height, px")->check(CLI::Range(16, 8192));
   cmd->add_option("--video", args.video, "video format")
       ->check(CLI::IsMember({"mp4", "gif", "none"}));
-  cmd->add_option("--fps", args.fps, "video frame rate (default: the decision rate)")
+  cmd->add_option("--fps", args.fps, "video frame rate (default: real time)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--camera", args.camera, "view")
+      ->check(CLI::IsMember({"fixed", "orbit", "chase", "top", "side"}));
+  cmd->add_option("--supersample", args.supersample, "anti-aliasing: 2 (default) or 1 (4x faster)")
+      ->check(CLI::IsMember({1, 2}));
+  cmd->add_option("--frames", args.frames, "a frame at every decision or every physics step")
+      ->check(CLI::IsMember({"decision", "physics"}));
+  cmd->add_flag("--halo", args.halo, "a translucent safety-distance sphere round the vehicle");
+  cmd->add_flag("--quiet", args.quiet, "no progress bar");
   cmd->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
   return cmd;
 }
 
 int command_render(const RenderArgs& args) {
-  const Scenario scenario = load_scenario(args.scenario, args.sets);
-  make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
+  if (args.scenario.empty() == args.from.empty()) {
+    throw InputError("quadplan render: give either SCENARIO or --from RUN_DIR (see --help)");
+  }
+  if (!args.from.empty() && !args.sets.empty()) {
+    throw InputError("--set: not with --from (the run folder's scenario.yaml is what ran)");
+  }
+  // Everything is read and checked before anything is simulated or written.
+  Scenario scenario;
+  std::vector<EpisodeResult> episodes;
+  if (!args.from.empty()) {
+    scenario = load_run_scenario(args.from);
+    episodes = load_run_episodes(
+        args.from, args.overlay ? std::vector<int>{} : std::vector<int>{args.episode});
+  } else {
+    scenario = load_scenario(args.scenario, args.sets);
+    make_planner(scenario.planner);  // reject a bad planner section before anything runs
+    check_layouts(scenario);
+    if (!args.overlay && args.episode >= scenario.episodes) {
+      throw InputError("--episode " + std::to_string(args.episode) + ": " + args.scenario +
+                       " has " + std::to_string(scenario.episodes) + " episodes (0 to " +
+                       std::to_string(scenario.episodes - 1) + ")");
+    }
+  }
+  EpisodeVideo how;
+  how.params.width = args.width;
+  how.params.height = args.height;
+  how.params.supersample = args.supersample;
+  how.params.camera.kind = *render::camera_kind(args.camera);
+  how.video = args.video;
+  how.fps = args.fps;
+  how.physics_frames = args.frames == "physics";
+  how.halo = args.halo;
   const fs::path out =
       args.out.empty() ? fs::path("out") / (scenario.name + "-render") : fs::path(args.out);
-  const EpisodeResult episode = run_episode(scenario, args.episode);
 
-  render::RenderParams params;
-  params.width = args.width;
-  params.height = args.height;
-  render::SceneRenderer renderer(params);
-  fs::create_directories(out);
-  const std::string stem = "episode-" + std::to_string(args.episode);
-  if (const auto format = video_format(args.video)) {
-    const fs::path video = out / (stem + "." + args.video);
-    const double fps = args.fps > 0 ? args.fps : scenario.task.decision_rate;
-    render::VideoWriter writer(video, *format, args.width, args.height, fps);
-    for (int k = 0; k <= episode.steps; ++k) {
-      writer.add_frame(renderer.render(episode_scene(scenario, episode, k)));
+  if (args.overlay) {
+    if (episodes.empty()) {
+      Progress progress(!args.quiet);
+      RunOptions options;
+      options.on_episode_done = [&](int done, int total) { progress.update(done, total); };
+      episodes = run_episodes(scenario, options);
     }
-    writer.finish();
-    std::cout << "video in " << video.string() << "\n";
+    render::SceneRenderer renderer(how.params);
+    fs::create_directories(out);
+    const fs::path png = out / "overlay.png";
+    render::write_png(png, renderer.render(overlay_scene(scenario, episodes)));
+    std::cout << "image in " << png.string() << " (" << episodes.size() << " episodes)\n";
+    return 0;
   }
-  const fs::path png = out / (stem + ".png");
-  render::write_png(png, renderer.render(episode_scene(scenario, episode, episode.steps)));
-  std::cout << "image in " << png.string() << " (" << outcome_name(episode.outcome) << " after "
-            << episode.steps << " decisions)\n";
+  const EpisodeResult episode =
+      episodes.empty() ? run_episode(scenario, args.episode) : episodes.front();
+  Progress progress(!args.quiet, "frames");
+  render_episode(scenario, episode, out, how,
+                 [&](int done, int total) { progress.update(done, total); });
+  if (const auto format = video_format(args.video)) {
+    std::cout << "video in " << (out / (episode_stem(episode.index) + "." + args.video)).string()
+              << "\n";
+  }
+  std::cout << "image in " << (out / (episode_stem(episode.index) + ".png")).string() << " ("
+            << outcome_name(episode.outcome) << " after " << episode.steps << " decisions)\n";
   return 0;
 }
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
@@ -91,6 +93,117 @@ TEST_F(SceneRendererTest, AwayFromEverythingIsNotRed) {
 TEST_F(SceneRendererTest, RenderingTwiceGivesIdenticalBytes) {
   const Image again = renderer_->render(known_scene());
   EXPECT_TRUE(again.rgb == image_->rgb);
+}
+
+// Every camera: the projected centres of an obstacle and of the goal land on their colours.
+// The vehicle flies +x towards the obstacle, so the chase camera has it ahead.
+Scene camera_scene() {
+  Scene s;
+  s.obstacle_centers = {{3.0, -6.0, 3.0}};
+  s.obstacle_radii = {1.2};
+  s.starts = {{-6.0, -6.0, 2.0}};
+  s.goals = {{6.0, 4.0, 5.0}};
+  s.goal_radius = 0.7;
+  s.paths.emplace_back();
+  for (int i = 0; i <= 8; ++i) s.paths[0].points.push_back({-6.0 + 0.5 * i, -6.0, 2.0});
+  s.vehicle_position = s.paths[0].points.back();
+  s.vehicle_velocity = {1.0, 0.0, 0.0};
+  return s;
+}
+
+struct CameraCase {
+  const char* name;
+  double phase;
+  int supersample;
+  bool goal_in_view;
+};
+
+class CameraTest : public ::testing::TestWithParam<CameraCase> {};
+
+TEST_P(CameraTest, ObstacleAndGoalCentresLandOnTheirColours) {
+  const CameraCase& c = GetParam();
+  RenderParams params;
+  params.camera.kind = *camera_kind(c.name);
+  params.supersample = c.supersample;
+  SceneRenderer renderer(params);
+  const Scene scene = camera_scene();
+  const CameraTarget target{c.phase, scene.vehicle_position, scene.vehicle_velocity};
+  const Image image = renderer.render(scene, target);
+  const Camera cam = renderer.camera(scene.bounds, target);
+  EXPECT_EQ(cam.orthographic, std::string(c.name) == "top" || std::string(c.name) == "side");
+  const Rgb o = pixel(image, cam.project(scene.obstacle_centers[0], image.width, image.height));
+  EXPECT_GT(o.r, 120);
+  EXPECT_GT(o.r, o.g + 60);
+  EXPECT_GT(o.r, o.b + 60);
+  if (c.goal_in_view) {
+    const Rgb g = pixel(image, cam.project(scene.goals[0], image.width, image.height));
+    EXPECT_LT(std::max({g.r, g.g, g.b}), 60);
+  }
+  // Just right of the obstacle on the screen is not red: the picture is not all red.
+  const Eigen::Vector3d right = cam.forward().cross(cam.up());
+  const Eigen::Vector2d beside =
+      cam.project(scene.obstacle_centers[0] + 2.2 * right, image.width, image.height);
+  const Rgb b = pixel(image, beside);
+  EXPECT_LT(b.r, b.g + 60);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cameras, CameraTest,
+    ::testing::Values(CameraCase{"fixed", 0.0, 2, true}, CameraCase{"fixed", 0.0, 1, true},
+                      CameraCase{"orbit", 0.5, 2, true}, CameraCase{"orbit", 0.3, 1, true},
+                      CameraCase{"chase", 0.0, 2, false}, CameraCase{"top", 0.0, 2, true},
+                      CameraCase{"top", 0.0, 1, true}, CameraCase{"side", 0.0, 2, true}),
+    [](const auto& info) {
+      return std::string(info.param.name) + "_phase" +
+             std::to_string(static_cast<int>(info.param.phase * 10)) + "_ss" +
+             std::to_string(info.param.supersample);
+    });
+
+TEST(CameraTest, OrbitStartsAtTheFixedViewAndTurns) {
+  const Bounds b;
+  CameraParams p;
+  p.kind = CameraKind::kOrbit;
+  const Camera fixed = fixed_camera(b, 4.0 / 3, p.fov_y_deg);
+  EXPECT_LT((make_camera(p, b, 4.0 / 3, {0.0}).eye - fixed.eye).norm(), 1e-9);
+  const Camera later = make_camera(p, b, 4.0 / 3, {1.0});
+  EXPECT_GT((later.eye - fixed.eye).norm(), 5.0);
+  // Same distance from the centre, same height: it turns about the vertical.
+  const Eigen::Vector3d centre = (b.min + b.max) / 2;
+  EXPECT_NEAR((later.eye - centre).norm(), (fixed.eye - centre).norm(), 1e-9);
+  EXPECT_NEAR(later.eye.z(), fixed.eye.z(), 1e-9);
+}
+
+TEST(CameraTest, ChaseSitsBehindTheVehicleAlongItsVelocity) {
+  CameraParams p;
+  p.kind = CameraKind::kChase;
+  CameraTarget t{0.0, {1.0, 2.0, 3.0}, {0.0, 2.0, 0.0}};
+  const Camera c = make_camera(p, Bounds{}, 4.0 / 3, t);
+  EXPECT_NEAR(c.eye.y(), 2.0 - p.chase_distance, 1e-9);
+  EXPECT_NEAR(c.eye.z(), 3.0 + p.chase_height, 1e-9);
+  EXPECT_GT(c.forward().y(), 0.9);
+  // The vehicle projects into the middle third of the frame.
+  const Eigen::Vector2d v = c.project(t.vehicle_position, 640, 480);
+  EXPECT_NEAR(v.x(), 320, 1);
+  EXPECT_GT(v.y(), 160);
+  EXPECT_LT(v.y(), 320);
+}
+
+TEST(CameraTest, TopAndSideFrameTheBounds) {
+  const Bounds b;
+  for (const char* name : {"top", "side"}) {
+    CameraParams p;
+    p.kind = *camera_kind(name);
+    const Camera c = make_camera(p, b, 4.0 / 3);
+    for (double x : {b.min.x(), b.max.x()}) {
+      for (double y : {b.min.y(), b.max.y()}) {
+        for (double z : {b.min.z(), b.max.z()}) {
+          const Eigen::Vector2d q = c.project({x, y, z}, 640, 480);
+          EXPECT_TRUE(q.x() >= 0 && q.x() <= 640 && q.y() >= 0 && q.y() <= 480) << name;
+        }
+      }
+    }
+  }
+  EXPECT_FALSE(camera_kind("fisheye").has_value());
 }
 
 }  // namespace

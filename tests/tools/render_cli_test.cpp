@@ -1,10 +1,16 @@
-// `quadplan render` end to end: bad input exits 2 and writes nothing; a run writes the PNG.
+// `quadplan render` end to end: bad input exits 2 with one line naming the file and field, and
+// writes nothing; stills and videos have the asked size, frame count and codec; re-rendering a
+// recorded run gives the same picture as simulating it.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "render/scene_renderer.hpp"
 #include "tests/tools/run_quadplan.hpp"
+#include "tools/render_command.hpp"
 
 namespace quadplan {
 namespace {
@@ -12,43 +18,207 @@ namespace fs = std::filesystem;
 using testing::quadplan;
 
 const std::string kDefault = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/default.yaml";
+const std::string kTiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("quadplan-" + name);
-  fs::remove_all(dir);
-  return dir;
+std::string output_of(const std::string& command) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  pclose(pipe);
+  return out;
 }
 
-TEST(RenderCliTest, BadPlannerExitsTwoAndWritesNothing) {
-  const fs::path dir = fresh_dir("render-bad");
-  const auto r =
-      quadplan("render " + kDefault + " --out " + dir.string() + " --set planner.depth=-1");
-  EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_FALSE(fs::exists(dir));
+std::string bytes_of(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(RenderCliTest, BadOptionsExitTwo) {
+std::string probe(const fs::path& video) {
+  return output_of(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,width,height,pix_fmt,nb_read_frames -of default=nw=1 '" +
+      video.string() + "'");
+}
+
+class RenderCliTest : public testing::TempDirTest {
+ protected:
+  std::string out(const std::string& name) const { return (dir_ / name).string(); }
+  // A recorded run of tests/data/tiny.yaml (or another scenario).
+  fs::path tiny_run(const std::string& scenario = kTiny) {
+    const auto r = quadplan("run " + scenario + " --quiet --out " + out("run"));
+    EXPECT_EQ(r.status, 0) << r.out;
+    return dir_ / "run";
+  }
+  // Expects exit status 2, one line of output containing every one of `parts`, nothing written.
+  void expect_refused(const std::string& args, const std::vector<std::string>& parts) {
+    const auto r = quadplan("render " + args + " --out " + out("refused"));
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    for (const std::string& p : parts) EXPECT_NE(r.out.find(p), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "refused"));
+  }
+};
+
+TEST_F(RenderCliTest, BadPlannerExitsTwoAndWritesNothing) {
+  expect_refused(kDefault + " --set planner.depth=-1", {"planner.depth"});
+}
+
+TEST_F(RenderCliTest, BadOptionsExitTwo) {
   EXPECT_EQ(quadplan("render " + kDefault + " --width 3").status, 2);
   EXPECT_EQ(quadplan("render " + kDefault + " --video avi").status, 2);
   EXPECT_EQ(quadplan("render " + kDefault + " --episode -1").status, 2);
+  EXPECT_EQ(quadplan("render " + kDefault + " --camera fisheye").status, 2);
+  EXPECT_EQ(quadplan("render " + kDefault + " --frames all").status, 2);
+  EXPECT_EQ(quadplan("render " + kDefault + " --supersample 3").status, 2);
+  expect_refused("", {"SCENARIO or --from"});
+  expect_refused(kDefault + " --episode 5", {"--episode 5", "5 episodes"});
 }
 
-TEST(RenderCliTest, WritesThePngOfTheEpisodeAtTheAskedSize) {
-  const fs::path dir = fresh_dir("render-png");
-  const auto r = quadplan("render " + kDefault + " --episode 2 --width 200 --height 100 --out " +
-                          dir.string());
+TEST_F(RenderCliTest, WritesThePngOfTheEpisodeAtTheAskedSize) {
+  const auto r =
+      quadplan("render " + kDefault + " --episode 2 --width 200 --height 100 --out " + out("png"));
   ASSERT_EQ(r.status, 0) << r.out;
-  const fs::path png = dir / "episode-2.png";
+  const fs::path png = dir_ / "png" / "episode-2.png";
   ASSERT_TRUE(fs::exists(png)) << r.out;
   // PNG signature, then the IHDR chunk: width and height, big-endian, at bytes 16 and 20.
-  std::ifstream in(png, std::ios::binary);
-  std::vector<unsigned char> head(24);
-  in.read(reinterpret_cast<char*>(head.data()), head.size());
-  EXPECT_EQ(head[1], 'P');
-  EXPECT_EQ((head[16] << 24) | (head[17] << 16) | (head[18] << 8) | head[19], 200);
-  EXPECT_EQ((head[20] << 24) | (head[21] << 16) | (head[22] << 8) | head[23], 100);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
-  fs::remove_all(dir);
+  const std::string head = bytes_of(png).substr(0, 24);
+  auto be32 = [&](int at) {
+    int v = 0;
+    for (int i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(head[at + i]);
+    return v;
+  };
+  EXPECT_EQ(head.substr(1, 3), "PNG");
+  EXPECT_EQ(be32(16), 200);
+  EXPECT_EQ(be32(20), 100);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "png"), fs::directory_iterator()), 1);
+}
+
+TEST_F(RenderCliTest, Mp4HasOneFramePerDecisionAtTheAskedSizeInH264) {
+  const auto r =
+      quadplan("render " + kTiny + " --video mp4 --width 160 --height 120 --out " + out("mp4"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string p = probe(dir_ / "mp4" / "episode-0.mp4");
+  // The hovering planner runs to the time limit: 20 decisions, 21 states.
+  EXPECT_NE(p.find("nb_read_frames=21"), std::string::npos) << p;
+  EXPECT_NE(p.find("codec_name=h264"), std::string::npos) << p;
+  EXPECT_NE(p.find("width=160"), std::string::npos) << p;
+  EXPECT_NE(p.find("height=120"), std::string::npos) << p;
+  EXPECT_NE(p.find("pix_fmt=yuv420p"), std::string::npos) << p;
+}
+
+TEST_F(RenderCliTest, PhysicsFramesReplayEveryPhysicsStep) {
+  const fs::path run = tiny_run();
+  const auto r = quadplan("render --from " + run.string() +
+                          " --frames physics --video gif --supersample 1 --width 64 --height 48 "
+                          "--camera top --halo --out " +
+                          out("gif"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string p = probe(dir_ / "gif" / "episode-0.gif");
+  // 100 Hz physics, 5 Hz decisions: 20 physics steps per decision, 20 decisions.
+  EXPECT_NE(p.find("nb_read_frames=401"), std::string::npos) << p;
+  EXPECT_NE(p.find("codec_name=gif"), std::string::npos) << p;
+}
+
+TEST_F(RenderCliTest, PhysicsReplayOfAFlyingPlannerMeetsEveryRecordedDecision) {
+  // The replay checks itself against the recorded positions: exit 0 means it met all of them.
+  const fs::path run = tiny_run(kDefault);
+  for (const char* episode : {"0", "3"}) {
+    const auto r = quadplan("render --from " + run.string() + " --episode " + episode +
+                            " --frames physics --supersample 1 --width 64 --height 48 --out " +
+                            out("physics"));
+    EXPECT_EQ(r.status, 0) << r.out;
+  }
+  // An edited action no longer reaches the next recorded position: refused, not drawn wrong.
+  const fs::path csv = run / "trajectories" / "episode-0000.csv";
+  std::string text = bytes_of(csv);
+  const auto at = text.find(",+x,");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 4, ",-z,");
+  std::ofstream(csv) << text;
+  expect_refused("--from " + run.string() + " --frames physics", {"episode 0", "replaying"});
+}
+
+TEST_F(RenderCliTest, ReRenderingARunGivesTheSimulatedPicture) {
+  // default.yaml: a planner that flies, among moving spheres.
+  const fs::path run = tiny_run(kDefault);
+  for (const char* camera : {"fixed", "chase"}) {
+    const std::string opts = std::string(" --episode 1 --camera ") + camera + " --out ";
+    ASSERT_EQ(quadplan("render " + kDefault + opts + out("sim")).status, 0);
+    const auto r = quadplan("render --from " + run.string() + opts + out("rec"));
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(bytes_of(dir_ / "sim" / "episode-1.png"), bytes_of(dir_ / "rec" / "episode-1.png"))
+        << camera;
+  }
+}
+
+TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
+  expect_refused("--from " + out("nowhere"), {"nowhere", "--from", "no such folder"});
+  const fs::path run = tiny_run();
+  expect_refused("--from " + run.string() + " --episode 2", {"--episode 2", "episodes.jsonl"});
+  expect_refused("--from " + run.string() + " --set seed=3", {"--set"});
+
+  auto broken = [&](const std::string& name) {
+    const fs::path copy = dir_ / name;
+    fs::copy(run, copy, fs::copy_options::recursive);
+    return copy;
+  };
+  auto replace_line = [](const fs::path& file, int line, const std::string& text) {
+    std::ifstream in(file);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    lines.at(line - 1) = text;
+    std::ofstream o(file);
+    for (const auto& l : lines) o << l << "\n";
+  };
+
+  const fs::path no_yaml = broken("no-yaml");
+  fs::remove(no_yaml / "scenario.yaml");
+  expect_refused("--from " + no_yaml.string(), {"scenario.yaml", "missing"});
+
+  const fs::path no_csv = broken("no-csv");
+  fs::remove(no_csv / "trajectories" / "episode-0000-obstacles.csv");
+  expect_refused("--from " + no_csv.string(), {"episode-0000-obstacles.csv", "missing"});
+
+  const fs::path bad_json = broken("bad-json");
+  replace_line(bad_json / "episodes.jsonl", 1, "{\"index\": 0, oops");
+  expect_refused("--from " + bad_json.string(), {"episodes.jsonl:1", "JSON"});
+
+  const fs::path bad_goal = broken("bad-goal");
+  replace_line(bad_goal / "episodes.jsonl", 1,
+               "{\"index\":0,\"seed\":1,\"steps\":20,\"outcome\":\"time_limit\","
+               "\"start\":[0,0,2],\"goal\":[1,2]}");
+  expect_refused("--from " + bad_goal.string(), {"episodes.jsonl:1", "goal", "[x, y, z]"});
+
+  const fs::path bad_number = broken("bad-number");
+  replace_line(bad_number / "trajectories" / "episode-0000.csv", 3,
+               "1,0.2,abc,0,0,0,0,0,hover,0,0");
+  expect_refused("--from " + bad_number.string(), {"episode-0000.csv:3", "x", "abc"});
+
+  const fs::path short_csv = broken("short-csv");
+  replace_line(short_csv / "trajectories" / "episode-0000.csv", 2, "0,0,1,2");
+  expect_refused("--from " + short_csv.string(), {"episode-0000.csv:2", "11 fields"});
+
+  const fs::path bad_action = broken("bad-action");
+  replace_line(bad_action / "trajectories" / "episode-0000.csv", 2,
+               "0,0,-5,-5,2,0,0,0,sideways,0,0");
+  expect_refused("--from " + bad_action.string(), {"episode-0000.csv:2", "action", "sideways"});
+}
+
+TEST_F(RenderCliTest, OverlayDrawsEveryEpisodeInItsOwnColour) {
+  const fs::path run = tiny_run();
+  const auto r = quadplan("render --from " + run.string() + " --overlay --out " + out("overlay"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "overlay" / "overlay.png"));
+  // The scene behind it: both episodes, each its own colour, with its goal.
+  const Scenario s = load_run_scenario(run);
+  const std::vector<EpisodeResult> episodes = load_run_episodes(run);
+  ASSERT_EQ(episodes.size(), 2u);
+  const render::Scene scene = overlay_scene(s, episodes);
+  ASSERT_EQ(scene.paths.size(), 2u);
+  EXPECT_NE(scene.paths[0].color, scene.paths[1].color);
+  EXPECT_EQ(scene.goals.size(), 2u);
+  EXPECT_EQ(scene.paths[1].points.size(), episodes[1].trajectory.size());
 }
 
 }  // namespace
