@@ -63,13 +63,19 @@ VideoWriter::~VideoWriter() {
 }
 
 void VideoWriter::fail(const std::string& what) {
-  if (pipe_ != nullptr) pclose(pipe_);
+  // 127: the shell found no ffmpeg. Said plainly, whichever call noticed first.
+  bool missing = false;
+  if (pipe_ != nullptr) {
+    const int status = pclose(pipe_);
+    missing = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 127;
+  }
   pipe_ = nullptr;
   const std::string detail = tail_of(log_);
   std::error_code ignored;
   fs::remove(temp_, ignored);
   fs::remove(log_, ignored);
-  throw std::runtime_error(what + " for " + path_.string() + (detail.empty() ? "" : ": " + detail));
+  throw std::runtime_error((missing ? "ffmpeg not found (install ffmpeg)" : what) + " for " +
+                           path_.string() + (detail.empty() ? "" : ": " + detail));
 }
 
 void VideoWriter::add_frame(const Image& frame) {
@@ -86,7 +92,6 @@ void VideoWriter::finish() {
   pipe_ = nullptr;
   if (status == -1) fail("cannot wait for ffmpeg");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    // 127: the shell found no ffmpeg.
     fail(WIFEXITED(status) && WEXITSTATUS(status) == 127 ? "ffmpeg not found (install ffmpeg)"
                                                          : "ffmpeg failed");
   }

@@ -8,11 +8,11 @@
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
 #include "tools/bench_command.hpp"
+#include "tools/learning_loader.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
 #include "tools/runner.hpp"
-#include "tools/learning_loader.hpp"
 #include "tools/train_command.hpp"
 
 namespace quadplan {
@@ -28,6 +28,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool force = false;
   bool quiet = false;
+  int render = 0;  // draw the first N episodes into render/ (PNG and MP4)
 };
 
 // --episodes and --seed are overrides like --set, so they get the file's checks.
@@ -43,6 +44,10 @@ int command_run(const RunArgs& args) {
   make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
   const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
   check_output_dir(out, args.force);
+  if (args.render > scenario.episodes) {
+    throw InputError("--render " + std::to_string(args.render) + ": the run has only " +
+                     std::to_string(scenario.episodes) + " episodes");
+  }
 
   Progress progress(!args.quiet);
   RunOptions options;
@@ -53,7 +58,11 @@ int command_run(const RunArgs& args) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   const Summary summary = summarize(episodes, wall);
-  write_run(out, scenario, episodes, summary, args.threads);
+  // The videos go inside the run folder before it is renamed into place: all or nothing.
+  write_atomically(out, [&](const fs::path& temp) {
+    write_run_contents(temp, scenario, episodes, summary, args.threads);
+    render_run(temp / "render", scenario, episodes, args.render, !args.quiet);
+  });
   std::cout << summary_table(scenario, summary);
   std::cout << "results in " << out.string() << "/\n";
   return 0;
@@ -100,6 +109,8 @@ int main_command(int argc, char** argv) {
   run->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
   run->add_flag("--force", args.force, "replace a non-empty output folder");
   run->add_flag("--quiet", args.quiet, "no progress bar");
+  run->add_option("--render", args.render, "draw the first N episodes (PNG, MP4) into render/")
+      ->check(CLI::NonNegativeNumber);
 
   CLI::App* validate = app.add_subcommand("validate", "check a scenario and print it resolved");
   validate->add_option("scenario", args.scenario, "scenario file (YAML)")->required();

@@ -311,6 +311,21 @@ void render_episode(const Scenario& s, const EpisodeResult& e, const fs::path& d
   if (progress) progress(count + 1, count + 1);
 }
 
+void render_run(const fs::path& dir, const Scenario& scenario,
+                const std::vector<EpisodeResult>& episodes, int count, bool show_progress) {
+  count = std::min(count, static_cast<int>(episodes.size()));
+  if (count <= 0) return;
+  int total = 0;
+  for (int i = 0; i < count; ++i) total += static_cast<int>(episodes[i].trajectory.size()) + 1;
+  Progress progress(show_progress, "frames rendered");
+  int before = 0;
+  for (int i = 0; i < count; ++i) {
+    render_episode(scenario, episodes[i], dir, EpisodeVideo{},
+                   [&](int done, int) { progress.update(before + done, total); });
+    before += static_cast<int>(episodes[i].trajectory.size()) + 1;
+  }
+}
+
 render::Scene overlay_scene(const Scenario& s, const std::vector<EpisodeResult>& episodes) {
   render::Scene scene;
   scene.bounds = s.world.bounds;

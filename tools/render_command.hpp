@@ -54,6 +54,11 @@ void render_episode(const Scenario& scenario, const EpisodeResult& episode,
                     const std::filesystem::path& dir, const EpisodeVideo& how,
                     const std::function<void(int, int)>& progress = {});
 
+// render_episode with the defaults (PNG and MP4) for the first `count` episodes, into `dir`,
+// with a progress bar over all their frames when `show_progress`.
+void render_run(const std::filesystem::path& dir, const Scenario& scenario,
+                const std::vector<EpisodeResult>& episodes, int count, bool show_progress);
+
 // Every episode in one still, one colour per path, each with its start and goal; the obstacles
 // are those of the first episode at its start (the same in every episode of a layout with only
 // static placed spheres, such as scenarios/fan.yaml).

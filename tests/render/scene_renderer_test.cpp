@@ -159,6 +159,31 @@ INSTANTIATE_TEST_SUITE_P(
              std::to_string(info.param.supersample);
     });
 
+TEST(HaloTest, TintsWhatIsBehindItWithoutHidingIt) {
+  SceneRenderer renderer;
+  Scene scene = camera_scene();
+  const Camera cam = renderer.camera(scene.bounds);
+  const Eigen::Vector3d right = cam.forward().cross(cam.up());
+  // Inside the halo, beside the vehicle's body and arms.
+  const Eigen::Vector2d p = cam.project(scene.vehicle_position + 0.9 * right,
+                                        renderer.params().width, renderer.params().height);
+  const Rgb plain = pixel(renderer.render(scene), p);
+  scene.halo_radius = 1.3;
+  const Rgb halo = pixel(renderer.render(scene), p);
+  EXPECT_LT(halo.r, plain.r - 15);  // tinted towards its light blue
+  EXPECT_GT(halo.b, halo.r + 10);
+  EXPECT_GT(halo.r, 110);  // still see-through: the halo alone is far darker in red
+  // Outside the halo nothing changes.
+  const Eigen::Vector2d far = cam.project(scene.vehicle_position + 3.0 * right,
+                                          renderer.params().width, renderer.params().height);
+  scene.halo_radius = 0.0;
+  const Rgb a = pixel(renderer.render(scene), far);
+  scene.halo_radius = 1.3;
+  const Rgb b = pixel(renderer.render(scene), far);
+  EXPECT_EQ(a.r, b.r);
+  EXPECT_EQ(a.b, b.b);
+}
+
 TEST(CameraTest, OrbitStartsAtTheFixedViewAndTurns) {
   const Bounds b;
   CameraParams p;

@@ -205,6 +205,36 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + bad_action.string(), {"episode-0000.csv:2", "action", "sideways"});
 }
 
+TEST_F(RenderCliTest, RunWithRenderPutsTheFirstEpisodesVideosInTheRunFolder) {
+  const auto r = quadplan("run " + kTiny + " --quiet --render 1 --out " + out("run"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const fs::path render = dir_ / "run" / "render";
+  EXPECT_TRUE(fs::exists(render / "episode-0.png"));
+  EXPECT_FALSE(fs::exists(render / "episode-1.png"));
+  const std::string p = probe(render / "episode-0.mp4");
+  EXPECT_NE(p.find("nb_read_frames=21"), std::string::npos) << p;
+  EXPECT_NE(p.find("width=640"), std::string::npos) << p;
+  // The results are the same as without --render.
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "episodes.jsonl"));
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "trajectories" / "episode-0001.csv"));
+  const auto too_many = quadplan("run " + kTiny + " --render 3 --out " + out("three"));
+  EXPECT_EQ(too_many.status, 2) << too_many.out;
+  EXPECT_NE(too_many.out.find("--render 3"), std::string::npos) << too_many.out;
+  EXPECT_FALSE(fs::exists(dir_ / "three"));
+}
+
+TEST_F(RenderCliTest, MissingFfmpegIsAClearErrorAndLeavesNoRunFolder) {
+  // No ffmpeg on this PATH: the shell that starts it reports 127.
+  const std::string command = "PATH=/nonexistent " + std::string(QUADPLAN_BINARY) + " run " +
+                              kTiny + " --quiet --render 1 --out " + out("run") + " 2>&1";
+  const std::string text = output_of(command + "; echo \"status=$?\"");
+  EXPECT_NE(text.find("ffmpeg not found"), std::string::npos) << text;
+  EXPECT_NE(text.find("status=1"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+  // Nothing half-written beside it either.
+  EXPECT_TRUE(fs::is_empty(dir_)) << text;
+}
+
 TEST_F(RenderCliTest, OverlayDrawsEveryEpisodeInItsOwnColour) {
   const fs::path run = tiny_run();
   const auto r = quadplan("render --from " + run.string() + " --overlay --out " + out("overlay"));
