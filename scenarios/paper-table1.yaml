@@ -1,6 +1,6 @@
 # The seed paper's Table 1 experiment (scenarios/paper.yaml's setting: the quadrotor starts at
 # the origin of a 20 m cube with 30 static random spheres and flies to a random goal at least
-# 8 m away, 100 episodes), comparing its tree searches and ours. Run:
+# 8 m away, 100 episodes), comparing its tree searches, its learned planners and ours. Run:
 #   build/bin/quadplan bench scenarios/paper-table1.yaml --threads 2
 name: paper-table1
 seed: 1
@@ -43,3 +43,16 @@ compare:
   - {label: opd-7000, kind: opd, budget: 7000, gamma: 0.9}
   - {label: opd-21000, kind: opd, budget: 21000, gamma: 0.9}
   - {label: mcts-7000, kind: mcts, budget: 7000, gamma: 0.9}
+  # The seed's learned rows: DQN with three networks and PPO with three, trained on
+  # scenarios/paper.yaml's setting by tools/train-models (episodes from a training seed stream,
+  # never these 100).
+  - {label: dqn-mlp, kind: dqn, model: models/dqn-mlp.pt}
+  - {label: dqn-dueling, kind: dqn, model: models/dqn-dueling.pt}
+  - {label: dqn-ego_attention, kind: dqn, model: models/dqn-ego_attention.pt}
+  - {label: ppo-cnn, kind: ppo, model: models/ppo-cnn.pt}
+  - {label: ppo-vae, kind: ppo, model: models/ppo-vae.pt}
+  - {label: ppo-dueling, kind: ppo, model: models/ppo-dueling.pt}
+  # The seed's proposed hybrid: a depth-2 (and depth-1) look-ahead on the planning model with
+  # dqn-mlp's Q-values at the leaves.
+  - {label: hybrid-d2, kind: hybrid, depth: 2, model: models/dqn-mlp.pt}
+  - {label: hybrid-d1, kind: hybrid, depth: 1, model: models/dqn-mlp.pt}

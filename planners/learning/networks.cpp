@@ -61,6 +61,19 @@ std::vector<std::string> network_names(const std::string& algo) {
 
 namespace {
 
+NetOutput q_values(torch::Tensor q) {
+  NetOutput out;
+  out.head = std::move(q);
+  return out;
+}
+
+NetOutput policy_and_value(torch::Tensor logits, torch::Tensor value) {
+  NetOutput out;
+  out.head = std::move(logits);
+  out.value = std::move(value);
+  return out;
+}
+
 nn::Sequential mlp(int in, int hidden, int out) {
   return nn::Sequential(nn::Linear(in, hidden), nn::ReLU(), nn::Linear(hidden, hidden), nn::ReLU(),
                         nn::Linear(hidden, out));
@@ -71,7 +84,9 @@ class MlpNet final : public NetworkImpl {
  public:
   explicit MlpNet(const NetSpec& s)
       : body_(register_module("body", mlp(s.feature_size(), s.hidden, kActionCount))) {}
-  NetOutput forward(const NetInput& input) override { return {body_->forward(input.features)}; }
+  NetOutput forward(const NetInput& input) override {
+    return q_values(body_->forward(input.features));
+  }
 
  private:
   nn::Sequential body_;
@@ -96,8 +111,8 @@ class DuelingNet final : public NetworkImpl {
     const torch::Tensor h = trunk_->forward(input.features);
     const torch::Tensor value = value_->forward(h);
     const torch::Tensor advantage = advantage_->forward(h);
-    if (for_dqn_) return {value + advantage - advantage.mean(1, true)};
-    return {advantage, value.squeeze(1)};
+    if (for_dqn_) return q_values(value + advantage - advantage.mean(1, true));
+    return policy_and_value(advantage, value.squeeze(1));
   }
 
  private:
@@ -132,7 +147,7 @@ class EgoAttentionNet final : public NetworkImpl {
     const torch::Tensor kv = keys.transpose(0, 1);
     const torch::Tensor attended =
         std::get<0>(attention_->forward(query, kv, kv, padding)).squeeze(0);
-    return {head_->forward(torch::cat({ego, attended}, 1))};
+    return q_values(head_->forward(torch::cat({ego, attended}, 1)));
   }
 
  private:
@@ -180,7 +195,7 @@ class CnnNet final : public NetworkImpl {
         input.features.index_select(1, cells_).view({batch, 1, rows_, cols_});
     const torch::Tensor ego = ego_->forward(input.features.slice(1, 0, kEgoFeatures));
     const torch::Tensor h = trunk_->forward(torch::cat({conv_->forward(image), ego}, 1));
-    return {policy_->forward(h), value_->forward(h).squeeze(1)};
+    return policy_and_value(policy_->forward(h), value_->forward(h).squeeze(1));
   }
 
  private:

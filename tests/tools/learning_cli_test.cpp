@@ -1,8 +1,10 @@
 // The learned planners through the quadplan binary, which loads the learning module on demand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "tests/tools/run_quadplan.hpp"
 
@@ -28,6 +30,35 @@ TEST_F(LearningCli, RunsAShippedModel) {
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_NE(r.out.find("| tiny | " + kind + " |"), std::string::npos) << r.out;
   }
+}
+
+std::string episodes_of(const fs::path& run) {
+  std::ifstream in(run / "episodes.jsonl");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_F(LearningCli, LearnedTrajectoriesDoNotDependOnTheThreadCount) {
+  const std::string paper = kSource + "/scenarios/paper.yaml --episodes 4 --quiet";
+  const std::string section = planner("{kind: hybrid, model: " + kShippedModel + "}");
+  for (const int threads : {1, 2}) {
+    const Result r = quadplan("run " + paper + section + " --threads " + std::to_string(threads) +
+                              " --out " + (dir_ / std::to_string(threads)).string());
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  const std::string one = episodes_of(dir_ / "1"), two = episodes_of(dir_ / "2");
+  // Decision times differ run to run; the trajectory hashes may not.
+  auto hashes = [](const std::string& lines) {
+    std::string out;
+    for (std::size_t at = lines.find("trajectory_hash"); at != std::string::npos;
+         at = lines.find("trajectory_hash", at + 1)) {
+      out += lines.substr(at, 36) + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(hashes(one), hashes(two));
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 4);
 }
 
 TEST_F(LearningCli, ModelPathsAreRelativeToTheScenarioFile) {
@@ -90,6 +121,18 @@ TEST_F(LearningCli, BadTrainArgumentsExitWithStatus2AndWriteNothing) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << args;
   }
+}
+
+TEST_F(LearningCli, EveryShippedScenarioValidates) {
+  // The learned rows of the tables name model files; this keeps them present and compatible.
+  int scenarios = 0;
+  for (const auto& entry : fs::directory_iterator(kSource + "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Result r = quadplan("validate " + entry.path().string());
+    EXPECT_EQ(r.status, 0) << entry.path() << "\n" << r.out;
+    ++scenarios;
+  }
+  EXPECT_GE(scenarios, 5);
 }
 
 }  // namespace
