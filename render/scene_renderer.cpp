@@ -79,6 +79,13 @@ struct SceneRenderer::Gl {
   const Mesh cylinder = unit_cylinder(8, false);  // tubes and arms: their ends are hidden
   const Mesh rotor = unit_cylinder(12, true);
   Target scene, output;  // drawn at the supersampled size; box-filtered down to the image size
+  // The sky, ground and box as the last camera saw them (colour and depth): copying them costs
+  // a fraction of drawing the ground, which covers much of the frame, again. Redrawn whenever
+  // the camera or the bounds change (every frame for orbit and chase).
+  Target background;
+  bool background_valid = false;
+  Eigen::Matrix4d background_view_projection = Eigen::Matrix4d::Zero();
+  Bounds background_bounds;
   GLuint mesh_vao = 0, mesh_vbo = 0, mesh_ebo = 0, flat_vao = 0, flat_vbo = 0;
   GLuint sphere_vao = 0, sphere_vbo = 0;
   std::size_t mesh_vbo_capacity = 0, mesh_ebo_capacity = 0, sphere_vbo_capacity = 0;  // bytes
@@ -113,6 +120,7 @@ struct SceneRenderer::Gl {
     glGenVertexArrays(1, &sphere_vao);
     glGenBuffers(1, &sphere_vbo);
     scene.create(w * s, h * s, true);
+    background.create(w * s, h * s, true);
     output = s == 1 ? scene : Target{};
     if (s != 1) output.create(w, h, false);
   }
@@ -304,13 +312,26 @@ Image SceneRenderer::render(const Scene& scene, const CameraTarget& target) {
 Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   Gl& gl = *gl_;
   const int s = params_.supersample, w = params_.width * s, h = params_.height * s;
-  glBindFramebuffer(GL_FRAMEBUFFER, gl.scene.fbo);
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
-  glClearColor(kSky.x(), kSky.y(), kSky.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl.set_camera(gl.mesh_program, gl.mesh_u, cam);
   gl.set_camera(gl.sphere_program, gl.sphere_u, cam);
+  const bool same_bounds =
+      gl.background_bounds.min == scene.bounds.min && gl.background_bounds.max == scene.bounds.max;
+  if (!gl.background_valid || !same_bounds ||
+      gl.background_view_projection != cam.view_projection()) {
+    glBindFramebuffer(GL_FRAMEBUFFER, gl.background.fbo);
+    glClearColor(kSky.x(), kSky.y(), kSky.z(), 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.draw_ground(scene.bounds, params_.grid_spacing);
+    gl.background_valid = true;
+    gl.background_view_projection = cam.view_projection();
+    gl.background_bounds = scene.bounds;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.background.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.scene.fbo);
+  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, gl.scene.fbo);
 
   for (std::size_t i = 0; i < scene.obstacle_centers.size(); ++i) {
     gl.add_sphere(cam, scene.obstacle_centers[i], scene.obstacle_radii[i], kObstacle);
@@ -346,9 +367,6 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   gl.draw_spheres(gl.spheres);
   gl.spheres.clear();
   gl.draw_meshes();
-  // Last of the opaque things: where solids cover it, the depth test rejects its pixels before
-  // they are shaded (spheres write their depth per pixel, which rules that out for them).
-  gl.draw_ground(scene.bounds, params_.grid_spacing);
   gl.draw_translucent(cam);
   gl.translucent.clear();
 

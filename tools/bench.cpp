@@ -187,7 +187,8 @@ const EpisodeResult& render_episode(Scenario& scenario) {
 
 // One 640x480 frame of that episode with its whole trajectory: drawing, anti-aliasing and
 // reading the pixels back, what a still or each video frame costs. Arg: supersampling per axis
-// (2, the default, anti-aliases; 1 shows what it costs). Real time: llvmpipe draws on threads.
+// (2, the default, anti-aliases; 1 shows what it costs). Real time, since llvmpipe draws on
+// threads; the CPU column is this process's CPU time over all its threads.
 void BM_RenderFrame(benchmark::State& state) {
   Scenario s;
   const EpisodeResult& episode = render_episode(s);
@@ -200,10 +201,16 @@ void BM_RenderFrame(benchmark::State& state) {
       benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
   state.counters["obstacles"] = static_cast<double>(scene.obstacle_centers.size());
 }
-BENCHMARK(BM_RenderFrame)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderFrame)
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // A 20 s video at 30 fps (600 frames, 640x480) of that episode encoded to MP4 through ffmpeg,
 // start and finish of ffmpeg included: real time is 20 s, the target is <= 2 s. Arg: supersampling.
+// The CPU column leaves out ffmpeg's own CPU time (another process).
 void BM_RenderVideo(benchmark::State& state) {
   Scenario s;
   const EpisodeResult& episode = render_episode(s);
@@ -223,7 +230,13 @@ void BM_RenderVideo(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderVideo)->Arg(2)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_RenderVideo)
+    ->Arg(2)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace quadplan

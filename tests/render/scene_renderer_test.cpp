@@ -159,6 +159,21 @@ INSTANTIATE_TEST_SUITE_P(
              std::to_string(info.param.supersample);
     });
 
+TEST(SceneRendererReuseTest, ACameraOrBoundsChangeDrawsTheSameAsAFreshRenderer) {
+  // The renderer keeps the ground of the last camera: a new camera or box must not show it.
+  const Scene scene = camera_scene();
+  Scene smaller = scene;
+  smaller.bounds.max = {8.0, 8.0, 8.0};
+  SceneRenderer reused;
+  reused.render(scene);
+  const Camera top = make_camera({CameraKind::kTop}, scene.bounds, 4.0 / 3);
+  SceneRenderer fresh;
+  EXPECT_TRUE(reused.render(scene, top).rgb == fresh.render(scene, top).rgb);
+  reused.render(scene);
+  SceneRenderer fresh2;
+  EXPECT_TRUE(reused.render(smaller).rgb == fresh2.render(smaller).rgb);
+}
+
 TEST(HaloTest, TintsWhatIsBehindItWithoutHidingIt) {
   SceneRenderer renderer;
   Scene scene = camera_scene();
