@@ -44,7 +44,7 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
   if (format == VideoFormat::kMp4) {
     // yuv420p needs even sizes; H.264 in MP4 for players everywhere.
     // veryfast: on rendered episodes x264's default (medium) was slower for files no smaller;
-    // ultrafast was ~1.4x faster for files 5x bigger.
+    // ultrafast was ~1.4x faster for files 5-6x bigger.
     cmd << "-vf " << quoted("pad=ceil(iw/2)*2:ceil(ih/2)*2")
         << " -pix_fmt yuv420p -c:v libx264 -preset veryfast -f mp4 ";
   } else {

@@ -249,6 +249,46 @@ TEST_F(RenderCliTest, OverlayDrawsEveryEpisodeInItsOwnColour) {
   EXPECT_NE(scene.paths[0].color, scene.paths[1].color);
   EXPECT_EQ(scene.goals.size(), 2u);
   EXPECT_EQ(scene.paths[1].points.size(), episodes[1].trajectory.size());
+  // Simulated instead of read: the same still.
+  ASSERT_EQ(quadplan("render " + kTiny + " --overlay --quiet --out " + out("sim")).status, 0);
+  EXPECT_EQ(bytes_of(dir_ / "sim" / "overlay.png"), bytes_of(dir_ / "overlay" / "overlay.png"));
+}
+
+TEST(OverlaySceneTest, EachPathIsDrawnInItsOwnColour) {
+  // Two straight episodes far apart, seen from the top: each path's middle has its colour.
+  const Scenario s = load_scenario(kTiny);
+  std::vector<EpisodeResult> episodes(2);
+  for (int i = 0; i < 2; ++i) {
+    EpisodeResult& e = episodes[i];
+    e.index = i;
+    const double y = i == 0 ? -4.0 : 4.0;
+    for (int k = 0; k <= 10; ++k) {
+      TrajectoryRow row;
+      row.position = {-6.0 + 1.2 * k, y, 2.0};
+      e.trajectory.push_back(row);
+    }
+    e.start = e.trajectory.front().position;
+    e.goal = e.trajectory.back().position;
+  }
+  const render::Scene scene = overlay_scene(s, episodes);
+  render::RenderParams params;
+  params.camera.kind = render::CameraKind::kTop;
+  params.path_radius = 0.15;
+  render::SceneRenderer renderer(params);
+  const render::Image image = renderer.render(scene);
+  const render::Camera cam = renderer.camera(scene.bounds);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2d p =
+        cam.project(episodes[i].trajectory[5].position, image.width, image.height);
+    const std::uint8_t* px = image.at(static_cast<int>(p.x()), static_cast<int>(p.y()));
+    const Eigen::Vector3f want = scene.paths[i].color * 255.0f;
+    // Lit, so darker or lighter, but the same hue: the channel order matches the colour's.
+    const int order_want =
+        (want.x() > want.y()) + 2 * (want.y() > want.z()) + 4 * (want.x() > want.z());
+    const int order_got = (px[0] > px[1]) + 2 * (px[1] > px[2]) + 4 * (px[0] > px[2]);
+    EXPECT_EQ(order_got, order_want)
+        << i << ": " << int(px[0]) << "," << int(px[1]) << "," << int(px[2]);
+  }
 }
 
 }  // namespace
