@@ -107,6 +107,14 @@ struct SceneRenderer::Gl {
   }
 
   Gl(int w, int h, int s) {
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    if (w * s > max_size || h * s > max_size) {
+      throw std::runtime_error("render: " + std::to_string(w) + "x" + std::to_string(h) +
+                               " at supersample " + std::to_string(s) + " exceeds OpenGL's " +
+                               std::to_string(max_size) +
+                               " px; use a smaller size or --supersample 1");
+    }
     mesh_program = build_phong_program();
     sphere_program = build_sphere_program();
     mesh_u = uniforms(mesh_program);

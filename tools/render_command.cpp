@@ -404,8 +404,9 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   cmd->add_option("--episode", args.episode, "episode index")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--overlay", args.overlay, "every episode in one still (overlay.png)");
   cmd->add_option("--out", args.out, "output folder (default out/<scenario name>-render)");
-  cmd->add_option("--width", args.width, "image width, px")->check(CLI::Range(16, 8192));
-  cmd->add_option("--height", args.height, "image height, px")->check(CLI::Range(16, 8192));
+  // 4096 at 2x supersampling already takes 0.5 GB of framebuffers.
+  cmd->add_option("--width", args.width, "image width, px")->check(CLI::Range(16, 4096));
+  cmd->add_option("--height", args.height, "image height, px")->check(CLI::Range(16, 4096));
   cmd->add_option("--video", args.video, "video format")
       ->check(CLI::IsMember({"mp4", "gif", "none"}));
   cmd->add_option("--fps", args.fps, "video frame rate (default: real time)")
