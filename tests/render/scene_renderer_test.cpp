@@ -174,6 +174,31 @@ TEST(SceneRendererReuseTest, ACameraOrBoundsChangeDrawsTheSameAsAFreshRenderer) 
   EXPECT_TRUE(reused.render(smaller).rgb == fresh2.render(smaller).rgb);
 }
 
+TEST(CameraTest, ASphereBesideTheChaseCameraShowsWhereItReachesIntoView) {
+  // Centred just behind the eye and 5.2 m to its right, radius 5: its front fills the right of
+  // the view though its centre is behind the camera (the near plane clips its billboard).
+  RenderParams params;
+  params.camera.kind = CameraKind::kChase;
+  SceneRenderer renderer(params);
+  Scene scene = camera_scene();
+  const CameraTarget target{0.0, scene.vehicle_position, scene.vehicle_velocity};
+  const Camera cam = renderer.camera(scene.bounds, target);
+  const Eigen::Vector3d f = cam.forward(), right = f.cross(cam.up());
+  scene.obstacle_centers = {cam.eye - 0.2 * f + 5.2 * right};
+  scene.obstacle_radii = {5.0};
+  ASSERT_GT((cam.eye - scene.obstacle_centers[0]).norm(), 5.0);
+  const Eigen::Vector3d inside = cam.eye + 2.0 * f + 1.0 * right;
+  ASSERT_LT((inside - scene.obstacle_centers[0]).norm(), 4.9);
+  const Image image = renderer.render(scene, target);
+  const Rgb c = pixel(image, cam.project(inside, image.width, image.height));
+  EXPECT_GT(c.r, c.g + 40);
+  EXPECT_GT(c.r, c.b + 40);
+  // The left of the view is not in it.
+  const Rgb left =
+      pixel(image, cam.project(cam.eye + 2.0 * f - 1.0 * right, image.width, image.height));
+  EXPECT_LT(left.r, left.g + 40);
+}
+
 TEST(HaloTest, TintsWhatIsBehindItWithoutHidingIt) {
   SceneRenderer renderer;
   Scene scene = camera_scene();
