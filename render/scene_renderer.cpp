@@ -42,16 +42,18 @@ Eigen::Matrix4d cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d
   return m;
 }
 
-// A framebuffer object with colour and depth renderbuffers.
+// A framebuffer object: a colour texture (so the box filter can read it) and a depth buffer.
 struct Target {
   GLuint fbo = 0, color = 0, depth = 0;
   void create(int w, int h, bool with_depth) {
     glGenFramebuffers(1, &fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glGenRenderbuffers(1, &color);
-    glBindRenderbuffer(GL_RENDERBUFFER, color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glGenTextures(1, &color);
+    glBindTexture(GL_TEXTURE_2D, color);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
     if (with_depth) {
       glGenRenderbuffers(1, &depth);
       glBindRenderbuffer(GL_RENDERBUFFER, depth);
@@ -71,7 +73,8 @@ struct SceneRenderer::Gl {
   // All drawing goes to framebuffer objects, so OSMesa's own buffer stays tiny: it is copied
   // out at every flush.
   GlContext context{16, 16};
-  GLuint mesh_program = 0, sphere_program = 0;
+  GLuint mesh_program = 0, sphere_program = 0, downsample_program = 0;
+  GLint u_source = -1, u_height = -1;
   struct Uniforms {
     GLint view_projection = -1, eye = -1, forward = -1, up = -1, ortho = -1, light = -1;
   } mesh_u, sphere_u;
@@ -120,6 +123,9 @@ struct SceneRenderer::Gl {
     mesh_u = uniforms(mesh_program);
     sphere_u = uniforms(sphere_program);
     u_unlit = glGetUniformLocation(mesh_program, "u_unlit");
+    downsample_program = build_downsample_program();
+    u_source = glGetUniformLocation(downsample_program, "u_source");
+    u_height = glGetUniformLocation(downsample_program, "u_height");
     glGenVertexArrays(1, &mesh_vao);
     glGenBuffers(1, &mesh_vbo);
     glGenBuffers(1, &mesh_ebo);
@@ -336,9 +342,10 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
     gl.background_view_projection = cam.view_projection();
     gl.background_bounds = scene.bounds;
   }
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.background.fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.scene.fbo);
-  glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+  glCopyImageSubData(gl.background.color, GL_TEXTURE_2D, 0, 0, 0, 0, gl.scene.color, GL_TEXTURE_2D,
+                     0, 0, 0, 0, w, h, 1);
+  glCopyImageSubData(gl.background.depth, GL_RENDERBUFFER, 0, 0, 0, 0, gl.scene.depth,
+                     GL_RENDERBUFFER, 0, 0, 0, 0, w, h, 1);
   glBindFramebuffer(GL_FRAMEBUFFER, gl.scene.fbo);
 
   for (std::size_t i = 0; i < scene.obstacle_centers.size(); ++i) {
@@ -378,16 +385,23 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   gl.draw_translucent(cam);
   gl.translucent.clear();
 
-  // 2x2 box filter: at exactly half the size, each bilinear sample falls on the corner shared by
-  // four source pixels and weighs them equally. The destination rows are flipped, so the pixels
-  // come back top-down, ready for PNG and ffmpeg.
+  // 2x2 box filter in a fragment shader, rows flipped there so that the pixels come back
+  // top-down, ready for PNG and ffmpeg. (glBlitFramebuffer at half size with linear filtering
+  // does the same average but cost llvmpipe four times as much: half the frame's time.)
   const int ow = params_.width, oh = params_.height;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.scene.fbo);
   if (s != 1) {
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.output.fbo);
-    glBlitFramebuffer(0, 0, w, h, 0, oh, ow, 0, GL_COLOR_BUFFER_BIT, GL_LINEAR);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.output.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl.output.fbo);
+    glViewport(0, 0, ow, oh);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(gl.downsample_program);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, gl.scene.color);
+    glUniform1i(gl.u_source, 0);
+    glUniform1i(gl.u_height, oh);
+    glBindVertexArray(gl.flat_vao);  // the core profile draws with some array bound
+    glDrawArrays(GL_TRIANGLES, 0, 3);
   }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.output.fbo);
   Image image;
   image.width = ow;
   image.height = oh;
@@ -395,7 +409,7 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, ow, oh, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
   if (s == 1) {
-    // Not flipped by a blit: flip here.
+    // Not flipped by the box filter: flip here.
     const std::size_t stride = static_cast<std::size_t>(ow) * 3;
     for (int y = 0; y < oh / 2; ++y) {
       std::uint8_t* a = image.rgb.data() + y * stride;

@@ -107,6 +107,26 @@ void main() {
 }
 )";
 
+// One triangle covering the viewport; each output pixel averages its 2x2 source block, taking
+// the rows bottom-up so that glReadPixels returns the picture top-down.
+const char* const kDownsampleVertex = R"(#version 330 core
+void main() {
+  gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1), 0.0, 1.0);
+}
+)";
+
+const char* const kDownsampleFragment = R"(#version 330 core
+uniform sampler2D u_source;
+uniform int u_height;
+out vec4 frag_color;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  ivec2 s = ivec2(2 * p.x, 2 * (u_height - 1 - p.y));
+  frag_color = 0.25 * (texelFetch(u_source, s, 0) + texelFetch(u_source, s + ivec2(1, 0), 0) +
+                       texelFetch(u_source, s + ivec2(0, 1), 0) + texelFetch(u_source, s + ivec2(1, 1), 0));
+}
+)";
+
 unsigned int compile(GLenum type, const std::string& source) {
   const GLuint shader = glCreateShader(type);
   const char* text = source.c_str();
@@ -122,11 +142,10 @@ unsigned int compile(GLenum type, const std::string& source) {
   return shader;
 }
 
-unsigned int link(const std::string& vertex_source, const std::string& fragment_body) {
+unsigned int link(const std::string& vertex_source, const std::string& fragment_source) {
   const GLuint program = glCreateProgram();
   const GLuint vertex = compile(GL_VERTEX_SHADER, vertex_source);
-  const GLuint fragment =
-      compile(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") + kLighting + fragment_body);
+  const GLuint fragment = compile(GL_FRAGMENT_SHADER, fragment_source);
   glAttachShader(program, vertex);
   glAttachShader(program, fragment);
   glLinkProgram(program);
@@ -145,11 +164,15 @@ unsigned int link(const std::string& vertex_source, const std::string& fragment_
 }  // namespace
 
 unsigned int build_phong_program() {
-  return link(kMeshVertex, kMeshFragment);
+  return link(kMeshVertex, std::string("#version 330 core\n") + kLighting + kMeshFragment);
 }
 
 unsigned int build_sphere_program() {
-  return link(kSphereVertex, kSphereFragment);
+  return link(kSphereVertex, std::string("#version 330 core\n") + kLighting + kSphereFragment);
+}
+
+unsigned int build_downsample_program() {
+  return link(kDownsampleVertex, kDownsampleFragment);
 }
 
 }  // namespace quadplan::render

@@ -1,4 +1,5 @@
-// The two GLSL programs: Phong-lit meshes (or flat colour for lines), and sphere impostors.
+// The GLSL programs: Phong-lit meshes (or flat colour for lines), sphere impostors, and the 2x2
+// box filter that brings a supersampled frame down to the image size.
 // Mesh vertices come in world space with a colour each (attributes 0 position, 1 normal,
 // 2 colour), so a whole frame's solids go in one draw call: llvmpipe's cost per call dominated
 // otherwise. Spheres are one camera-facing quad each (instanced: attribute 0 centre and radius,
@@ -10,5 +11,7 @@ namespace quadplan::render {
 // Both throw std::runtime_error with the GLSL log on failure.
 unsigned int build_phong_program();
 unsigned int build_sphere_program();
+// Samples texture unit 0 (uniform u_source), u_height: the output's rows.
+unsigned int build_downsample_program();
 
 }  // namespace quadplan::render
