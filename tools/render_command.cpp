@@ -35,15 +35,18 @@ struct Frame {
   int decision = 0;
 };
 
+Frame decision_frame(const EpisodeResult& e, int k) {
+  const std::size_t n = e.obstacle_radii.size();
+  return {e.trajectory[k].position,
+          e.trajectory[k].velocity,
+          {e.obstacle_centers.begin() + k * n, e.obstacle_centers.begin() + (k + 1) * n},
+          k};
+}
+
 std::vector<Frame> decision_frames(const EpisodeResult& e) {
   std::vector<Frame> frames;
-  const std::size_t n = e.obstacle_radii.size();
   for (int k = 0; k < static_cast<int>(e.trajectory.size()); ++k) {
-    frames.push_back(
-        {e.trajectory[k].position,
-         e.trajectory[k].velocity,
-         {e.obstacle_centers.begin() + k * n, e.obstacle_centers.begin() + (k + 1) * n},
-         k});
+    frames.push_back(decision_frame(e, k));
   }
   return frames;
 }
@@ -280,7 +283,7 @@ EpisodeResult read_episode(const fs::path& dir, const nlohmann::json& j, int lin
 }  // namespace
 
 render::Scene episode_scene(const Scenario& scenario, const EpisodeResult& e, int k) {
-  return frame_scene(scenario, e, decision_frames(e)[k], false);
+  return frame_scene(scenario, e, decision_frame(e, k), false);
 }
 
 void render_episode(const Scenario& s, const EpisodeResult& e, const fs::path& dir,
