@@ -238,6 +238,29 @@ BENCHMARK(BM_RenderVideo)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
 
+// The encoding alone: the same 600 frames as BM_RenderVideo, drawn beforehand, piped into
+// ffmpeg. What is left of BM_RenderVideo's time is the drawing's share.
+void BM_VideoEncode(benchmark::State& state) {
+  Scenario s;
+  const EpisodeResult& episode = render_episode(s);
+  render::SceneRenderer renderer;
+  std::vector<render::Image> frames;
+  for (int k = 0; k <= episode.steps; ++k) {
+    frames.push_back(renderer.render(episode_scene(s, episode, k)));
+  }
+  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-encode.mp4";
+  constexpr int kFrames = 600;
+  for (auto _ : state) {
+    render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
+    for (int i = 0; i < kFrames; ++i) writer.add_frame(frames[i % frames.size()]);
+    writer.finish();
+  }
+  std::filesystem::remove(path);
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VideoEncode)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
 }  // namespace
 }  // namespace quadplan
 
