@@ -159,6 +159,13 @@ ConfigNode ConfigNode::make_child(YAML::Node node, const YAML::Mark& key_mark,
   return child;
 }
 
+bool ConfigNode::from_command_line() const {
+  for (const auto& [key, text] : shared_->overrides) {
+    if (at_or_under(path_, key)) return true;
+  }
+  return false;
+}
+
 std::string ConfigNode::location() const {
   const auto& overrides = shared_->overrides;
   // The value itself, or a map or list it belongs to, came from the command line (the most

@@ -34,6 +34,8 @@ class ConfigNode {
   const std::string& path() const { return path_; }
   // The document this node was read from (the scenario file), for paths relative to it.
   const std::string& file() const;
+  // Whether the value (or a map or list holding it) came from --set, not from the file.
+  bool from_command_line() const;
   const YAML::Node& yaml() const { return node_; }
   bool has(const std::string& key) const;
   bool is_map() const { return node_.IsMap(); }

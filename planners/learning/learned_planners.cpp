@@ -11,7 +11,7 @@ namespace quadplan::learning {
 namespace fs = std::filesystem;
 namespace {
 
-// The `model` field: a path relative to the scenario file's folder.
+// The `model` field: the file, and where it was named for later messages.
 struct LoadedModel {
   Model model;
   std::string path;
@@ -22,7 +22,10 @@ LoadedModel read_model(const ConfigNode& section, const std::set<std::string>& a
   if (!section.has("model")) section.fail("missing field `model` (path of a trained model file)");
   const ConfigNode field = section.child("model");
   fs::path path(field.as_string());
-  if (path.is_relative()) path = fs::path(section.file()).parent_path() / path;
+  // A path in the file is relative to the file; one given with --set, to the working folder.
+  if (path.is_relative() && !field.from_command_line()) {
+    path = fs::path(section.file()).parent_path() / path;
+  }
   LoadedModel loaded;
   loaded.path = path.lexically_normal().string();
   loaded.location = field.location();

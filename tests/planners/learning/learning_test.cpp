@@ -135,7 +135,9 @@ TEST(Networks, EverySeedNetworkHasTheRightShapes) {
       const Model model = make_model(spec_of(algo, net));
       const NetOutput out = model.evaluate({&row, &row, &row});
       EXPECT_EQ(out.head.sizes(), (std::vector<std::int64_t>{3, kActionCount})) << net;
-      if (algo == "ppo") EXPECT_EQ(out.value.sizes(), (std::vector<std::int64_t>{3})) << net;
+      if (algo == "ppo") {
+        EXPECT_EQ(out.value.sizes(), (std::vector<std::int64_t>{3})) << net;
+      }
     }
   }
   EXPECT_THROW(make_network(spec_of("dqn", "cnn")), InputError);
@@ -196,6 +198,15 @@ TEST_F(LearningTest, BadModelFilesAreClearErrors) {
       error_of([&] { make_planner(other_sensor.planner, other_sensor); });
   EXPECT_NE(wrong_size.find("12 range rays; the scenario's sensor.rays is 26"), std::string::npos)
       << wrong_size;
+}
+
+TEST_F(LearningTest, ModelPathsFromTheCommandLineAreRelativeToTheWorkingFolder) {
+  save_model((dir_ / "here.pt").string(), make_model(spec_of("dqn", "mlp")));
+  const fs::path before = fs::current_path();
+  fs::current_path(dir_);
+  const Scenario scenario = load_scenario(kStraight, {"planner={kind: dqn, model: here.pt}"});
+  EXPECT_NO_THROW(make_planner(scenario.planner, scenario));
+  fs::current_path(before);
 }
 
 TEST_F(LearningTest, DqnLearnsTheStraightTask) {
