@@ -19,6 +19,9 @@ std::filesystem::path module_path() {
 
 const learning::ModuleApi* load() {
   const std::string path = module_path().string();
+  // OpenBLAS (under torch) reads this when it loads: one thread per call, since each worker
+  // thread already runs its own planner; a user's own setting wins.
+  ::setenv("OPENBLAS_NUM_THREADS", "1", 0);
   // Never closed: torch's libraries do not unload cleanly.
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {

@@ -40,8 +40,11 @@ std::string episodes_of(const fs::path& run) {
 }
 
 TEST_F(LearningCli, LearnedTrajectoriesDoNotDependOnTheThreadCount) {
-  const std::string paper = kSource + "/scenarios/paper.yaml --episodes 4 --quiet";
-  const std::string section = planner("{kind: hybrid, model: " + kShippedModel + "}");
+  // Two planners call torch (and its BLAS) at once: a BLAS that is not thread-safe (Debian's
+  // libopenblas0-serial) changed some of these 40 trajectories in most runs.
+  const std::string paper = kSource + "/scenarios/paper.yaml --episodes 40 --quiet";
+  const std::string section =
+      planner("{kind: dqn, model: " + kSource + "/scenarios/models/dqn-dueling.pt}");
   for (const int threads : {1, 2}) {
     const Result r = quadplan("run " + paper + section + " --threads " + std::to_string(threads) +
                               " --out " + (dir_ / std::to_string(threads)).string());
@@ -58,7 +61,7 @@ TEST_F(LearningCli, LearnedTrajectoriesDoNotDependOnTheThreadCount) {
     return out;
   };
   EXPECT_EQ(hashes(one), hashes(two));
-  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 4);
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 40);
 }
 
 TEST_F(LearningCli, ModelPathsAreRelativeToTheScenarioFile) {
