@@ -127,12 +127,7 @@ int greedy_action(const Model& model, const EncodedObservation& row) {
 int train_dqn(TrainSetup& setup) {
   const DqnParams params = read_params(setup.params, setup.options.steps);
   prepare_output(setup);
-  NetSpec spec;
-  spec.algo = "dqn";
-  spec.net = setup.options.net;
-  spec.rays = setup.scenario.sensor.rays;
-  spec.hidden = params.hidden;
-  spec.gamma = params.gamma;
+  const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model online = make_model(spec);
   torch::optim::Adam optimizer(online.net->parameters(),
                                torch::optim::AdamOptions(params.learning_rate));

@@ -114,6 +114,16 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
   return checkpoint;
 }
 
+NetSpec training_spec(const TrainSetup& setup, int hidden, double gamma) {
+  NetSpec spec;
+  spec.algo = setup.options.algo;
+  spec.net = setup.options.net;
+  spec.rays = setup.scenario.sensor.rays;
+  spec.hidden = hidden;
+  spec.gamma = gamma;
+  return spec;
+}
+
 void prepare_output(const TrainSetup& setup) {
   fs::create_directories(setup.out);
   std::ofstream resolved(setup.out / "scenario.yaml");

@@ -81,12 +81,7 @@ struct Slot {
 int train_ppo(TrainSetup& setup) {
   const PpoParams params = read_params(setup.params, setup.options.steps);
   prepare_output(setup);
-  NetSpec spec;
-  spec.algo = "ppo";
-  spec.net = setup.options.net;
-  spec.rays = setup.scenario.sensor.rays;
-  spec.hidden = params.hidden;
-  spec.gamma = params.gamma;
+  const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model model = make_model(spec);
   torch::optim::Adam optimizer(model.net->parameters(),
                                torch::optim::AdamOptions(params.learning_rate));

@@ -25,6 +25,9 @@ struct TrainSetup {
 // have been read, so bad input leaves nothing behind.
 void prepare_output(const TrainSetup& setup);
 
+// The network a trainer starts from: the setup's algorithm and network on the scenario's sensor.
+NetSpec training_spec(const TrainSetup& setup, int hidden, double gamma);
+
 // Training episodes come from a seed stream of their own, so a model never trains on the
 // episodes `quadplan run` evaluates it on.
 std::uint64_t training_episode_seed(std::uint64_t seed, std::uint64_t index);
