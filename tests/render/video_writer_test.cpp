@@ -8,18 +8,14 @@
 #include <filesystem>
 
 #include "render/scene_renderer.hpp"
+#include "tests/tools/run_quadplan.hpp"
 
 namespace quadplan::render {
 namespace {
 namespace fs = std::filesystem;
 
 std::string output_of(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  pclose(pipe);
-  return out;
+  return quadplan::testing::run_command(command).out;
 }
 
 fs::path fresh_dir(const std::string& name) {

@@ -21,12 +21,7 @@ const std::string kDefault = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/defa
 const std::string kTiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
 
 std::string output_of(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  pclose(pipe);
-  return out;
+  return quadplan::testing::run_command(command).out;
 }
 
 std::string bytes_of(const fs::path& file) {

@@ -1,4 +1,4 @@
-// Runs the quadplan binary for end-to-end tests: its exit status and everything it printed.
+// Runs the quadplan binary (or any command) for end-to-end tests: its exit status and output.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -18,8 +18,8 @@ struct CommandResult {
   std::string out;  // stdout and stderr together
 };
 
-inline CommandResult quadplan(const std::string& args) {
-  const std::string command = std::string(QUADPLAN_BINARY) + " " + args + " 2>&1";
+// Everything a shell command printed on stdout, and its exit status.
+inline CommandResult run_command(const std::string& command) {
   CommandResult r;
   FILE* pipe = popen(command.c_str(), "r");
   std::array<char, 4096> buffer;
@@ -29,6 +29,10 @@ inline CommandResult quadplan(const std::string& args) {
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+inline CommandResult quadplan(const std::string& args) {
+  return run_command(std::string(QUADPLAN_BINARY) + " " + args + " 2>&1");
 }
 
 // A fresh folder per test, removed afterwards, for scenario files and outputs.
