@@ -28,6 +28,7 @@ quadplan_test(planners_mcts_tree_test planners/mcts_tree_test.cpp quadplan_plann
 quadplan_test(planners_friction_estimator_test planners/friction_estimator_test.cpp quadplan_planners)
 quadplan_test(tools_runner_test tools/runner_test.cpp quadplan_app)
 quadplan_test(tools_cli_test tools/cli_test.cpp quadplan_app)
+quadplan_test(tools_output_folder_test tools/output_folder_test.cpp quadplan_app)
 quadplan_test(tools_bench_test tools/bench_test.cpp quadplan_app)
 quadplan_test(render_scene_renderer_test render/scene_renderer_test.cpp quadplan_render)
 quadplan_test(render_video_writer_test render/video_writer_test.cpp quadplan_render)

@@ -2,6 +2,8 @@
 add_library(quadplan_app
   runner.cpp
   outputs.cpp
+  output_folder.cpp
+  signal_cleanup.cpp
   progress.cpp
   bench_command.cpp
   render_command.cpp

@@ -15,6 +15,7 @@
 
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
+#include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/runner.hpp"
@@ -352,30 +353,30 @@ int command_bench(const BenchArgs& args) {
   if (!args.sweep.empty()) sweep = parse_sweep(args.sweep);
   std::vector<BenchPoint> points = load_points(args, sweep);
   const Scenario& first = points.front().scenario;
-  const fs::path out =
-      args.out.empty() ? fs::path("out") / (first.name + "-bench") : fs::path(args.out);
-  check_output_dir(out, args.force);
+  OutputFolder out(
+      args.out.empty() ? fs::path("out") / (first.name + "-bench") : fs::path(args.out),
+      args.force);
 
   BenchProgress progress{Progress(!args.quiet)};
   for (const BenchPoint& point : points) {
     progress.total += point.scenario.episodes * static_cast<int>(point.scenario.compare.size());
   }
   std::string table;
-  write_atomically(out, [&](const fs::path& temp) {
-    for (BenchPoint& point : points) {
-      const fs::path folder = temp / point.folder;
-      for (const ConfigNode& section : point.scenario.compare) {
-        point.results.push_back(
-            run_planner(point.scenario, section, folder, args.threads, progress));
-      }
-      if (sweep) write_file(folder / "table.md", point_markdown(point, args));
+  const fs::path temp = out.staging();
+  for (BenchPoint& point : points) {
+    const fs::path folder = temp / point.folder;
+    fs::create_directory(folder);
+    for (const ConfigNode& section : point.scenario.compare) {
+      point.results.push_back(run_planner(point.scenario, section, folder, args.threads, progress));
     }
-    table = sweep ? sweep_markdown(points, *sweep, args) : point_markdown(points.front(), args);
-    write_file(temp / "table.md", table);
-    write_file(temp / "bench.json", bench_json(points, sweep, args).dump(2) + "\n");
-  });
+    if (sweep) write_file(folder / "table.md", point_markdown(point, args));
+  }
+  table = sweep ? sweep_markdown(points, *sweep, args) : point_markdown(points.front(), args);
+  write_file(temp / "table.md", table);
+  write_file(temp / "bench.json", json_text(bench_json(points, sweep, args), 2) + "\n");
+  out.commit();
   std::cout << table;
-  std::cout << "results in " << out.string() << "/\n";
+  std::cout << "results in " << display_path(out.path()) << "/\n";
   return 0;
 }
 

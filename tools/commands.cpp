@@ -9,10 +9,12 @@
 #include "planners/registry.hpp"
 #include "tools/bench_command.hpp"
 #include "tools/learning_loader.hpp"
+#include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
 #include "tools/runner.hpp"
+#include "tools/signal_cleanup.hpp"
 #include "tools/train_command.hpp"
 
 namespace quadplan {
@@ -42,12 +44,13 @@ std::vector<std::string> overrides_of(const RunArgs& args) {
 int command_run(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
   make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
-  const fs::path out = args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out);
-  check_output_dir(out, args.force);
   if (args.render > scenario.episodes) {
     throw InputError("--render " + std::to_string(args.render) + ": the run has only " +
                      std::to_string(scenario.episodes) + " episodes");
   }
+  // Claimed before the episodes run, so a second writer is refused at once.
+  OutputFolder out(args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out),
+                   args.force);
 
   Progress progress(!args.quiet);
   RunOptions options;
@@ -58,13 +61,12 @@ int command_run(const RunArgs& args) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   const Summary summary = summarize(episodes, wall);
-  // The videos go inside the run folder before it is renamed into place: all or nothing.
-  write_atomically(out, [&](const fs::path& temp) {
-    write_run_contents(temp, scenario, episodes, summary, args.threads);
-    render_run(temp / "render", scenario, episodes, args.render, !args.quiet);
-  });
+  // The videos go inside the run folder before it is moved into place: all or nothing.
+  write_run_contents(out.staging(), scenario, episodes, summary, args.threads);
+  render_run(out.staging() / "render", scenario, episodes, args.render, !args.quiet);
+  out.commit();
   std::cout << summary_table(scenario, summary);
-  std::cout << "results in " << out.string() << "/\n";
+  std::cout << "results in " << display_path(out.path()) << "/\n";
   return 0;
 }
 
@@ -96,6 +98,7 @@ std::string command_line(int argc, char** argv) {
 }  // namespace
 
 int main_command(int argc, char** argv) {
+  install_signal_cleanup();
   CLI::App app{"quadplan: quadrotor path planning among moving sphere obstacles"};
   app.require_subcommand(1);
   RunArgs args;

@@ -1,10 +1,9 @@
 #include "tools/outputs.hpp"
 
-#include <unistd.h>
-
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
-#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -61,10 +60,24 @@ std::string planner_kind(const Scenario& scenario) {
 }
 
 void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  std::FILE* file = std::fopen(path.c_str(), "wbx");
+  const auto fail = [&](int error) {
+    if (file != nullptr) std::fclose(file);
+    std::error_code ignored;
+    if (error != EEXIST) fs::remove(path, ignored);
+    throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(error));
+  };
+  if (file == nullptr) fail(errno);
+  if (std::fwrite(text.data(), 1, text.size(), file) != text.size() || std::fflush(file) != 0) {
+    fail(errno);
+  }
+  const int closed = std::fclose(file);
+  file = nullptr;
+  if (closed != 0) fail(errno);
+}
+
+std::string json_text(const nlohmann::json& json, int indent) {
+  return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 nlohmann::json to_json(const YAML::Node& node) {
@@ -85,17 +98,6 @@ nlohmann::json to_json(const YAML::Node& node) {
   double number;
   if (in >> number && in.eof()) return number;
   return text;
-}
-
-void check_output_dir(const fs::path& dir, bool force) {
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return;
-  if (!fs::is_directory(dir, ec)) {
-    throw InputError(dir.string() + ": --out exists and is not a folder");
-  }
-  if (!force && !fs::is_empty(dir, ec)) {
-    throw InputError(dir.string() + ": --out folder is not empty (use --force to replace it)");
-  }
 }
 
 nlohmann::json summary_json(const Scenario& scenario, const Summary& s, int threads) {
@@ -147,30 +149,16 @@ nlohmann::json episode_json(const EpisodeResult& e) {
   };
 }
 
-void write_atomically(const fs::path& dir, const std::function<void(const fs::path&)>& fill) {
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  const fs::path temp = parent / (dir.filename().string() + ".partial-" + std::to_string(getpid()));
-  fs::remove_all(temp);
-  try {
-    fs::create_directories(temp);
-    fill(temp);
-    fs::remove_all(dir);  // checked empty, or --force
-    fs::rename(temp, dir);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(temp, ec);
-    throw;
-  }
-}
-
 void write_run_contents(const fs::path& folder, const Scenario& scenario,
                         const std::vector<EpisodeResult>& episodes, const Summary& summary,
                         int threads) {
-  fs::create_directories(folder / "trajectories");
-  write_file(folder / "summary.json", summary_json(scenario, summary, threads).dump(2) + "\n");
+  // Not create_directories: a temporary folder removed on a signal must stay removed.
+  fs::create_directory(folder);
+  fs::create_directory(folder / "trajectories");
+  write_file(folder / "summary.json",
+             json_text(summary_json(scenario, summary, threads), 2) + "\n");
   std::string lines;
-  for (const EpisodeResult& e : episodes) lines += episode_json(e).dump() + "\n";
+  for (const EpisodeResult& e : episodes) lines += json_text(episode_json(e)) + "\n";
   write_file(folder / "episodes.jsonl", lines);
   for (const EpisodeResult& e : episodes) {
     char name[32];
@@ -179,13 +167,6 @@ void write_run_contents(const fs::path& folder, const Scenario& scenario,
     write_file(folder / "trajectories" / (std::string(name) + "-obstacles.csv"), obstacles_csv(e));
   }
   write_file(folder / "scenario.yaml", resolved_yaml(scenario));
-}
-
-void write_run(const fs::path& dir, const Scenario& scenario,
-               const std::vector<EpisodeResult>& episodes, const Summary& summary, int threads) {
-  write_atomically(dir, [&](const fs::path& temp) {
-    write_run_contents(temp, scenario, episodes, summary, threads);
-  });
 }
 
 std::string summary_table(const Scenario& scenario, const Summary& s) {

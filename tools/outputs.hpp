@@ -1,10 +1,9 @@
 // Writing results: a run's summary.json, episodes.jsonl, trajectories/*.csv and scenario.yaml,
-// alone (`quadplan run`) or as one folder of many (`quadplan bench`). An output folder appears
-// complete or not at all: everything is written into a sibling temporary folder, then renamed.
+// alone (`quadplan run`) or as one folder of many (`quadplan bench`), into the temporary folder
+// of an OutputFolder (tools/output_folder.hpp).
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,9 +12,6 @@
 #include "tools/runner.hpp"
 
 namespace quadplan {
-
-// Throws InputError if `dir` exists and is not an empty folder, unless `force`.
-void check_output_dir(const std::filesystem::path& dir, bool force);
 
 // The scenario's planner kind (`uniform` without a planner section).
 std::string planner_kind(const Scenario& scenario);
@@ -26,22 +22,18 @@ nlohmann::json to_json(const YAML::Node& node);
 nlohmann::json summary_json(const Scenario& scenario, const Summary& summary, int threads);
 nlohmann::json episode_json(const EpisodeResult& episode);
 
-// Writes `text` to `path`; throws std::runtime_error when it cannot.
+// Writes `text` to a new file `path`; throws std::runtime_error naming the path and the reason
+// (no space, no permission, ...) when it cannot, leaving no partial file.
 void write_file(const std::filesystem::path& path, const std::string& text);
 
-// Makes `dir` appear complete or not at all: `fill` writes into a fresh sibling temporary folder,
-// which then replaces `dir` (check it first with check_output_dir). On an exception the temporary
-// folder is removed and `dir` is left as it was.
-void write_atomically(const std::filesystem::path& dir,
-                      const std::function<void(const std::filesystem::path&)>& fill);
+// JSON text; strings that are not UTF-8 (file names may be anything) get U+FFFD, not an error.
+std::string json_text(const nlohmann::json& json, int indent = -1);
 
-// One run's files (summary.json, episodes.jsonl, trajectories/, scenario.yaml) into `folder`.
+// One run's files (summary.json, episodes.jsonl, trajectories/, scenario.yaml) into `folder`,
+// whose parent must exist.
 void write_run_contents(const std::filesystem::path& folder, const Scenario& scenario,
                         const std::vector<EpisodeResult>& episodes, const Summary& summary,
                         int threads);
-// write_run_contents into `dir`, atomically.
-void write_run(const std::filesystem::path& dir, const Scenario& scenario,
-               const std::vector<EpisodeResult>& episodes, const Summary& summary, int threads);
 
 // The summary as an aligned text table, for the terminal.
 std::string summary_table(const Scenario& scenario, const Summary& summary);

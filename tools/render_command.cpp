@@ -14,6 +14,7 @@
 #include "planners/registry.hpp"
 #include "render/png_writer.hpp"
 #include "render/video_writer.hpp"
+#include "tools/output_folder.hpp"
 #include "tools/progress.hpp"
 #include "world/obstacles.hpp"
 #include "world/world.hpp"
@@ -298,7 +299,7 @@ void render_episode(const Scenario& s, const EpisodeResult& e, const fs::path& d
   auto draw = [&](int i) {
     return renderer.render(frame_scene(s, e, frames[i], how.halo), target(i));
   };
-  fs::create_directories(dir);
+  fs::create_directory(dir);  // inside a temporary folder: never recreate one a signal removed
   const std::string stem = episode_stem(e.index);
   if (const auto format = video_format(how.video)) {
     const double real_time = how.physics_frames ? s.world.physics_rate : s.task.decision_rate;
@@ -422,6 +423,7 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
       ->check(CLI::IsMember({"decision", "physics"}));
   cmd->add_flag("--halo", args.halo, "a translucent safety-distance sphere round the vehicle");
   cmd->add_flag("--quiet", args.quiet, "no progress bar");
+  cmd->add_flag("--force", args.force, "replace a non-empty output folder quadplan wrote");
   cmd->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
   return cmd;
 }
@@ -459,8 +461,10 @@ int command_render(const RenderArgs& args) {
   how.fps = args.fps;
   how.physics_frames = args.frames == "physics";
   how.halo = args.halo;
-  const fs::path out =
-      args.out.empty() ? fs::path("out") / (scenario.name + "-render") : fs::path(args.out);
+  // Like a run folder: claimed now, filled in its temporary sibling, moved into place at the end.
+  OutputFolder out(
+      args.out.empty() ? fs::path("out") / (scenario.name + "-render") : fs::path(args.out),
+      args.force);
 
   if (args.overlay) {
     if (episodes.empty()) {
@@ -470,23 +474,23 @@ int command_render(const RenderArgs& args) {
       episodes = run_episodes(scenario, options);
     }
     render::SceneRenderer renderer(how.params);
-    fs::create_directories(out);
-    const fs::path png = out / "overlay.png";
-    render::write_png(png, renderer.render(overlay_scene(scenario, episodes)));
-    std::cout << "image in " << png.string() << " (" << episodes.size() << " episodes)\n";
+    render::write_png(out.staging() / "overlay.png",
+                      renderer.render(overlay_scene(scenario, episodes)));
+    out.commit();
+    std::cout << "image in " << display_path(out.path() / "overlay.png") << " (" << episodes.size()
+              << " episodes)\n";
     return 0;
   }
   const EpisodeResult episode =
       episodes.empty() ? run_episode(scenario, args.episode) : episodes.front();
   Progress progress(!args.quiet, "frames");
-  render_episode(scenario, episode, out, how,
+  render_episode(scenario, episode, out.staging(), how,
                  [&](int done, int total) { progress.update(done, total); });
-  if (const auto format = video_format(args.video)) {
-    std::cout << "video in " << (out / (episode_stem(episode.index) + "." + args.video)).string()
-              << "\n";
-  }
-  std::cout << "image in " << (out / (episode_stem(episode.index) + ".png")).string() << " ("
-            << outcome_name(episode.outcome) << " after " << episode.steps << " decisions)\n";
+  out.commit();
+  const std::string stem = display_path(out.path() / episode_stem(episode.index));
+  if (video_format(args.video)) std::cout << "video in " << stem << "." << args.video << "\n";
+  std::cout << "image in " << stem << ".png (" << outcome_name(episode.outcome) << " after "
+            << episode.steps << " decisions)\n";
   return 0;
 }
 

@@ -31,6 +31,7 @@ struct RenderArgs {
   std::string frames = "decision";  // a frame per decision, or per physics step
   bool halo = false;                // the safety-distance halo round the vehicle
   bool quiet = false;               // no progress bar
+  bool force = false;               // replace a non-empty output folder that quadplan wrote
   std::vector<std::string> sets;
 };
 

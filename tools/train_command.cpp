@@ -1,8 +1,14 @@
 #include "tools/train_command.hpp"
 
+#include <filesystem>
+
+#include "agents/config_node.hpp"
 #include "tools/learning_loader.hpp"
+#include "tools/output_folder.hpp"
+#include "tools/signal_cleanup.hpp"
 
 namespace quadplan {
+namespace fs = std::filesystem;
 
 CLI::App* add_train_command(CLI::App& app, learning::TrainOptions& options) {
   CLI::App* train =
@@ -26,8 +32,35 @@ CLI::App* add_train_command(CLI::App& app, learning::TrainOptions& options) {
   return train;
 }
 
-int command_train(const learning::TrainOptions& options) {
-  return learning_module().train(options);
+int command_train(const learning::TrainOptions& given) {
+  // A training folder grows in place (checkpoints, resumed later), so it is not a temporary
+  // sibling moved into place: it is locked against a second writer instead, and what this
+  // process created is removed when training fails before its first checkpoint.
+  learning::TrainOptions options = given;
+  const fs::path out = normalized_output_path(
+      options.out.empty() ? fs::path("out") / ("train-" + options.algo + "-" + options.net)
+                          : fs::path(options.out));
+  options.out = out.string();
+  check_output_place(out);  // the module judges what is in it (--resume or empty)
+  std::error_code ec;
+  const bool created = !fs::exists(fs::symlink_status(out, ec));
+  if (created) {
+    fs::create_directories(out, ec);
+    if (ec) throw std::runtime_error(display_path(out) + ": cannot create: " + ec.message());
+  }
+  const auto remove_if_created = [&] {
+    std::error_code ignored;
+    if (created && !fs::exists(out / "checkpoint.pt", ignored)) fs::remove_all(out, ignored);
+  };
+  try {
+    const FolderLock lock(out);
+    const RemovedOnSignal partial(out / ".partial");  // the module's temporary files
+    const int status = learning_module().train(options);
+    return status;
+  } catch (...) {
+    remove_if_created();
+    throw;
+  }
 }
 
 }  // namespace quadplan

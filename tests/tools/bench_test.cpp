@@ -192,9 +192,14 @@ TEST_F(Bench, RefusesANonEmptyOutputFolderUnlessForced) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("not empty"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  // --force replaces only a folder quadplan wrote: not this one.
+  r = quadplan("bench " + data("tiny-bench.yaml") + " --out " + out.string() + " --force");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  fs::remove(out / "keep.txt");
+  ASSERT_EQ(quadplan("bench " + data("tiny-bench.yaml") + " --out " + out.string()).status, 0);
   r = quadplan("bench " + data("tiny-bench.yaml") + " --out " + out.string() + " --force");
   EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_FALSE(fs::exists(out / "keep.txt"));
   EXPECT_TRUE(fs::exists(out / "bench.json"));
 }
 

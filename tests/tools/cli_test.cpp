@@ -64,10 +64,16 @@ TEST_F(Cli, RefusesANonEmptyOutputFolderUnlessForced) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("not empty"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  // --force replaces only a folder quadplan wrote: not this one.
   r = quadplan("run " + tiny() + " --out " + out.string() + " --force");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  fs::remove(out / "keep.txt");
+  ASSERT_EQ(quadplan("run " + tiny() + " --out " + out.string()).status, 0);
+  r = quadplan("run " + tiny() + " --out " + out.string() + " --force --episodes 1");
   EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_FALSE(fs::exists(out / "keep.txt"));
   EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "trajectories" / "episode-0001.csv"));
 }
 
 TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {

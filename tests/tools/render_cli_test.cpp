@@ -86,7 +86,9 @@ TEST_F(RenderCliTest, WritesThePngOfTheEpisodeAtTheAskedSize) {
   EXPECT_EQ(head.substr(1, 3), "PNG");
   EXPECT_EQ(be32(16), 200);
   EXPECT_EQ(be32(20), 100);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "png"), fs::directory_iterator()), 1);
+  // The still and the marker that says quadplan wrote the folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "png"), fs::directory_iterator()), 2);
+  EXPECT_TRUE(fs::exists(dir_ / "png" / ".quadplan-output"));
 }
 
 TEST_F(RenderCliTest, Mp4HasOneFramePerDecisionAtTheAskedSizeInH264) {
@@ -121,7 +123,7 @@ TEST_F(RenderCliTest, PhysicsReplayOfAFlyingPlannerMeetsEveryRecordedDecision) {
   for (const char* episode : {"0", "3"}) {
     const auto r = quadplan("render --from " + run.string() + " --episode " + episode +
                             " --frames physics --supersample 1 --width 64 --height 48 --out " +
-                            out("physics"));
+                            out("physics") + " --force");
     EXPECT_EQ(r.status, 0) << r.out;
   }
   // An edited action no longer reaches the next recorded position: refused, not drawn wrong.
@@ -138,7 +140,7 @@ TEST_F(RenderCliTest, ReRenderingARunGivesTheSimulatedPicture) {
   // default.yaml: a planner that flies, among moving spheres.
   const fs::path run = tiny_run(kDefault);
   for (const char* camera : {"fixed", "chase"}) {
-    const std::string opts = std::string(" --episode 1 --camera ") + camera + " --out ";
+    const std::string opts = std::string(" --episode 1 --force --camera ") + camera + " --out ";
     ASSERT_EQ(quadplan("render " + kDefault + opts + out("sim")).status, 0);
     const auto r = quadplan("render --from " + run.string() + opts + out("rec"));
     ASSERT_EQ(r.status, 0) << r.out;
