@@ -252,6 +252,24 @@ TEST_F(OutputFolderTest, AClaimLeftByAKilledRunIsTakenOverAndAStrangerIsNot) {
   EXPECT_FALSE(fs::exists(sandbox_ / "mine"));
 }
 
+TEST_F(OutputFolderTest, TrainingIsLockedAgainstASecondWriterAndASignalLeavesNoTemporaryFile) {
+  const std::string train = "train " + kTiny + " --algo dqn --net mlp --quiet --out t";
+  const Background first = start(sandbox_, train + " --steps 10000000");
+  ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "t" / "scenario.yaml"); }));
+  const CommandResult second = in_sandbox(train + " --steps 100");
+  EXPECT_EQ(second.status, 1) << second.out;
+  EXPECT_NE(second.out.find("t is being written by PID " + std::to_string(first.pid)),
+            std::string::npos)
+      << second.out;
+  run_command("kill -TERM " + std::to_string(first.pid));
+  ASSERT_TRUE(wait_gone(first.pid));
+  for (const auto& entry : fs::recursive_directory_iterator(sandbox_ / "t")) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name != ".partial" && name.find(".tmp") == std::string::npos) << name;
+  }
+  expect_sentinels();
+}
+
 // A small file system of its own, to fill or make read-only (needs root, as CI has).
 class SmallFileSystem : public OutputFolderTest {
  protected:
