@@ -4,6 +4,7 @@ add_library(quadplan_app
   outputs.cpp
   output_folder.cpp
   signal_cleanup.cpp
+  run_record.cpp
   progress.cpp
   bench_command.cpp
   render_command.cpp
@@ -12,6 +13,19 @@ add_library(quadplan_app
   commands.cpp)
 target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+
+# The build's identity for run records, taken when CMake configures (reconfigure to refresh).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE QUADPLAN_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE QUADPLAN_GIT_CHANGES OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT QUADPLAN_GIT_REVISION)
+  set(QUADPLAN_GIT_REVISION "unknown")
+elseif(QUADPLAN_GIT_CHANGES)
+  string(APPEND QUADPLAN_GIT_REVISION "-modified")
+endif()
+set_source_files_properties(run_record.cpp PROPERTIES COMPILE_DEFINITIONS
+  "QUADPLAN_VERSION=\"${PROJECT_VERSION}\";QUADPLAN_GIT_REVISION=\"${QUADPLAN_GIT_REVISION}\";QUADPLAN_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";QUADPLAN_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 
 add_executable(quadplan main.cpp)
 target_link_libraries(quadplan PRIVATE quadplan_app)

@@ -18,6 +18,7 @@
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
+#include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan {
@@ -174,20 +175,6 @@ PlannerResult run_planner(const Scenario& point, const ConfigNode& section, cons
 
 // ---- reporting ------------------------------------------------------------------------------
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("model name", 0) != 0) continue;
-    const auto colon = line.find(':');
-    if (colon != std::string::npos) return trim(line.substr(colon + 1));
-  }
-  return "unknown";
-}
-
-nlohmann::json machine_json() {
-  return {{"cpu", cpu_model()}, {"cores", std::thread::hardware_concurrency()}};
-}
-
 // A table cell: a '|' in a label would end the cell.
 std::string cell(const std::string& text) {
   std::string out;
@@ -252,26 +239,24 @@ std::string point_intro(const BenchPoint& point) {
          std::to_string(s.seed) + ": every planner flies the same episodes.\n\n";
 }
 
-std::string footer(const BenchArgs& args) {
-  const nlohmann::json machine = machine_json();
-  return "\nMachine: " + machine["cpu"].get<std::string>() + ", " + machine["cores"].dump() +
-         " cores. Command: `" + args.command_line + "`\n";
+std::string footer() {
+  return "\nMachine: " + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) +
+         " cores. Command: `" + recorded_command_line() + "`\n";
 }
 
-std::string point_markdown(const BenchPoint& point, const BenchArgs& args) {
+std::string point_markdown(const BenchPoint& point) {
   std::string title = "# quadplan bench: " + point.scenario.name;
   if (!point.folder.empty()) title += ", " + point.folder;
-  return title + "\n\n" + point_intro(point) + planner_table(point.results) + footer(args);
+  return title + "\n\n" + point_intro(point) + planner_table(point.results) + footer();
 }
 
-std::string sweep_markdown(const std::vector<BenchPoint>& points, const Sweep& sweep,
-                           const BenchArgs& args) {
+std::string sweep_markdown(const std::vector<BenchPoint>& points, const Sweep& sweep) {
   std::string text =
       "# quadplan bench: " + points.front().scenario.name + ", sweeping " + sweep.key + "\n";
   for (const BenchPoint& point : points) {
     text += "\n## " + point.folder + "\n\n" + point_intro(point) + planner_table(point.results);
   }
-  text += "\n## Success fraction\n\n" + success_table(points) + footer(args);
+  text += "\n## Success fraction\n\n" + success_table(points) + footer();
   return text;
 }
 
@@ -285,9 +270,8 @@ nlohmann::json bench_json(const std::vector<BenchPoint>& points, const std::opti
                           const BenchArgs& args) {
   const Scenario& first = points.front().scenario;
   nlohmann::json json = {
-      {"scenario", first.name},       {"scenario_file", first.file}, {"seed", first.seed},
-      {"episodes", first.episodes},   {"threads", args.threads},     {"machine", machine_json()},
-      {"command", args.command_line},
+      {"scenario", first.name},     {"scenario_file", first.file}, {"seed", first.seed},
+      {"episodes", first.episodes}, {"threads", args.threads},     {"record", run_record()},
   };
   if (!sweep) {
     json["planners"] = planners_json(points.front());
@@ -369,9 +353,9 @@ int command_bench(const BenchArgs& args) {
     for (const ConfigNode& section : point.scenario.compare) {
       point.results.push_back(run_planner(point.scenario, section, folder, args.threads, progress));
     }
-    if (sweep) write_file(folder / "table.md", point_markdown(point, args));
+    if (sweep) write_file(folder / "table.md", point_markdown(point));
   }
-  table = sweep ? sweep_markdown(points, *sweep, args) : point_markdown(points.front(), args);
+  table = sweep ? sweep_markdown(points, *sweep) : point_markdown(points.front());
   write_file(temp / "table.md", table);
   write_file(temp / "bench.json", json_text(bench_json(points, sweep, args), 2) + "\n");
   out.commit();

@@ -17,7 +17,6 @@ struct BenchArgs {
   std::string sweep;  // "key.path=v1,v2,..."; empty: no sweep
   bool force = false;
   bool quiet = false;
-  std::string command_line;  // as typed, recorded in table.md and bench.json
 };
 
 // Registers the `bench` subcommand, filling `args` when parsed.

@@ -13,6 +13,7 @@
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
+#include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"
 #include "tools/train_command.hpp"
@@ -80,25 +81,11 @@ int command_validate(const RunArgs& args) {
   return 0;
 }
 
-// The command as typed, quoted where a shell would need it, for the records bench keeps.
-std::string command_line(int argc, char** argv) {
-  std::string line;
-  for (int i = 0; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool plain = !arg.empty() && arg.find_first_not_of(
-                                           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                           "0123456789_-+=.,:/@%") == std::string::npos;
-    std::string quoted = "'";
-    for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    line += (i == 0 ? "" : " ") + (plain ? arg : quoted + "'");
-  }
-  return line;
-}
-
 }  // namespace
 
 int main_command(int argc, char** argv) {
   install_signal_cleanup();
+  record_command_line(argc, argv);
   CLI::App app{"quadplan: quadrotor path planning among moving sphere obstacles"};
   app.require_subcommand(1);
   RunArgs args;
@@ -121,7 +108,6 @@ int main_command(int argc, char** argv) {
 
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
-  bench_args.command_line = command_line(argc, argv);
 
   RenderArgs render_args;
   CLI::App* render = add_render_command(app, render_args);

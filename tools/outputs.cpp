@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "agents/config_node.hpp"
+#include "tools/run_record.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -155,8 +156,9 @@ void write_run_contents(const fs::path& folder, const Scenario& scenario,
   // Not create_directories: a temporary folder removed on a signal must stay removed.
   fs::create_directory(folder);
   fs::create_directory(folder / "trajectories");
-  write_file(folder / "summary.json",
-             json_text(summary_json(scenario, summary, threads), 2) + "\n");
+  nlohmann::json summary_file = summary_json(scenario, summary, threads);
+  summary_file["record"] = run_record();
+  write_file(folder / "summary.json", json_text(summary_file, 2) + "\n");
   std::string lines;
   for (const EpisodeResult& e : episodes) lines += json_text(episode_json(e)) + "\n";
   write_file(folder / "episodes.jsonl", lines);

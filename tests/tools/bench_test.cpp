@@ -86,8 +86,16 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
   EXPECT_EQ(bench["seed"], 7);
   EXPECT_EQ(bench["episodes"], 3);
   EXPECT_EQ(bench["threads"], 1);
-  EXPECT_TRUE(bench["machine"]["cpu"].is_string());
-  EXPECT_GE(bench["machine"]["cores"].get<int>(), 0);
+  // The run record: what ran, on what, built how.
+  const nlohmann::json& record = bench["record"];
+  EXPECT_EQ(record["format_version"], 2);
+  EXPECT_TRUE(record["cpu"].is_string());
+  EXPECT_GE(record["cores"].get<int>(), 0);
+  EXPECT_GT(record["peak_rss_bytes"].get<long long>(), 1 << 20);
+  for (const char* key : {"quadplan_version", "git_revision", "build_type", "compiler"}) {
+    EXPECT_FALSE(record[key].get<std::string>().empty()) << key;
+  }
+  EXPECT_NE(record["command"].get<std::string>().find("bench "), std::string::npos);
   EXPECT_FALSE(bench.contains("sweep"));
   ASSERT_EQ(bench["planners"].size(), kLabels.size());
 
@@ -105,7 +113,8 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
           "trajectories/episode-0002-obstacles.csv"}) {
       EXPECT_TRUE(fs::exists(folder / file)) << file;
     }
-    // Each entry is the run's summary.json plus label, kind and parameters.
+    // Each entry is the run's summary.json plus label, kind and parameters (the run record is
+    // the bench's, once, at the top).
     const nlohmann::json summary = read_json(folder / "summary.json");
     for (const char* key :
          {"success_fraction", "success_ci95", "mean_decision_time_s", "p50_decision_time_s",
@@ -113,7 +122,10 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
           "mean_return", "mean_path_length_m", "wall_time_s"}) {
       EXPECT_TRUE(summary.contains(key)) << key;
     }
-    for (const auto& [key, value] : summary.items()) EXPECT_EQ(entry[key], value) << key;
+    for (const auto& [key, value] : summary.items()) {
+      if (key != "record") EXPECT_EQ(entry[key], value) << key;
+    }
+    EXPECT_FALSE(entry.contains("record"));
     EXPECT_EQ(entry["kind"], summary["planner"]);
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "seed"), seeds);
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "goal"), goals);

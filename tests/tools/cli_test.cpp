@@ -37,6 +37,9 @@ TEST_F(Cli, RunWritesEveryOutput) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["episodes"], 2);
+  EXPECT_EQ(summary["record"]["format_version"], 2);
+  EXPECT_NE(summary["record"]["command"].get<std::string>().find(" run "), std::string::npos);
+  EXPECT_NE(summary["record"]["git_revision"], "");
   std::ifstream lines(out / "episodes.jsonl");
   std::string line;
   int index = 0;
