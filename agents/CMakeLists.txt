@@ -1,5 +1,6 @@
 add_library(quadplan_agents
   config_node.cpp
+  fields.cpp
   scenario.cpp
   quadrotor.cpp
   environment.cpp

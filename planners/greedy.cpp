@@ -32,8 +32,12 @@ class GreedyPlanner final : public Planner {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_greedy(const ConfigNode& section) {
-  return std::make_unique<GreedyPlanner>(read_model_options(section));
+PlannerKind greedy_planner() {
+  return declared_planner<ModelOptions>(
+      "greedy", "one-step look-ahead: the action with the best immediate reward",
+      [](const ModelOptions& options) -> std::unique_ptr<Planner> {
+        return std::make_unique<GreedyPlanner>(options);
+      });
 }
 
 }  // namespace quadplan

@@ -9,10 +9,18 @@ class HoverPlanner final : public Planner {
   int decide(const Observation&) override { return kHover; }
 };
 
+struct HoverParams {
+  void visit(FieldVisitor&) {}
+};
+
 }  // namespace
 
-std::unique_ptr<Planner> make_hover(const ConfigNode&) {
-  return std::make_unique<HoverPlanner>();
+PlannerKind hover_planner() {
+  return declared_planner<HoverParams>("hover",
+                                       "always hovers: the baseline that proves the pipeline",
+                                       [](const HoverParams&) -> std::unique_ptr<Planner> {
+                                         return std::make_unique<HoverPlanner>();
+                                       });
 }
 
 }  // namespace quadplan

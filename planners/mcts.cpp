@@ -27,18 +27,34 @@ class MctsPlanner final : public Planner {
   Rng rng_;
 };
 
+struct MctsParams {
+  MctsLimits limits;
+  ModelOptions model;  // clearance source, friction knowledge
+
+  void visit(FieldVisitor& v) {
+    v.integer("budget", limits.budget, "model steps", closed(1, 1e8),
+              "planning-model steps per decision, rollouts included");
+    v.number("gamma", limits.gamma, "", open(0, 1), "discount per decision");
+    v.number("exploration", limits.exploration, "", closed(0, 100),
+             "UCT constant c, on values normalised to [0, 1]");
+    v.choice("rollout", limits.random_rollout, {{"random", true}, {"hover", false}},
+             "what rollouts do: random actions, or hover");
+    v.integer("rollout_horizon", limits.rollout_horizon, "model steps", closed(0, 10000),
+              "model steps per rollout");
+    v.number("deadline_ms", limits.deadline_ms, "ms", closed(0, 1e6),
+             "wall-clock limit per decision; 0: none (the budget alone). Not reproducible");
+    model.visit(v);
+  }
+};
+
 }  // namespace
 
-std::unique_ptr<Planner> make_mcts(const ConfigNode& section) {
-  MctsLimits limits;
-  limits.budget = section.positive_int("budget", static_cast<int>(limits.budget));
-  limits.gamma = section.positive("gamma", limits.gamma);
-  if (limits.gamma >= 1.0) section.child("gamma").fail("must be in (0, 1)");
-  limits.exploration = section.non_negative("exploration", limits.exploration);
-  limits.random_rollout = section.choice("rollout", "random", {"random", "hover"}) == "random";
-  limits.rollout_horizon = section.non_negative_int("rollout_horizon", limits.rollout_horizon);
-  limits.deadline_ms = section.non_negative("deadline_ms", limits.deadline_ms);
-  return std::make_unique<MctsPlanner>(limits, read_model_options(section));
+PlannerKind mcts_planner() {
+  return declared_planner<MctsParams>(
+      "mcts", "Monte Carlo tree search with UCT selection on the planning model",
+      [](const MctsParams& params) -> std::unique_ptr<Planner> {
+        return std::make_unique<MctsPlanner>(params.limits, params.model);
+      });
 }
 
 }  // namespace quadplan

@@ -2,12 +2,24 @@
 
 namespace quadplan {
 
+void visit_clearance(FieldVisitor& v, ClearanceSource& clearance) {
+  v.choice("clearance", clearance,
+           {{"spheres", ClearanceSource::kSpheres}, {"map", ClearanceSource::kMap}},
+           "what the planning model's clearance is measured against: the obstacle spheres, or "
+           "the distance map (the seed's improved planner; slow with moving obstacles)");
+}
+
+void ModelOptions::visit(FieldVisitor& v) {
+  visit_clearance(v, clearance);
+  v.choice("friction", true_friction, {{"nominal", false}, {"true", true}},
+           "plan on the episode's true friction, or on the nominal one (the middle of "
+           "vehicle.friction's range); the same when the friction is fixed");
+}
+
 ModelOptions read_model_options(const ConfigNode& section) {
   ModelOptions options;
-  options.clearance = section.choice("clearance", "spheres", {"spheres", "map"}) == "map"
-                          ? ClearanceSource::kMap
-                          : ClearanceSource::kSpheres;
-  options.true_friction = section.choice("friction", "nominal", {"true", "nominal"}) == "true";
+  ReadFields reader(section);
+  options.visit(reader);
   return options;
 }
 

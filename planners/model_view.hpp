@@ -5,13 +5,19 @@
 
 #include "agents/config_node.hpp"
 #include "agents/environment.hpp"
+#include "agents/fields.hpp"
 
 namespace quadplan {
 
 struct ModelOptions {
   ClearanceSource clearance = ClearanceSource::kSpheres;  // `clearance: spheres | map`
   bool true_friction = false;  // `friction: true | nominal`; the same when theta is fixed
+
+  void visit(FieldVisitor& v);
 };
+
+// `clearance` alone, for planners that estimate the friction themselves (robust).
+void visit_clearance(FieldVisitor& v, ClearanceSource& clearance);
 
 // Reads `clearance` and `friction`, the fields every model-based planner shares.
 ModelOptions read_model_options(const ConfigNode& section);

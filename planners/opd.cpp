@@ -10,6 +10,13 @@ struct OpdParams {
   OpdLimits limits;            // budget (model steps), gamma, deadline_ms
   bool reuse_subtree = false;  // keep the chosen action's subtree for the next decision
   ModelOptions model;          // clearance source, friction knowledge
+
+  void visit(FieldVisitor& v) {
+    visit_opd_limits(v, limits);
+    v.boolean("reuse_subtree", reuse_subtree,
+              "keep the chosen action's subtree for the next decision");
+    model.visit(v);
+  }
 };
 
 class OpdPlanner final : public Planner {
@@ -35,24 +42,20 @@ class OpdPlanner final : public Planner {
 
 }  // namespace
 
-OpdLimits read_opd_limits(const ConfigNode& section, OpdLimits limits) {
-  limits.budget = section.positive_int("budget", static_cast<int>(limits.budget));
-  if (limits.budget < kActionCount) {
-    section.child("budget").fail("must be at least " + std::to_string(kActionCount) +
-                                 " (one expansion), got " + std::to_string(limits.budget));
-  }
-  limits.gamma = section.positive("gamma", limits.gamma);
-  if (limits.gamma >= 1.0) section.child("gamma").fail("must be in (0, 1)");
-  limits.deadline_ms = section.non_negative("deadline_ms", limits.deadline_ms);
-  return limits;
+void visit_opd_limits(FieldVisitor& v, OpdLimits& limits) {
+  v.integer("budget", limits.budget, "model steps", closed(kActionCount, 1e8),
+            "planning-model steps per decision (budget / 7 expansions; at least one)");
+  v.number("gamma", limits.gamma, "", open(0, 1), "discount per decision");
+  v.number("deadline_ms", limits.deadline_ms, "ms", closed(0, 1e6),
+           "wall-clock limit per decision; 0: none (the budget alone). Not reproducible");
 }
 
-std::unique_ptr<Planner> make_opd(const ConfigNode& section) {
-  OpdParams params;
-  params.limits = read_opd_limits(section, params.limits);
-  params.reuse_subtree = section.boolean("reuse_subtree", params.reuse_subtree);
-  params.model = read_model_options(section);
-  return std::make_unique<OpdPlanner>(params);
+PlannerKind opd_planner() {
+  return declared_planner<OpdParams>(
+      "opd", "optimistic planning for deterministic systems (OPD) on the planning model",
+      [](const OpdParams& params) -> std::unique_ptr<Planner> {
+        return std::make_unique<OpdPlanner>(params);
+      });
 }
 
 }  // namespace quadplan

@@ -1,6 +1,7 @@
 #include "planners/registry.hpp"
 
-#include <map>
+#include <filesystem>
+#include <set>
 
 namespace quadplan {
 namespace {
@@ -10,6 +11,8 @@ PlannerFactory& learned_factory() {
   return factory;
 }
 
+// A learned kind: the module reads its section. Its resolved section is the section as given,
+// with the model path made absolute, so that the run folder's copy finds the same file.
 std::unique_ptr<Planner> make_learned(const ConfigNode& section) {
   if (learned_factory() == nullptr) {
     section.fail("learned planners need the learning module (quadplan built with libtorch)");
@@ -17,40 +20,83 @@ std::unique_ptr<Planner> make_learned(const ConfigNode& section) {
   return learned_factory()(section);
 }
 
-const std::map<std::string, PlannerFactory>& registry() {
-  static const std::map<std::string, PlannerFactory> factories = {
-      {"hover", make_hover}, {"greedy", make_greedy}, {"uniform", make_uniform},
-      {"opd", make_opd},     {"mcts", make_mcts},     {"robust", make_robust},
-      {"dqn", make_learned}, {"ppo", make_learned},   {"hybrid", make_learned},
+PlannerKind learned_planner(const char* kind, const char* doc) {
+  PlannerKind row;
+  row.kind = kind;
+  row.doc = doc;
+  row.make = make_learned;
+  row.resolve = [](const ConfigNode& section) {
+    make_learned(section);  // the module checks the section (and marks its keys as read)
+    YAML::Node map = YAML::Clone(section.yaml());
+    map.remove("kind");
+    map.remove("label");
+    if (section.has("model") && section.child("model").is_scalar()) {
+      const ConfigNode model = section.child("model");
+      std::filesystem::path path(model.as_string());
+      // As the module reads it: relative to the file, or (from --set) to the working folder.
+      if (path.is_relative() && !model.from_command_line()) {
+        path = std::filesystem::path(section.file()).parent_path() / path;
+      }
+      map["model"] = std::filesystem::absolute(path).lexically_normal().string();
+    }
+    return map;
   };
-  return factories;
+  row.parameters = [] { return std::vector<FieldDoc>{}; };  // not declared yet (the module's)
+  row.needs_learning_module = true;
+  return row;
 }
 
 }  // namespace
+
+const std::vector<PlannerKind>& planner_registry() {
+  static const std::vector<PlannerKind> rows = {
+      hover_planner(),
+      greedy_planner(),
+      uniform_planner(),
+      opd_planner(),
+      mcts_planner(),
+      robust_planner(),
+      learned_planner("dqn", "acts greedily on a trained Q-network (planners/learning)"),
+      learned_planner("ppo", "acts on a trained PPO policy (planners/learning)"),
+      learned_planner("hybrid", "uniform look-ahead scored by a trained network's values"),
+  };
+  return rows;
+}
 
 void set_learned_planner_factory(PlannerFactory factory) {
   learned_factory() = factory;
 }
 
-std::vector<std::string> learned_planner_kinds() {
-  return {"dqn", "hybrid", "ppo"};
-}
-
 std::vector<std::string> planner_kinds() {
   std::vector<std::string> kinds;
-  for (const auto& [kind, factory] : registry()) kinds.push_back(kind);
+  for (const PlannerKind& row : planner_registry()) kinds.push_back(row.kind);
   return kinds;
 }
 
-std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section) {
-  if (!section) return make_uniform(ConfigNode::root(YAML::Load("{}"), "<default planner>"));
-  if (!section->is_map()) section->fail("expected a map with a `kind` field");
-  std::set<std::string> kinds;
-  for (const auto& [kind, factory] : registry()) kinds.insert(kind);
-  const std::string kind = section->choice("kind", "uniform", kinds);
-  section->string("label", kind);  // a name for tables (quadplan bench); no effect on planning
-  std::unique_ptr<Planner> planner = registry().at(kind)(*section);
-  section->finish();
+namespace {
+
+const PlannerKind& row_of(const ConfigNode& section) {
+  if (!section.is_map()) section.fail("expected a map with a `kind` field");
+  const std::vector<std::string> kinds = planner_kinds();
+  const std::string kind =
+      section.choice("kind", "uniform", std::set<std::string>(kinds.begin(), kinds.end()));
+  section.string("label", kind);  // a name for tables (quadplan bench); no effect on planning
+  for (const PlannerKind& row : planner_registry()) {
+    if (row.kind == kind) return row;
+  }
+  section.fail("no planner kind " + kind);  // not reached: choice() checked it
+}
+
+ConfigNode default_section() {
+  return ConfigNode::root(YAML::Load("{}"), "<default planner>");
+}
+
+}  // namespace
+
+std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& given) {
+  const ConfigNode section = given ? *given : default_section();
+  std::unique_ptr<Planner> planner = row_of(section).make(section);
+  section.finish();
   return planner;
 }
 
@@ -59,6 +105,17 @@ std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
   std::unique_ptr<Planner> planner = make_planner(section);
   planner->check_scenario(scenario);
   return planner;
+}
+
+YAML::Node resolved_planner_section(const std::optional<ConfigNode>& given) {
+  const ConfigNode section = given ? *given : default_section();
+  const PlannerKind& row = row_of(section);
+  YAML::Node resolved(YAML::NodeType::Map);
+  if (section.has("label")) resolved["label"] = section.child("label").as_string();
+  resolved["kind"] = row.kind;
+  for (const auto& item : row.resolve(section)) resolved[item.first] = item.second;
+  section.finish();
+  return resolved;
 }
 
 std::string planner_label(const std::optional<ConfigNode>& section) {

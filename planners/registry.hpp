@@ -1,15 +1,35 @@
-// Builds planners from the `planner:` section of a scenario.
+// The planner kinds, one row each: how a kind is built from its `planner:` section, the
+// parameters it declares (agents/fields.hpp) and a one-line doc. Adding a planner: its file,
+// which defines its row function; one line in the table of registry.cpp; one CMake line.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "agents/config_node.hpp"
+#include "agents/fields.hpp"
 #include "planners/planner.hpp"
 
 namespace quadplan {
+
+struct PlannerKind {
+  std::string kind;
+  std::string doc;  // one line
+  // Reads the section's parameters (each range checked) and builds the planner; the caller
+  // rejects the section's other keys (finish()).
+  std::function<std::unique_ptr<Planner>(const ConfigNode& section)> make;
+  // Every parameter with its value, defaults filled in (`kind` and `label` not included).
+  std::function<YAML::Node(const ConfigNode& section)> resolve;
+  // The declared parameters, for the reference tables.
+  std::function<std::vector<FieldDoc>()> parameters;
+  bool needs_learning_module = false;  // built by planners/learning (libtorch), loaded at run time
+};
+
+const std::vector<PlannerKind>& planner_registry();
+std::vector<std::string> planner_kinds();
 
 // Reads, checks and consumes the section (unknown fields throw InputError). Without a section
 // the default planner is `uniform` with its defaults.
@@ -17,27 +37,64 @@ std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section);
 // The same, checked against the scenario it will drive (Planner::check_scenario).
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
                                       const Scenario& scenario);
-std::vector<std::string> planner_kinds();
+// The section as it runs: label (when given), kind and every parameter at its value. Throws
+// InputError as make_planner does.
+YAML::Node resolved_planner_section(const std::optional<ConfigNode>& section);
 // The name a planner goes by in tables: its section's `label`, else its kind.
 std::string planner_label(const std::optional<ConfigNode>& section);
 
-// One registry entry: each planner's file defines its factory.
-using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);
-std::unique_ptr<Planner> make_hover(const ConfigNode& section);
-std::unique_ptr<Planner> make_greedy(const ConfigNode& section);
-std::unique_ptr<Planner> make_uniform(const ConfigNode& section);
-std::unique_ptr<Planner> make_opd(const ConfigNode& section);
-std::unique_ptr<Planner> make_mcts(const ConfigNode& section);
-std::unique_ptr<Planner> make_robust(const ConfigNode& section);
+// A row for a planner whose parameters are the struct `Params` (with `void visit(FieldVisitor&)`
+// and, where fields depend on each other, `void check(const ConfigNode& section) const`).
+template <class Params>
+PlannerKind declared_planner(std::string kind, std::string doc,
+                             std::unique_ptr<Planner> (*build)(const Params&));
+
+// The rows, each defined in its planner's file.
+PlannerKind hover_planner();
+PlannerKind greedy_planner();
+PlannerKind uniform_planner();
+PlannerKind opd_planner();
+PlannerKind mcts_planner();
+PlannerKind robust_planner();
 
 // The learned planners (dqn, ppo, hybrid) live in planners/learning/, a module that links
 // libtorch and is loaded only when one is asked for: the application installs the factory that
 // loads it. Without one, those kinds are an InputError naming the section.
+using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);
 void set_learned_planner_factory(PlannerFactory factory);
-std::vector<std::string> learned_planner_kinds();
 
-// Reads `budget`, `gamma` and `deadline_ms` over the given defaults (opd and robust share them).
+// The budget, gamma and deadline_ms of OPD (opd and robust share them).
 struct OpdLimits;
-OpdLimits read_opd_limits(const ConfigNode& section, OpdLimits defaults);
+void visit_opd_limits(FieldVisitor& v, OpdLimits& limits);
+
+template <class Params>
+PlannerKind declared_planner(std::string kind, std::string doc,
+                             std::unique_ptr<Planner> (*build)(const Params&)) {
+  const auto read = [](const ConfigNode& section) {
+    Params params;
+    ReadFields reader(section);
+    params.visit(reader);
+    if constexpr (requires { params.check(section); }) params.check(section);
+    return params;
+  };
+  PlannerKind row;
+  row.kind = std::move(kind);
+  row.doc = std::move(doc);
+  row.make = [read, build](const ConfigNode& section) { return build(read(section)); };
+  row.resolve = [read](const ConfigNode& section) {
+    Params params = read(section);
+    YAML::Node map(YAML::NodeType::Map);
+    WriteFields writer(map);
+    params.visit(writer);
+    return map;
+  };
+  row.parameters = [] {
+    Params params;
+    DocFields docs;
+    params.visit(docs);
+    return docs.rows;
+  };
+  return row;
+}
 
 }  // namespace quadplan

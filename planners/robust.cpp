@@ -18,6 +18,31 @@ struct RobustParams {
   FrictionEstimatorParams estimator;
   bool nominal = false;  // plan on the point estimate, not the box
   ClearanceSource clearance = ClearanceSource::kSpheres;
+
+  // No `friction`: the planner estimates it.
+  void visit(FieldVisitor& v) {
+    visit_opd_limits(v, limits);
+    v.vector3("theta_min", theta_min, "1/s", closed(0, 100), "prior box of the friction, low end");
+    v.vector3("theta_max", theta_max, "1/s", closed(0, 100), "prior box of the friction, high end");
+    FrictionEstimatorParams& e = estimator;
+    v.number("lambda", e.lambda, "", above(0, 1e6), "ridge regularisation of the estimate");
+    v.number("delta", e.delta, "", open(0, 1), "confidence level parameter of the ellipsoid");
+    v.number("parameter_bound", e.parameter_bound, "1/s", closed(0, 1000), "S: a bound on |theta|");
+    v.number("noise_std", e.noise_std, "m/s", closed(0, 10),
+             "sigma of the regression's noise (an integrator bias, see friction_estimator.hpp)");
+    v.choice("mode", nominal, {{"robust", false}, {"nominal", true}},
+             "plan on the confidence box's worst case, or on the point estimate");
+    visit_clearance(v, clearance);
+  }
+  void check(const ConfigNode& section) const {
+    if ((theta_min.array() > theta_max.array()).any()) {
+      // Blame the one given: theta_max, or theta_min above theta_max's default.
+      if (section.has("theta_max"))
+        section.child("theta_max").fail("must be >= theta_min on every axis");
+      section.child("theta_min")
+          .fail("must be <= theta_max on every axis (theta_max is its default)");
+    }
+  }
 };
 
 class RobustPlanner final : public Planner {
@@ -85,35 +110,14 @@ class RobustPlanner final : public Planner {
   std::int64_t steps_ = 0;
 };
 
-Eigen::Vector3d read_theta(const ConfigNode& section, const std::string& key,
-                           const Eigen::Vector3d& fallback) {
-  const auto node = section.optional_child(key);
-  if (!node) return fallback;
-  const Eigen::Vector3d theta =
-      node->is_scalar() ? Eigen::Vector3d::Constant(node->as_number()) : node->as_vector3();
-  if ((theta.array() < 0).any()) node->fail("must be >= 0 on every axis");
-  return theta;
-}
-
 }  // namespace
 
-std::unique_ptr<Planner> make_robust(const ConfigNode& section) {
-  RobustParams params;
-  params.limits = read_opd_limits(section, params.limits);
-  params.theta_min = read_theta(section, "theta_min", params.theta_min);
-  params.theta_max = read_theta(section, "theta_max", params.theta_max);
-  if ((params.theta_min.array() > params.theta_max.array()).any()) {
-    section.child("theta_max").fail("must be >= theta_min on every axis");
-  }
-  FrictionEstimatorParams& e = params.estimator;
-  e.lambda = section.positive("lambda", e.lambda);
-  e.delta = section.positive("delta", e.delta);
-  if (e.delta >= 1.0) section.child("delta").fail("must be in (0, 1)");
-  e.parameter_bound = section.non_negative("parameter_bound", e.parameter_bound);
-  e.noise_std = section.non_negative("noise_std", e.noise_std);
-  params.nominal = section.choice("mode", "robust", {"robust", "nominal"}) == "nominal";
-  params.clearance = read_model_options(section).clearance;
-  return std::make_unique<RobustPlanner>(params);
+PlannerKind robust_planner() {
+  return declared_planner<RobustParams>(
+      "robust", "robust-adaptive OPD (Leurent et al. 2020): worst case over a friction estimate",
+      [](const RobustParams& params) -> std::unique_ptr<Planner> {
+        return std::make_unique<RobustPlanner>(params);
+      });
 }
 
 }  // namespace quadplan

@@ -10,6 +10,13 @@ struct UniformParams {
   int depth = 3;       // decisions looked ahead (7^depth leaves)
   double gamma = 0.9;  // discount per decision, in (0, 1]
   ModelOptions model;  // clearance source, friction knowledge
+
+  void visit(FieldVisitor& v) {
+    v.integer("depth", depth, "decisions", closed(1, 8),
+              "decisions looked ahead: every action sequence of this length (7^depth leaves)");
+    v.number("gamma", gamma, "", above(0, 1), "discount per decision");
+    model.visit(v);
+  }
 };
 
 class UniformPlanner final : public Planner {
@@ -64,14 +71,12 @@ class UniformPlanner final : public Planner {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_uniform(const ConfigNode& section) {
-  UniformParams params;
-  params.depth = section.positive_int("depth", params.depth);
-  if (params.depth > 8) section.child("depth").fail("must be at most 8 (7^depth leaves)");
-  params.gamma = section.positive("gamma", params.gamma);
-  if (params.gamma > 1.0) section.child("gamma").fail("must be in (0, 1]");
-  params.model = read_model_options(section);
-  return std::make_unique<UniformPlanner>(params);
+PlannerKind uniform_planner() {
+  return declared_planner<UniformParams>(
+      "uniform", "the seed's uniform look-ahead tree search (the default planner)",
+      [](const UniformParams& params) -> std::unique_ptr<Planner> {
+        return std::make_unique<UniformPlanner>(params);
+      });
 }
 
 }  // namespace quadplan

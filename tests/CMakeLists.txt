@@ -29,6 +29,7 @@ quadplan_test(planners_friction_estimator_test planners/friction_estimator_test.
 quadplan_test(tools_runner_test tools/runner_test.cpp quadplan_app)
 quadplan_test(tools_cli_test tools/cli_test.cpp quadplan_app)
 quadplan_test(tools_output_folder_test tools/output_folder_test.cpp quadplan_app)
+quadplan_test(tools_replay_test tools/replay_test.cpp quadplan_app)
 quadplan_test(tools_bench_test tools/bench_test.cpp quadplan_app)
 quadplan_test(render_scene_renderer_test render/scene_renderer_test.cpp quadplan_render)
 quadplan_test(render_video_writer_test render/video_writer_test.cpp quadplan_render)

@@ -168,7 +168,7 @@ PlannerResult run_planner(const Scenario& point, const ConfigNode& section, cons
   result.summary = summarize(episodes, wall);
   write_run_contents(folder / result.label, scenario, episodes, result.summary, threads);
   result.entry = {
-      {"label", result.label}, {"kind", result.kind}, {"parameters", to_json(section.yaml())}};
+      {"label", result.label}, {"kind", result.kind}, {"parameters", to_json(resolved_planner_section(section))}};
   result.entry.update(summary_json(scenario, result.summary, threads));
   return result;
 }

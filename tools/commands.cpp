@@ -77,7 +77,7 @@ int command_validate(const RunArgs& args) {
   // The compare: sections too: the loader reads only their labels.
   for (const ConfigNode& section : scenario.compare) make_planner(section, scenario);
   check_layouts(scenario);
-  std::cout << resolved_yaml(scenario) << "\n";
+  std::cout << resolved_yaml(with_resolved_planners(scenario)) << "\n";
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "agents/config_node.hpp"
+#include "planners/registry.hpp"
 #include "tools/run_record.hpp"
 
 namespace quadplan {
@@ -54,6 +55,15 @@ std::string hex(std::uint64_t v) {
 }
 
 }  // namespace
+
+Scenario with_resolved_planners(const Scenario& scenario) {
+  Scenario resolved = scenario;
+  resolved.planner = ConfigNode::root(resolved_planner_section(scenario.planner), scenario.file);
+  for (ConfigNode& section : resolved.compare) {
+    section = ConfigNode::root(resolved_planner_section(section), scenario.file);
+  }
+  return resolved;
+}
 
 std::string planner_kind(const Scenario& scenario) {
   if (!scenario.planner || !scenario.planner->yaml()["kind"]) return "uniform";
@@ -106,8 +116,7 @@ nlohmann::json summary_json(const Scenario& scenario, const Summary& s, int thre
       {"scenario", scenario.name},
       {"scenario_file", scenario.file},
       {"planner", planner_kind(scenario)},
-      {"planner_config",
-       scenario.planner ? to_json(scenario.planner->yaml()) : nlohmann::json::object()},
+      {"planner_config", to_json(resolved_planner_section(scenario.planner))},
       {"seed", scenario.seed},
       {"threads", threads},
       {"episodes", s.episodes},
@@ -168,7 +177,7 @@ void write_run_contents(const fs::path& folder, const Scenario& scenario,
     write_file(folder / "trajectories" / (std::string(name) + ".csv"), trajectory_csv(e));
     write_file(folder / "trajectories" / (std::string(name) + "-obstacles.csv"), obstacles_csv(e));
   }
-  write_file(folder / "scenario.yaml", resolved_yaml(scenario));
+  write_file(folder / "scenario.yaml", resolved_yaml(with_resolved_planners(scenario)));
 }
 
 std::string summary_table(const Scenario& scenario, const Summary& s) {

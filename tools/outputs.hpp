@@ -13,6 +13,10 @@
 
 namespace quadplan {
 
+// The scenario with its planner (and compare:) sections as they run: every parameter at its value
+// (planners/registry.hpp resolved_planner_section). What a run folder's scenario.yaml holds.
+Scenario with_resolved_planners(const Scenario& scenario);
+
 // The scenario's planner kind (`uniform` without a planner section).
 std::string planner_kind(const Scenario& scenario);
 // A YAML node as JSON. YAML scalars carry no type: numbers and booleans are recognised by their

@@ -89,9 +89,18 @@ TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
       "{kind: opd, budget: 2100, reuse_subtree: true}", "{kind: mcts, budget: 2100}", \
       "{kind: robust, budget: 2100}", "{kind: robust, budget: 2100, mode: nominal}"
 
-INSTANTIATE_TEST_SUITE_P(Registered, EveryPlanner,
-                         ::testing::Values("{kind: hover}", "{kind: greedy}",
-                                           QUADPLAN_TREE_PLANNERS),
+// Every kind of the registry with its defaults (the learned ones need the module: tested in
+// tests/planners/learning), and the tree searches' variants.
+std::vector<std::string> every_registered_planner() {
+  std::vector<std::string> sections;
+  for (const PlannerKind& row : planner_registry()) {
+    if (!row.needs_learning_module) sections.push_back("{kind: " + row.kind + "}");
+  }
+  for (const char* variant : {QUADPLAN_TREE_PLANNERS}) sections.push_back(variant);
+  return sections;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryPlanner, ::testing::ValuesIn(every_registered_planner()),
                          name_of);
 INSTANTIATE_TEST_SUITE_P(Registered, GoalSeekingPlanner,
                          ::testing::Values("{kind: greedy}", QUADPLAN_TREE_PLANNERS), name_of);
@@ -161,6 +170,51 @@ TEST(Uniform, CountsEveryModelStep) {
 TEST(Registry, ListsTheKinds) {
   const auto kinds = planner_kinds();
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "uniform"), kinds.end());
+}
+
+// Each declared kind writes every parameter it declares, and what it writes reads back as the
+// same section: the run folder's scenario.yaml repeats the run.
+TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
+  for (const PlannerKind& row : planner_registry()) {
+    if (row.needs_learning_module) continue;
+    SCOPED_TRACE(row.kind);
+    EXPECT_FALSE(row.doc.empty());
+    const YAML::Node resolved = resolved_planner_section(section("{kind: " + row.kind + "}"));
+    EXPECT_EQ(resolved["kind"].as<std::string>(), row.kind);
+    const std::vector<FieldDoc> parameters = row.parameters();
+    EXPECT_EQ(resolved.size(), parameters.size() + 1);
+    for (const FieldDoc& p : parameters) {
+      EXPECT_TRUE(resolved[p.name]) << p.name;
+      EXPECT_FALSE(p.doc.empty()) << p.name;
+    }
+    const YAML::Node again = resolved_planner_section(
+        ConfigNode::root(YAML::Load(YAML::Dump(resolved)), "resolved.yaml"));
+    EXPECT_EQ(YAML::Dump(again), YAML::Dump(resolved));
+  }
+}
+
+TEST(Registry, ParametersOutsideTheirRangeNameTheFieldAndTheRange) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{kind: opd, budget: 3}",
+       "test.yaml:1: budget: must be in [7, 100000000] model steps, got 3"},
+      {"{kind: opd, gamma: 1}", "gamma: must be in (0, 1), got 1"},
+      {"{kind: uniform, depth: 9}", "depth: must be in [1, 8] decisions, got 9"},
+      {"{kind: uniform, depth: 2.5}", "depth: expected an integer, got '2.5'"},
+      {"{kind: mcts, rollout: sideways}", "rollout: must be one of random, hover; got 'sideways'"},
+      {"{kind: robust, theta_min: [0.1, -1, 0.1]}", "theta_min.1: must be in [0, 100] 1/s, got -1"},
+      {"{kind: robust, theta_min: 0.6}", "theta_min: must be <= theta_max on every axis"},
+      {"{kind: robust, theta_min: 0.6, theta_max: 0.5}", "theta_max: must be >= theta_min"},
+      {"{kind: robust, friction: true}", "friction: unknown key"},
+  };
+  for (const auto& [text, expected] : cases) {
+    try {
+      make_planner(section(text));
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
+          << text << ": " << e.what();
+    }
+  }
 }
 
 TEST(Registry, LearnedKindWithoutModuleNamesTheSection) {

@@ -123,7 +123,9 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
       EXPECT_TRUE(summary.contains(key)) << key;
     }
     for (const auto& [key, value] : summary.items()) {
-      if (key != "record") EXPECT_EQ(entry[key], value) << key;
+      if (key != "record") {
+        EXPECT_EQ(entry[key], value) << key;
+      }
     }
     EXPECT_FALSE(entry.contains("record"));
     EXPECT_EQ(entry["kind"], summary["planner"]);
@@ -264,7 +266,10 @@ TEST_F(Bench, BadInputsExitTwoWithOneMessageAndWriteNothing) {
 TEST_F(Bench, ValidateChecksTheCompareSections) {
   Result r = quadplan("validate " + data("tiny-bench.yaml"));
   EXPECT_EQ(r.status, 0) << r.out;
-  EXPECT_NE(r.out.find("{label: uniform2, kind: uniform, depth: 2}"), std::string::npos) << r.out;
+  // Each section resolved: every parameter at its value.
+  EXPECT_NE(r.out.find("  - label: uniform2\n    kind: uniform\n    depth: 2\n    gamma: 0.9\n"),
+            std::string::npos)
+      << r.out;
   r = quadplan("validate " + data("tiny-bench.yaml") + " --set compare.1.depht=2");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("--set compare.1.depht=2: compare.1.depht: unknown key"), std::string::npos)
