@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "world/world_config.hpp"
 
@@ -21,6 +22,26 @@ class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The values a number may take: [lo, hi] in `unit`, or (lo, hi] when `lo_open`. Every numeric
+// scenario field has one, so that no accepted value can make a run crash, hang or overflow.
+struct Limits {
+  double lo = 0.0;
+  double hi = 0.0;
+  const char* unit = "";  // "m", "Hz", ...; empty for counts
+  bool lo_open = false;
+};
+
+// "[1, 10000] Hz", "(0, 100] m", "[1, 4096]".
+std::string limits_text(const Limits& limits);
+// A number for messages: integers in full up to 1e7, else three digits ("4.1e12", "1e-5").
+std::string pretty_number(double value);
+bool within(double value, const Limits& limits);
+
+// The offset of the first byte of `text` that is not valid UTF-8, or npos when it all is.
+std::size_t invalid_utf8_at(std::string_view text);
+// `text` for a message: bytes of invalid UTF-8 and control characters written as \xNN.
+std::string printable(std::string_view text);
 
 // One YAML node together with where it came from. Reading a key marks it as used; finish()
 // rejects the keys of a map that nobody read, so a typo never passes silently.
@@ -61,6 +82,15 @@ class ConfigNode {
   double non_negative(const std::string& key, double fallback) const;  // >= 0
   int positive_int(const std::string& key, int fallback) const;        // > 0
   int non_negative_int(const std::string& key, int fallback) const;    // >= 0
+  // Within `limits`, else "must be in [1, 10000] Hz, got 1e9". A value that is not even of the
+  // right sign (<= 0 for a positive range, < 0 for one from 0) gets the shorter "must be > 0,
+  // got -5" (or ">= 0") that positive() and non_negative() give.
+  double ranged(const std::string& key, double fallback, const Limits& limits) const;
+  int ranged_int(const std::string& key, int fallback, const Limits& limits) const;
+  // This node's number within `limits`; check_limits() fails at this node for a value read
+  // from it (or from its items, as for [min, max]), quoting `written` as what was given.
+  double as_ranged(const Limits& limits) const;
+  void check_limits(double value, const Limits& limits, const std::string& written) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key, const std::string& fallback) const;
   // One of `choices`, or a message listing them.
