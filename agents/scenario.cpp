@@ -1,13 +1,18 @@
 #include "agents/scenario.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <utility>
+
+#include "agents/scenario_limits.hpp"
 
 namespace quadplan {
 namespace {
@@ -29,7 +34,12 @@ std::string format_range(const Range& r) {
 
 // How a value was written, for "got ..." in messages about a checked number or range.
 std::string written(const ConfigNode& node, const Range& value) {
-  return node.is_scalar() ? node.yaml().Scalar() : format_range(value);
+  if (node.is_scalar()) return node.yaml().Scalar();
+  if (node.is_sequence() && node.size() == 2 && node.yaml()[0].IsScalar() &&
+      node.yaml()[1].IsScalar()) {
+    return "[" + node.yaml()[0].Scalar() + ", " + node.yaml()[1].Scalar() + "]";
+  }
+  return format_range(value);
 }
 
 std::string trim(const std::string& text) {
@@ -64,23 +74,161 @@ std::string motion_name(MotionKind kind) {
 
 // ---- reading the file and applying --set ----------------------------------------------------
 
-YAML::Node read_document(const std::string& file) {
+// The 1-based line and column of byte `offset` of `text`.
+std::pair<int, int> line_and_column(const std::string& text, std::size_t offset) {
+  int line = 1;
+  std::size_t line_begin = 0;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_begin = i + 1;
+    }
+  }
+  return {line, static_cast<int>(offset - line_begin) + 1};
+}
+
+// Why `text` is not a scenario's text (not UTF-8, control characters, CR-only line breaks), with
+// the offset of the first bad byte; empty when it is fine.
+std::string text_problem(const std::string& text, std::size_t& offset) {
+  offset = invalid_utf8_at(text);
+  if (offset != std::string::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[offset]));
+    return std::string("byte ") + byte + " is not UTF-8; scenarios must be UTF-8 text";
+  }
+  for (offset = 0; offset < text.size(); ++offset) {
+    const auto c = static_cast<unsigned char>(text[offset]);
+    if (c == '\r' && (offset + 1 == text.size() || text[offset + 1] != '\n')) {
+      return "a carriage return (\\r) without a line feed: save the file with LF or CRLF line "
+             "endings (CR alone, as old Mac files have, is not read as a line break)";
+    }
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      char byte[8];
+      std::snprintf(byte, sizeof byte, "0x%02x", c);
+      return std::string("control character ") + byte +
+             " in the text (write it as an escape such as \"\\x00\" in a quoted string)";
+    }
+  }
+  return "";
+}
+
+// yaml-cpp's reason in plainer words, with what it was looking at.
+std::string syntax_message(const YAML::Exception& e, const std::string& text) {
+  static const std::map<std::string, std::string> kPlain = {
+      {"end of map flow not found", "a '{' map is not closed with '}' before this point"},
+      {"end of sequence flow not found", "a '[' list is not closed with ']' before this point"},
+      {"end of map not found",
+       "expected another 'key: value' at the map's indentation or the end of the map"},
+      {"end of sequence not found",
+       "expected another '- item' at the list's indentation or the end of the list"},
+      {"illegal map value",
+       "a ':' where no value can start (a second ': ' on a line? quote text that holds ': ')"},
+      {"illegal block entry", "a '- ' list item where no list can start (check the indentation)"},
+      {"illegal flow end", "a ']' or '}' that closes nothing"},
+      {"illegal map key", "a '? ' key where no key can start"},
+      {"illegal EOF in scalar", "a quoted string is not closed before the end of the file"},
+      {"unknown token", "a character that cannot start anything here"},
+  };
+  std::string message = e.msg;
+  if (const auto plain = kPlain.find(e.msg); plain != kPlain.end()) {
+    message += " (" + plain->second + ")";
+  }
+  if (!e.mark.is_null()) {
+    message += " at column " + std::to_string(e.mark.column + 1);
+    // The line as written, so the message shows what yaml-cpp found there.
+    std::size_t begin = std::min<std::size_t>(e.mark.pos, text.size());
+    while (begin > 0 && text[begin - 1] != '\n') --begin;
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(begin, end - begin);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.size() > 60) line = line.substr(0, 57) + "...";
+    if (!line.empty()) message += ", in '" + printable(line) + "'";
+  }
+  return message;
+}
+
+// How deep `node` nests (a scalar is 0), and the line of its deepest node. Iterative, so that a
+// deep document cannot overflow the stack here.
+int nesting_depth(const YAML::Node& root, int& deepest_line) {
+  int deepest = 0;
+  deepest_line = 1;
+  std::vector<std::pair<YAML::Node, int>> stack{{root, 0}};
+  while (!stack.empty()) {
+    auto [node, depth] = stack.back();
+    stack.pop_back();
+    if (!node.IsMap() && !node.IsSequence()) continue;
+    if (depth + 1 > deepest) {
+      deepest = depth + 1;
+      deepest_line = node.Mark().is_null() ? deepest_line : node.Mark().line + 1;
+    }
+    if (deepest > limits::kNesting) break;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (node.IsMap()) {
+        stack.emplace_back(it->first, depth + 1);
+        stack.emplace_back(it->second, depth + 1);
+      } else {
+        stack.emplace_back(*it, depth + 1);
+      }
+    }
+  }
+  return deepest;
+}
+
+std::string nesting_message(int depth) {
+  return "nested " +
+         (depth > limits::kNesting ? "more than " + std::to_string(limits::kNesting)
+                                   : std::to_string(depth)) +
+         " levels deep (limit " + std::to_string(limits::kNesting) +
+         "; scenarios nest a few levels)";
+}
+
+// The file's text: a regular file (or pipe) of at most limits::kFileBytes of UTF-8.
+std::string read_text(const std::string& file) {
   std::error_code error;
-  if (std::filesystem::is_directory(file, error)) {
-    throw InputError(file + ": cannot open file (it is a directory)");
+  const auto status = std::filesystem::status(file, error);
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(printable(file) + ": cannot open file (it is a directory)");
+  }
+  if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+      !std::filesystem::is_fifo(status)) {
+    throw InputError(printable(file) +
+                     ": cannot read it as a scenario (it is a device or socket, not a file)");
   }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(file + ": cannot read file");
+  if (!in) throw InputError(printable(file) + ": cannot open file");
+  // Reads at most one byte past the cap: enough to know it is too big.
+  std::string text(limits::kFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw InputError(printable(file) + ": cannot read file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > limits::kFileBytes) {
+    throw InputError(printable(file) + ": the file is larger than " +
+                     std::to_string(limits::kFileBytes / (1 << 20)) +
+                     " MiB; scenarios are small YAML files (the shipped ones are a few KiB)");
+  }
+  std::size_t offset = 0;
+  const std::string problem = text_problem(text, offset);
+  if (!problem.empty()) {
+    const auto [line, column] = line_and_column(text, offset);
+    throw InputError(printable(file) + ":" + std::to_string(line) + ": " + problem + " (column " +
+                     std::to_string(column) + ")");
+  }
+  return text;
+}
 
+YAML::Node read_document(const std::string& file) {
+  const std::string text = read_text(file);
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(buffer.str());
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {
+    const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
+    throw InputError(file + ":" + std::to_string(line) + ": " + nesting_message(e.depth()));
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
-    throw InputError(file + ":" + std::to_string(line) + ": syntax error: " + e.msg);
+    throw InputError(file + ":" + std::to_string(line) +
+                     ": syntax error: " + syntax_message(e, text));
   }
   if (documents.size() > 1) {
     const YAML::Mark mark = documents[1].Mark();
@@ -99,8 +247,16 @@ YAML::Node read_document(const std::string& file) {
 void apply_override(YAML::Node& document, const std::string& text,
                     std::map<std::string, std::string>& paths) {
   const auto bad = [&](const std::string& message) {
-    throw InputError("--set " + text + ": " + message);
+    throw InputError("--set " + printable(text) + ": " + message);
   };
+  if (text.size() > limits::kFileBytes) {
+    bad("longer than " + std::to_string(limits::kFileBytes / (1 << 20)) +
+        " MiB; a --set value is a short YAML value");
+  }
+  std::size_t offset = 0;
+  if (const std::string problem = text_problem(text, offset); !problem.empty()) {
+    bad(problem + " (at byte " + std::to_string(offset + 1) + ")");
+  }
   const auto equals = text.find('=');
   if (equals == std::string::npos) bad("expected key.path=value");
   const std::string key = trim(text.substr(0, equals));
@@ -123,8 +279,13 @@ void apply_override(YAML::Node& document, const std::string& text,
   YAML::Node value;
   try {
     value = YAML::Load(value_text);
+  } catch (const YAML::DeepRecursion& e) {
+    bad(nesting_message(e.depth()));
   } catch (const YAML::Exception& e) {
     bad("cannot parse the value: " + e.msg);
+  }
+  if (int line = 0; nesting_depth(value, line) > limits::kNesting) {
+    bad(nesting_message(limits::kNesting + 1));
   }
 
   YAML::Node current = document;  // shares the document's node
@@ -217,18 +378,24 @@ std::uint64_t read_seed(const ConfigNode& root, std::uint64_t fallback) {
   node->fail("expected a non-negative integer, got " + node->describe());
 }
 
+// A number or [min, max], both ends within `limits`.
 Range read_range(const ConfigNode& section, const std::string& key, Range fallback,
-                 bool strictly_positive) {
+                 const Limits& limits) {
   const auto node = section.optional_child(key);
   if (!node) return fallback;
   const Range range = node->as_range();
-  if (strictly_positive && !(range.lo > 0.0)) {
-    node->fail("must be > 0, got " + written(*node, range));
-  }
-  if (!strictly_positive && !(range.lo >= 0.0)) {
-    node->fail("must be >= 0, got " + written(*node, range));
-  }
+  node->check_limits(range.lo, limits, written(*node, range));
+  node->check_limits(range.hi, limits, written(*node, range));
   return range;
+}
+
+// [x, y, z] with each item within `limits`, blamed on the item.
+Eigen::Vector3d read_vector(const ConfigNode& node, const Limits& limits) {
+  const Eigen::Vector3d v = node.as_vector3();
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!within(v[axis], limits)) node.element(axis).as_ranged(limits);
+  }
+  return v;
 }
 
 std::string bounds_text(const Bounds& bounds) {
@@ -241,8 +408,12 @@ void read_world(const ConfigNode& root, Scenario& s) {
   const ConfigNode bounds = section(node, "bounds");
   const ConfigNode obstacles = section(node, "obstacles");
 
-  if (const auto min = bounds.optional_child("min")) world.bounds.min = min->as_vector3();
-  if (const auto max = bounds.optional_child("max")) world.bounds.max = max->as_vector3();
+  if (const auto min = bounds.optional_child("min")) {
+    world.bounds.min = read_vector(*min, limits::kCoordinate);
+  }
+  if (const auto max = bounds.optional_child("max")) {
+    world.bounds.max = read_vector(*max, limits::kCoordinate);
+  }
   bounds.finish();
   static const char* kAxes[] = {"x", "y", "z"};
   for (int axis = 0; axis < 3; ++axis) {
@@ -253,23 +424,32 @@ void read_world(const ConfigNode& root, Scenario& s) {
     }
   }
 
-  world.physics_rate = node.positive("physics_rate", world.physics_rate);
-  world.map_resolution = node.positive("map_resolution", world.map_resolution);
-  world.map_max_distance = node.positive("map_max_distance", world.map_max_distance);
+  world.physics_rate = node.ranged("physics_rate", world.physics_rate, limits::kPhysicsRate);
+  world.map_resolution =
+      node.ranged("map_resolution", world.map_resolution, limits::kMapResolution);
+  world.map_max_distance =
+      node.ranged("map_max_distance", world.map_max_distance, limits::kMapMaxDistance);
 
   ObstacleFieldConfig& field = world.obstacles;
-  field.count = obstacles.non_negative_int("count", field.count);
-  field.radius = read_range(obstacles, "radius", field.radius, true);
-  field.clearance = obstacles.non_negative("clearance", field.clearance);
+  field.count = obstacles.ranged_int("count", field.count, limits::kObstacleCount);
+  field.radius = read_range(obstacles, "radius", field.radius, limits::kRadius);
+  field.clearance = obstacles.ranged("clearance", field.clearance, limits::kClearance);
   field.motion = parse_motion(obstacles.choice("motion", motion_name(field.motion), kMotionNames));
-  field.speed = read_range(obstacles, "speed", field.speed, false);
-  field.orbit_radius = obstacles.positive("orbit_radius", field.orbit_radius);
-  field.walk_time_constant = obstacles.positive("walk_time_constant", field.walk_time_constant);
-  field.placement_tries = obstacles.positive_int("placement_tries", field.placement_tries);
+  field.speed = read_range(obstacles, "speed", field.speed, limits::kSpeed);
+  field.orbit_radius = obstacles.ranged("orbit_radius", field.orbit_radius, limits::kOrbitRadius);
+  field.walk_time_constant =
+      obstacles.ranged("walk_time_constant", field.walk_time_constant, limits::kWalkTimeConstant);
+  field.placement_tries =
+      obstacles.ranged_int("placement_tries", field.placement_tries, limits::kPlacementTries);
 
   if (const auto placed = obstacles.optional_child("placed")) {
     if (!placed->is_sequence()) {
       placed->fail("expected a list of {center, radius, motion, speed}, got " + placed->describe());
+    }
+    if (placed->size() + static_cast<std::size_t>(field.count) > limits::kObstacleCount.hi) {
+      placed->fail("world.obstacles.count + the placed spheres must be at most " +
+                   format_number(limits::kObstacleCount.hi) + " in all, got " +
+                   std::to_string(field.count) + " + " + std::to_string(placed->size()));
     }
     for (std::size_t i = 0; i < placed->size(); ++i) {
       const ConfigNode entry = placed->element(i);
@@ -278,19 +458,23 @@ void read_world(const ConfigNode& root, Scenario& s) {
       }
       PlacedObstacle p;
       const ConfigNode center = entry.child("center");
-      p.center = center.as_vector3();
-      p.radius = entry.positive("radius", p.radius);
+      p.center = read_vector(center, limits::kCoordinate);
+      p.radius = entry.ranged("radius", p.radius, limits::kRadius);
       p.motion = parse_motion(entry.choice("motion", motion_name(p.motion), kMotionNames));
       const auto speed = entry.optional_child("speed");
-      p.speed = entry.non_negative("speed", p.speed);
+      p.speed = entry.ranged("speed", p.speed, limits::kSpeed);
       if (const auto velocity = entry.optional_child("velocity")) {
         if (p.motion != MotionKind::kLinear) {
           velocity->fail("only allowed with motion: linear (this obstacle is " +
                          motion_name(p.motion) + ")");
         }
         if (speed) speed->fail("give speed or velocity, not both (velocity sets the speed)");
-        p.velocity = velocity->as_vector3();
+        p.velocity = read_vector(*velocity, {-limits::kSpeed.hi, limits::kSpeed.hi, "m/s"});
         p.speed = p.velocity->norm();
+        if (!within(p.speed, limits::kSpeed)) {
+          velocity->fail("its speed must be in " + limits_text(limits::kSpeed) + ", got " +
+                         format_number(p.speed));
+        }
       }
       entry.finish();
       // The whole sphere must fit: motions reflect the centre inside [min + r, max - r].
@@ -346,19 +530,8 @@ void check_inside_bounds(const Scenario& s, const Eigen::Vector3d& point,
 
 // A theta value: a number (the same on every axis) or [x, y, z], each >= 0.
 Eigen::Vector3d read_theta(const ConfigNode& node) {
-  if (node.is_scalar()) {
-    const double value = node.as_number();
-    if (!(value >= 0.0)) node.fail("must be >= 0, got " + node.yaml().Scalar());
-    return Eigen::Vector3d::Constant(value);
-  }
-  const Eigen::Vector3d theta = node.as_vector3();
-  for (int axis = 0; axis < 3; ++axis) {
-    if (!(theta[axis] >= 0.0)) {
-      const ConfigNode item = node.element(axis);
-      item.fail("must be >= 0, got " + item.yaml().Scalar());
-    }
-  }
-  return theta;
+  if (node.is_scalar()) return Eigen::Vector3d::Constant(node.as_ranged(limits::kFriction));
+  return read_vector(node, limits::kFriction);
 }
 
 // `friction`: a fixed theta, or {min, max} to draw theta per episode and axis in that range.
@@ -389,22 +562,36 @@ void read_friction(const ConfigNode& node, VehicleConfig& vehicle) {
 void read_vehicle(const ConfigNode& root, Scenario& s) {
   VehicleConfig& vehicle = s.vehicle;
   const ConfigNode node = section(root, "vehicle");
-  if (const auto start = node.optional_child("start")) vehicle.start = start->as_vector3();
+  if (const auto start = node.optional_child("start")) {
+    vehicle.start = read_vector(*start, limits::kCoordinate);
+  }
   if (const auto goal = node.optional_child("goal")) {
     if (goal->is_scalar() && goal->as_string() == "random") {
       vehicle.goal.reset();
     } else if (goal->is_sequence()) {
-      vehicle.goal = goal->as_vector3();
+      vehicle.goal = read_vector(*goal, limits::kCoordinate);
     } else {
       goal->fail("expected [x, y, z] or random, got " + goal->describe());
     }
   }
-  vehicle.min_goal_distance = node.non_negative("min_goal_distance", vehicle.min_goal_distance);
-  vehicle.radius = node.positive("radius", vehicle.radius);
-  vehicle.mass = node.positive("mass", vehicle.mass);
+  vehicle.min_goal_distance =
+      node.ranged("min_goal_distance", vehicle.min_goal_distance, limits::kMinGoalDistance);
+  vehicle.radius = node.ranged("radius", vehicle.radius, limits::kVehicleRadius);
+  vehicle.mass = node.ranged("mass", vehicle.mass, limits::kMass);
   if (const auto friction = node.optional_child("friction")) read_friction(*friction, vehicle);
-  vehicle.beta = node.positive("beta", vehicle.beta);
+  vehicle.beta = node.ranged("beta", vehicle.beta, limits::kBeta);
   node.finish();
+
+  // The physics step is explicit in the friction: theta dt past 1 oscillates, past 2 diverges.
+  const double theta = vehicle.friction_max.value_or(vehicle.friction).maxCoeff();
+  if (theta / s.world.physics_rate > limits::kFrictionStep) {
+    fail_at(field_location(node, "friction"), "vehicle.friction",
+            "theta " + format_number(theta) +
+                " 1/s needs world.physics_rate >= " + format_number(theta / limits::kFrictionStep) +
+                " Hz (theta / physics_rate <= " + format_number(limits::kFrictionStep) +
+                " keeps the physics step stable), got " + format_number(s.world.physics_rate) +
+                " Hz");
+  }
 
   const std::string start_location = field_location(node, "start");
   const std::string goal_location = field_location(node, "goal");
@@ -425,10 +612,11 @@ void read_vehicle(const ConfigNode& root, Scenario& s) {
 void read_task(const ConfigNode& root, Scenario& s) {
   TaskConfig& task = s.task;
   const ConfigNode node = section(root, "task");
-  task.decision_rate = node.positive("decision_rate", task.decision_rate);
-  task.max_steps = node.positive_int("max_steps", task.max_steps);
-  task.goal_tolerance = node.positive("goal_tolerance", task.goal_tolerance);
-  task.safety_distance = node.non_negative("safety_distance", task.safety_distance);
+  task.decision_rate = node.ranged("decision_rate", task.decision_rate, limits::kDecisionRate);
+  task.max_steps = node.ranged_int("max_steps", task.max_steps, limits::kMaxSteps);
+  task.goal_tolerance = node.ranged("goal_tolerance", task.goal_tolerance, limits::kGoalTolerance);
+  task.safety_distance =
+      node.ranged("safety_distance", task.safety_distance, limits::kSafetyDistance);
   node.finish();
 
   const double ratio = s.world.physics_rate / task.decision_rate;
@@ -439,6 +627,14 @@ void read_task(const ConfigNode& root, Scenario& s) {
             "per decision), got " +
                 format_number(s.world.physics_rate) + " / " + format_number(task.decision_rate) +
                 " = " + format_number(ratio));
+  }
+  if (whole > limits::kStepsPerDecision) {
+    fail_at(
+        field_location(node, "decision_rate"), "task.decision_rate",
+        "world.physics_rate / task.decision_rate (physics steps per decision) must be at most " +
+            format_number(limits::kStepsPerDecision) + ", got " +
+            format_number(s.world.physics_rate) + " / " + format_number(task.decision_rate) +
+            " = " + format_number(whole) + "; raise task.decision_rate");
   }
 
   // The distance map clamps at its cap: below safety + radius it could not tell safe from not.
@@ -457,8 +653,8 @@ void read_task(const ConfigNode& root, Scenario& s) {
 
 void read_sensor(const ConfigNode& root, Scenario& s) {
   const ConfigNode node = section(root, "sensor");
-  s.sensor.rays = node.positive_int("rays", s.sensor.rays);
-  s.sensor.range = node.positive("range", s.sensor.range);
+  s.sensor.rays = node.ranged_int("rays", s.sensor.rays, limits::kRays);
+  s.sensor.range = node.ranged("range", s.sensor.range, limits::kSensorRange);
   node.finish();
   s.locations["sensor"] = node.location();
   s.locations["sensor.rays"] = field_location(node, "rays");
@@ -466,15 +662,40 @@ void read_sensor(const ConfigNode& root, Scenario& s) {
 }
 
 // A label names a folder of `quadplan bench`'s output, so it must be a plain file name.
-void check_label(const ConfigNode& node, const std::string& label) {
-  if (label.empty()) node.fail("must not be empty");
-  if (label == "." || label == "..") node.fail("must not be '.' or '..' (it names a folder)");
+// What is wrong with `label` as a folder name (empty when nothing); `shown` is how to quote it.
+// A scenario's name names one too (out/<name>/), so it follows the same rules.
+std::string label_problem(const std::string& label, const std::string& shown) {
+  if (label.empty()) return "must not be empty";
+  if (label == "." || label == "..") return "must not be '.' or '..' (it names a folder)";
+  if (invalid_utf8_at(label) != std::string::npos) {
+    return "must be UTF-8 text (it names a folder), got " + shown;
+  }
   for (const char c : label) {
-    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20) {
-      node.fail("must not contain '/', '\\' or control characters (it names a folder), got " +
-                node.describe());
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 ||
+        static_cast<unsigned char>(c) == 0x7f) {
+      return "must not contain '/', '\\' or control characters (it names a folder), got " + shown;
     }
   }
+  return "";
+}
+
+void check_label(const ConfigNode& node, const std::string& label) {
+  const std::string shown =
+      invalid_utf8_at(label) == std::string::npos ? node.describe() : "'" + printable(label) + "'";
+  if (const std::string problem = label_problem(label, shown); !problem.empty()) {
+    node.fail(problem);
+  }
+}
+
+// Whether any planner section asks for the distance map (`clearance: map`; see
+// planners/model_view.cpp). Read without marking the key as used: the registry judges it.
+bool wants_distance_map(const Scenario& s) {
+  const auto asks = [](const ConfigNode& section) {
+    const YAML::Node clearance = section.yaml()["clearance"];
+    return clearance.IsDefined() && clearance.IsScalar() && clearance.Scalar() == "map";
+  };
+  if (s.planner && asks(*s.planner)) return true;
+  return std::any_of(s.compare.begin(), s.compare.end(), asks);
 }
 
 // `compare`: planner sections for `quadplan bench`. Only the labels are read here; the planner
@@ -544,15 +765,27 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   }
   std::map<std::string, std::string> override_paths;
   for (const auto& text : overrides) apply_override(document, text, override_paths);
+  if (int line = 0; nesting_depth(document, line) > limits::kNesting) {
+    throw InputError(file + ":" + std::to_string(line) + ": " +
+                     nesting_message(limits::kNesting + 1));
+  }
   const ConfigNode root = ConfigNode::root(document, file, override_paths);
 
   Scenario s;
   s.file = file;
   // Every top-level key first, so a misspelt section is reported before anything else.
-  s.name = root.string("name", std::filesystem::path(file).stem().string());
-  if (s.name.empty()) root.child("name").fail("must not be empty");
+  if (const auto name = root.optional_child("name")) {
+    s.name = name->as_string();
+    check_label(*name, s.name);
+  } else {
+    // The file's stem names the run: it obeys the same rules, blamed on the missing key.
+    s.name = std::filesystem::path(file).stem().string();
+    const std::string problem =
+        label_problem(s.name, "'" + printable(s.name) + "' (from the file name; set name:)");
+    if (!problem.empty()) fail_at(root.location(), "name", problem);
+  }
   s.seed = read_seed(root, s.seed);
-  s.episodes = root.positive_int("episodes", s.episodes);
+  s.episodes = root.ranged_int("episodes", s.episodes, limits::kEpisodes);
   for (const char* key : {"world", "vehicle", "task", "sensor"}) section(root, key);
   if (const auto planner = root.optional_child("planner")) {
     if (!planner->is_map()) {
@@ -575,7 +808,97 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   s.locations["name"] = field_location(root, "name");
   s.locations["seed"] = field_location(root, "seed");
   s.locations["episodes"] = field_location(root, "episodes");
+  check_resources(s, wants_distance_map(s));
   return s;
+}
+
+void check_resources(const Scenario& s, bool distance_map) {
+  const auto fail = [&](const std::string& key, const std::string& message) {
+    throw InputError(s.error_at(key, message));
+  };
+  const WorldConfig& w = s.world;
+  const double resolution = w.map_resolution;
+
+  // OctoMap addresses 32767 voxels each way from the origin; rays reach sensor.range past the box.
+  const double coordinate =
+      std::max(w.bounds.min.cwiseAbs().maxCoeff(), w.bounds.max.cwiseAbs().maxCoeff());
+  const double reach = limits::kMapKeyReach * resolution;
+  if (coordinate + s.sensor.range >= reach) {
+    fail("world.map_resolution",
+         "at " + pretty_number(resolution) + " m the map's 16-bit keys reach " +
+             pretty_number(reach) + " m from the origin, but world.bounds reach " +
+             pretty_number(coordinate) + " m, and sensor.range " + pretty_number(s.sensor.range) +
+             " m past that; raise world.map_resolution to " +
+             pretty_number(std::ceil((coordinate + s.sensor.range) / reach * resolution * 1000.0) /
+                           1000.0) +
+             " m or more, or bring world.bounds nearer the origin");
+  }
+
+  if (distance_map) {
+    double voxels = 1.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      voxels *= std::floor(w.bounds.max[axis] / resolution) -
+                std::floor(w.bounds.min[axis] / resolution) + 1.0;
+    }
+    if (voxels > limits::kMapVoxels) {
+      fail("world.map_resolution",
+           "the distance map (a planner has clearance: map) would need " + pretty_number(voxels) +
+               " voxels (limit " + pretty_number(limits::kMapVoxels) +
+               ", ~26 bytes each); raise world.map_resolution or shrink world.bounds");
+    }
+  }
+
+  const ObstacleFieldConfig& field = w.obstacles;
+  const double spheres = field.count + static_cast<double>(field.placed.size());
+  const auto sphere_voxels = [&](double radius) {
+    const double cells = radius / resolution + 1.0;
+    return 4.0 / 3.0 * 3.14159265358979 * cells * cells * cells;
+  };
+  double covered = field.count * sphere_voxels(field.radius.hi);
+  for (const PlacedObstacle& p : field.placed) covered += sphere_voxels(p.radius);
+  if (covered > limits::kSphereVoxels) {
+    fail("world.map_resolution",
+         "the spheres would cover up to " + pretty_number(covered) +
+             " voxels of the occupancy map (limit " + pretty_number(limits::kSphereVoxels) +
+             "); raise world.map_resolution, or use fewer or smaller spheres");
+  }
+
+  const double scan = s.sensor.rays * std::ceil(s.sensor.range / resolution);
+  if (scan > limits::kScanVoxels) {
+    fail("sensor.rays", "one range scan would step through up to " + pretty_number(scan) +
+                            " voxels (rays * range / world.map_resolution; limit " +
+                            pretty_number(limits::kScanVoxels) +
+                            "); use fewer rays, a shorter sensor.range or a coarser map");
+  }
+
+  const double per_decision = std::round(w.physics_rate / s.task.decision_rate);
+  const double episode_steps = s.task.max_steps * per_decision;
+  if (episode_steps > limits::kEpisodePhysicsSteps) {
+    fail("task.max_steps", "an episode would take up to " + pretty_number(episode_steps) +
+                               " physics steps (max_steps * physics_rate / decision_rate; limit " +
+                               pretty_number(limits::kEpisodePhysicsSteps) +
+                               "); lower task.max_steps or world.physics_rate");
+  }
+  if (spheres * episode_steps > limits::kEpisodeObstacleSteps) {
+    fail("world.obstacles.count",
+         "an episode would make up to " + pretty_number(spheres * episode_steps) +
+             " sphere moves (spheres * physics steps; limit " +
+             pretty_number(limits::kEpisodeObstacleSteps) +
+             "); use fewer spheres, or lower task.max_steps or world.physics_rate");
+  }
+  const double rows = s.episodes * (s.task.max_steps + 1.0);
+  if (rows > limits::kTrajectoryRows) {
+    fail("episodes", "the run would keep up to " + pretty_number(rows) +
+                         " trajectory rows (episodes * (task.max_steps + 1); limit " +
+                         pretty_number(limits::kTrajectoryRows) +
+                         "); run fewer episodes or lower task.max_steps");
+  }
+  if (rows * spheres > limits::kObstacleRows) {
+    fail("episodes", "the run would keep up to " + pretty_number(rows * spheres) +
+                         " obstacle rows (episodes * (task.max_steps + 1) * spheres; limit " +
+                         pretty_number(limits::kObstacleRows) +
+                         "); run fewer episodes, or lower task.max_steps or the sphere count");
+  }
 }
 
 std::string Scenario::error_at(const std::string& key_path, const std::string& message) const {

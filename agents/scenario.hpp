@@ -42,6 +42,13 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
 // The scenario with every default filled in, as YAML (what `quadplan validate` prints).
 std::string resolved_yaml(const Scenario& scenario);
 
+// Checks that one run of the scenario fits the budgets of agents/scenario_limits.hpp (map voxels,
+// rows kept in memory, physics steps per episode, ...) before anything runs; `distance_map`:
+// a planner builds the distance map (clearance: map). Throws InputError naming the field to
+// change. load_scenario calls it (peeking at the planner sections); the runner again with the
+// planners it built.
+void check_resources(const Scenario& scenario, bool distance_map);
+
 // Checks that every episode's random layout can be built (placement terminates, start and goal
 // are free). Throws InputError naming the field to change.
 void check_layouts(const Scenario& scenario);

@@ -499,6 +499,124 @@ const BadCase kBadCases[] = {
     {"range_zero", "sensor:\n  range: 0\n", 2, "sensor.range", "must be > 0, got 0"},
     {"sensor_unknown", "sensor:\n  rays: 8\n  fov: 90\n", 3, "sensor.fov",
      "unknown key (known: rays, range)"},
+    // ranges (agents/scenario_limits.hpp): values that used to validate, then crash or hang
+    {"bounds_max_huge", "world:\n  bounds: {max: [1.797e308, 10, 10]}\n", 2, "world.bounds.max.0",
+     "must be in [-10000, 10000] m, got 1.797e308"},
+    {"bounds_min_huge_negative", "world:\n  bounds:\n    min: [-1.797e308, -10, 0]\n", 3,
+     "world.bounds.min.0", "must be in [-10000, 10000] m, got -1.797e308"},
+    {"bounds_1e6_with_map",
+     "world:\n  bounds: {min: [-1e6, -1e6, 0], max: [1e6, 1e6, 10]}\n"
+     "planner: {kind: uniform, clearance: map}\n",
+     2, "world.bounds.min.0", "must be in [-10000, 10000] m, got -1e6"},
+    {"bounds_1e5", "world:\n  bounds: {min: [-1e5, -10, 0]}\n", 2, "world.bounds.min.0",
+     "must be in [-10000, 10000] m"},
+    {"bounds_1e7", "world:\n  bounds: {max: [10, 1e7, 10]}\n", 2, "world.bounds.max.1",
+     "must be in [-10000, 10000] m"},
+    {"bounds_past_map_keys", "world:\n  bounds: {min: [-10000, -10, 0]}\n", 1,
+     "world.map_resolution",
+     "at 0.2 m the map's 16-bit keys reach 6553.4 m from the origin, but world.bounds reach "
+     "10000 m, and sensor.range 10 m past that; raise world.map_resolution to 0.306 m or more"},
+    {"map_resolution_tiny", "world:\n  map_resolution: 1e-4\n", 2, "world.map_resolution",
+     "must be in [0.01, 10] m, got 1e-4"},
+    {"distance_map_too_big",
+     "world:\n  map_resolution: 0.02\nplanner: {kind: uniform, clearance: map}\n", 2,
+     "world.map_resolution",
+     "the distance map (a planner has clearance: map) would need 5.02e8 voxels (limit 4e7"},
+    {"distance_map_too_big_in_compare",
+     "world:\n  map_resolution: 0.02\ncompare:\n  - {label: a}\n  - {label: b, clearance: map}\n",
+     2, "world.map_resolution", "voxels (limit 4e7"},
+    {"sphere_voxels_too_many",
+     "world:\n  map_resolution: 0.01\n  obstacles: {count: 100, radius: 1}\n", 2,
+     "world.map_resolution", "voxels of the occupancy map (limit 1e7)"},
+    {"map_max_distance_huge", "world:\n  map_max_distance: 1e9\n", 2, "world.map_max_distance",
+     "must be in [0.01, 100] m, got 1e9"},
+    {"mass_denormal", "vehicle:\n  mass: 1e-310\n", 2, "vehicle.mass",
+     "must be in [0.001, 1000] kg, got 1e-310"},
+    {"mass_huge", "vehicle:\n  mass: 1.797e308\n", 2, "vehicle.mass",
+     "must be in [0.001, 1000] kg, got 1.797e308"},
+    {"count_million", "world:\n  obstacles:\n    count: 1000000\n", 3, "world.obstacles.count",
+     "must be in [0, 10000], got 1000000"},
+    {"count_and_placed_too_many",
+     "world:\n  obstacles:\n    count: 10000\n    placed:\n      - {center: [5, 5, 5]}\n", 4,
+     "world.obstacles.placed",
+     "world.obstacles.count + the placed spheres must be at most 10000 in all, got 10000 + 1"},
+    {"placement_tries_huge", "world:\n  obstacles:\n    placement_tries: 1000000\n", 3,
+     "world.obstacles.placement_tries", "must be in [1, 100000], got 1000000"},
+    {"radius_huge", "world:\n  obstacles:\n    radius: [0.5, 1e6]\n", 3, "world.obstacles.radius",
+     "must be in [0.001, 1000] m, got [0.5, 1e6]"},
+    {"speed_huge", "world:\n  obstacles:\n    speed: [0, 1000]\n", 3, "world.obstacles.speed",
+     "must be in [0, 100] m/s, got [0, 1000]"},
+    {"orbit_radius_tiny", "world:\n  obstacles:\n    orbit_radius: 1e-300\n", 3,
+     "world.obstacles.orbit_radius", "must be in [0.001, 10000] m, got 1e-300"},
+    {"walk_time_constant_tiny", "world:\n  obstacles:\n    walk_time_constant: 1e-9\n", 3,
+     "world.obstacles.walk_time_constant", "must be in [0.001, 10000] s, got 1e-9"},
+    {"placed_velocity_fast",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], motion: linear, velocity: [200, 0, 0]}\n",
+     4, "world.obstacles.placed.0.velocity.0", "must be in [-100, 100] m/s, got 200"},
+    {"placed_velocity_fast_diagonal",
+     "world:\n  obstacles:\n    placed:\n"
+     "      - {center: [5, 5, 5], motion: linear, velocity: [80, 80, 0]}\n",
+     4, "world.obstacles.placed.0.velocity", "its speed must be in [0, 100] m/s, got 113.137"},
+    {"placed_radius_huge",
+     "world:\n  obstacles:\n    placed:\n      - {center: [5, 5, 5], "
+     "radius: 1e5}\n",
+     4, "world.obstacles.placed.0.radius", "must be in [0.001, 1000] m"},
+    {"physics_rate_1e9", "world:\n  physics_rate: 1e9\n", 2, "world.physics_rate",
+     "must be in [1, 10000] Hz, got 1e9"},
+    {"physics_rate_2_31", "world:\n  physics_rate: 2147483648\n", 2, "world.physics_rate",
+     "must be in [1, 10000] Hz, got 2147483648"},
+    {"decision_rate_tiny", "task:\n  decision_rate: 1e-7\n", 2, "task.decision_rate",
+     "must be in [0.01, 1000] Hz, got 1e-7"},
+    {"steps_per_decision_too_many", "world:\n  physics_rate: 10000\ntask:\n  decision_rate: 0.5\n",
+     4, "task.decision_rate",
+     "(physics steps per decision) must be at most 10000, got 10000 / 0.5 = 20000"},
+    {"rays_ten_million", "sensor:\n  rays: 10000000\n", 2, "sensor.rays",
+     "must be in [1, 4096], got 10000000"},
+    {"scan_too_long", "sensor: {rays: 4096, range: 1000}\n", 1, "sensor.rays",
+     "one range scan would step through up to 2.05e7 voxels"},
+    {"sensor_range_huge", "sensor:\n  range: 1e5\n", 2, "sensor.range",
+     "must be in [0.01, 10000] m, got 1e5"},
+    {"max_steps_two_billion", "task:\n  max_steps: 2000000000\n", 2, "task.max_steps",
+     "must be in [1, 100000], got 2000000000"},
+    {"max_steps_beyond_int", "task:\n  max_steps: 20000000000\n", 2, "task.max_steps",
+     "integer out of range: must be in [1, 100000], got '20000000000'"},
+    {"episodes_billion", "episodes: 1000000000\n", 1, "episodes",
+     "must be in [1, 1000000], got 1000000000"},
+    {"episode_physics_steps", "task:\n  max_steps: 100000\n  decision_rate: 0.5\n", 2,
+     "task.max_steps", "an episode would take up to 2e7 physics steps"},
+    {"episode_sphere_moves",
+     "episodes: 1\nworld:\n  obstacles: {count: 10000, radius: 0.3}\ntask: {max_steps: 10000}\n", 3,
+     "world.obstacles.count", "sphere moves (spheres * physics steps; limit 1e9)"},
+    {"trajectory_rows", "episodes: 1000\ntask:\n  max_steps: 100000\n", 1, "episodes",
+     "the run would keep up to 1e8 trajectory rows (episodes * (task.max_steps + 1); limit 1e7)"},
+    {"obstacle_rows", "episodes: 200\nworld:\n  obstacles: {count: 1000, radius: 0.3}\n", 1,
+     "episodes", "3.02e7 obstacle rows"},
+    {"friction_huge", "vehicle:\n  friction: 1e9\n", 2, "vehicle.friction",
+     "must be in [0, 100] 1/s, got 1e9"},
+    {"friction_unstable_step",
+     "world:\n  physics_rate: 10\ntask:\n  decision_rate: 5\nvehicle:\n  friction: 50\n", 6,
+     "vehicle.friction", "theta 50 1/s needs world.physics_rate >= 50 Hz"},
+    {"beta_huge", "vehicle:\n  beta: 1e4\n", 2, "vehicle.beta",
+     "must be in [0.001, 100] m/s^2, got 1e4"},
+    {"vehicle_radius_huge", "vehicle:\n  radius: 500\n", 2, "vehicle.radius",
+     "must be in [0.001, 100] m, got 500"},
+    {"start_huge", "vehicle:\n  start: [1e300, 0, 0]\n", 2, "vehicle.start.0",
+     "must be in [-10000, 10000] m, got 1e300"},
+    {"goal_tolerance_huge", "task:\n  goal_tolerance: 1e6\n", 2, "task.goal_tolerance",
+     "must be in [0.001, 10000] m"},
+    {"safety_distance_huge", "task:\n  safety_distance: 1e6\n", 2, "task.safety_distance",
+     "must be in [0, 100] m"},
+    {"min_goal_distance_huge", "vehicle:\n  min_goal_distance: 1e9\n", 2,
+     "vehicle.min_goal_distance", "must be in [0, 100000] m"},
+    {"clearance_huge", "world:\n  obstacles:\n    clearance: 1e9\n", 3, "world.obstacles.clearance",
+     "must be in [0, 10000] m"},
+    // the name names the output folder out/<name>/
+    {"name_slash", "name: a/b\n", 1, "name", "must not contain '/'"},
+    {"name_backslash", "name: 'a\\b'\n", 1, "name", "must not contain '/', '\\'"},
+    {"name_dots", "name: ..\n", 1, "name", "must not be '.' or '..'"},
+    {"name_dot", "name: .\n", 1, "name", "must not be '.' or '..'"},
+    {"name_control", "name: \"a\\tb\"\n", 1, "name", "control characters"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Rows, BadScenario, ::testing::ValuesIn(kBadCases),
@@ -529,6 +647,111 @@ TEST_F(ScenarioTest, SyntaxErrorNamesTheLine) {
   const std::string prefix = file + ":3: syntax error: ";
   EXPECT_EQ(message.substr(0, prefix.size()), prefix) << message;
   EXPECT_GT(message.size(), prefix.size()) << message;  // yaml-cpp's reason follows
+}
+
+TEST_F(ScenarioTest, SyntaxErrorsSayWhatWasFoundWhere) {
+  const std::string file = write("colon.yaml", "name: x\nseed: 1: 2\n");
+  EXPECT_EQ(load_error(file), file +
+                                  ":2: syntax error: illegal map value (a ':' where no value can "
+                                  "start (a second ': ' on a line? quote text that holds ': ')) "
+                                  "at column 8, in 'seed: 1: 2'");
+  const std::string flow = write("flow.yaml", "name: x\nworld: {physics_rate: 100\nseed: 1\n");
+  EXPECT_NE(load_error(flow).find("is not closed with '}'"), std::string::npos) << load_error(flow);
+}
+
+TEST_F(ScenarioTest, TextMustBeUtf8) {
+  const std::string file = write("latin1.yaml", "seed: 1\nname: caf\xe9\n");
+  EXPECT_EQ(load_error(file),
+            file + ":2: byte 0xe9 is not UTF-8; scenarios must be UTF-8 text (column 10)");
+  const std::string comment = write("comment.yaml", "# \xff\xfe\nseed: 1\n");
+  EXPECT_EQ(load_error(comment).rfind(comment + ":1: byte 0xff is not UTF-8", 0), 0u);
+  // Overlong encodings and surrogates are not UTF-8 either; real multi-byte text is.
+  EXPECT_NE(load_error(write("overlong.yaml", "name: \xc0\xaf\n")).find("byte 0xc0"),
+            std::string::npos);
+  EXPECT_NE(load_error(write("surrogate.yaml", "name: \xed\xa0\x80\n")).find("byte 0xed"),
+            std::string::npos);
+  EXPECT_EQ(
+      load_scenario(write("utf8.yaml", "name: caf\xc3\xa9-\xe2\x9c\x88-\xf0\x9f\x9a\x81\n")).name,
+      "caf\xc3\xa9-\xe2\x9c\x88-\xf0\x9f\x9a\x81");
+}
+
+TEST_F(ScenarioTest, OverridesMustBeUtf8) {
+  const std::string file = source_path("scenarios/default.yaml");
+  EXPECT_EQ(load_error(file, {"name=caf\xe9"}),
+            "--set name=caf\\xe9: byte 0xe9 is not UTF-8; scenarios must be UTF-8 text (at byte "
+            "9)");
+}
+
+TEST_F(ScenarioTest, ControlCharactersAndLoneCarriageReturns) {
+  const std::string nul = write("nul.yaml", std::string("seed: 1\nname: a\0b\n", 18));
+  EXPECT_EQ(load_error(nul).rfind(nul + ":2: control character 0x00", 0), 0u) << load_error(nul);
+  const std::string cr = write("cr.yaml", "name: x\rseed: 2\r");
+  EXPECT_EQ(load_error(cr).rfind(cr + ":1: a carriage return (\\r) without a line feed", 0), 0u)
+      << load_error(cr);
+  const Scenario crlf = load_scenario(write("crlf.yaml", "name: x\r\nseed: 2\r\n"));
+  EXPECT_EQ(crlf.seed, 2u);
+}
+
+TEST_F(ScenarioTest, NestingIsCapped) {
+  // Past yaml-cpp's own guard (2000 levels) and below it: the same message, with the line.
+  const std::string deep = write("deep.yaml", "name: x\nplanner: {a: " + std::string(100000, '[') +
+                                                  std::string(100000, ']') + "}\n");
+  EXPECT_EQ(load_error(deep).rfind(deep + ":2: nested more than 32 levels deep (limit 32", 0), 0u)
+      << load_error(deep).substr(0, 300);
+  const std::string forty = write("forty.yaml", "name: x\nplanner:\n  a: " + std::string(40, '[') +
+                                                    std::string(40, ']') + "\n");
+  EXPECT_EQ(load_error(forty).rfind(forty + ":3: nested more than 32 levels deep", 0), 0u)
+      << load_error(forty);
+  std::string block = "name: x\nplanner:\n";
+  for (int level = 1; level <= 40; ++level) {
+    block += std::string(2 * level, ' ') + "k" + std::to_string(level) + ":\n";
+  }
+  const std::string indented = write("indented.yaml", block);
+  EXPECT_NE(load_error(indented).find("nested more than 32 levels deep"), std::string::npos)
+      << load_error(indented);
+  EXPECT_EQ(load_error(source_path("scenarios/default.yaml"),
+                       {"planner.a=" + std::string(40, '[') + std::string(40, ']')})
+                .rfind("--set planner.a=", 0),
+            0u);
+}
+
+TEST_F(ScenarioTest, FilesAreCapped) {
+  const std::string big = write("big.yaml", "name: x\n" + std::string(1 << 20, '#') + "\n");
+  EXPECT_EQ(load_error(big),
+            big +
+                ": the file is larger than 1 MiB; scenarios are small YAML files (the shipped "
+                "ones are a few KiB)");
+  EXPECT_EQ(load_error("/dev/zero"),
+            "/dev/zero: cannot read it as a scenario (it is a device or socket, not a file)");
+}
+
+TEST_F(ScenarioTest, NameFromTheFileFollowsTheNameRules) {
+  const std::string dots = write("..yaml", "seed: 1\n");
+  EXPECT_EQ(load_error(dots), dots + ":1: name: must not be '.' or '..' (it names a folder)");
+  const std::string latin1 = write("caf\xe9.yaml", "seed: 1\n");
+  EXPECT_EQ(load_error(latin1), latin1 +
+                                    ":1: name: must be UTF-8 text (it names a folder), got "
+                                    "'caf\\xe9' (from the file name; set name:)");
+  EXPECT_EQ(load_scenario(write("caf\xe9-2.yaml", "name: cafe\n")).name, "cafe");
+}
+
+TEST_F(ScenarioTest, DistanceMapIsCountedOnlyWhereBuilt) {
+  // 5e8 voxels: fine for the occupancy tree alone, too many for a distance map.
+  const std::string fine = write("fine.yaml", "world:\n  map_resolution: 0.02\n");
+  EXPECT_EQ(load_scenario(fine).world.map_resolution, 0.02);
+  const std::string map = write("map.yaml",
+                                "world:\n  map_resolution: 0.02\n"
+                                "planner: {kind: uniform, clearance: spheres}\n");
+  EXPECT_EQ(load_scenario(map).world.map_resolution, 0.02);
+}
+
+TEST_F(ScenarioTest, EveryShippedScenarioIsWithinTheLimits) {
+  for (const char* dir : {"scenarios", "tests/data"}) {
+    for (const auto& entry : fs::directory_iterator(source_path(dir))) {
+      if (entry.path().extension() != ".yaml") continue;
+      EXPECT_EQ(load_error(entry.path().string()), "<loaded without error>") << entry.path();
+    }
+  }
 }
 
 TEST_F(ScenarioTest, EmptyFile) {
