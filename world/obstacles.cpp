@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 namespace quadplan {
 namespace {
@@ -77,6 +79,74 @@ bool overlaps_any(const std::vector<Obstacle>& obstacles, const Eigen::Vector3d&
   return false;
 }
 
+// The spheres placed so far, found by position: a hash grid with cells as wide as the largest
+// random sphere's diameter, so that a new random sphere is tested against the spheres in its 27
+// cells only (two spheres closer than the sum of their radii are at most one cell apart). Wider
+// spheres (placed by hand) are tested always. Gives the same answers as overlaps_any().
+class PlacementGrid {
+ public:
+  PlacementGrid(const Bounds& bounds, double largest_radius) : origin_(bounds.min) {
+    // At most 2^20 cells an axis, so a cell's three indices pack into one 64-bit key.
+    const double extent = (bounds.max - bounds.min).maxCoeff();
+    // A hair wider than the diameter, so rounding in cell_of() cannot split a near pair.
+    cell_ = std::max(2.0 * largest_radius * (1.0 + 1e-6), extent / double(1 << 20));
+  }
+
+  void add(const std::vector<Obstacle>& obstacles, std::size_t index) {
+    const Obstacle& o = obstacles[index];
+    if (2.0 * o.radius > cell_) {
+      wide_.push_back(index);
+    } else {
+      cells_[key(cell_of(o.center))].push_back(index);
+    }
+  }
+
+  // Whether a sphere (c, r) with 2r <= the cell width overlaps any added; counts the spheres
+  // tested into `tests`.
+  bool overlaps(const std::vector<Obstacle>& obstacles, const Eigen::Vector3d& c, double r,
+                long long& tests) const {
+    const auto hits = [&](std::size_t i) {
+      ++tests;
+      const Obstacle& o = obstacles[i];
+      return (o.center - c).norm() < o.radius + r;
+    };
+    for (const std::size_t i : wide_) {
+      if (hits(i)) return true;
+    }
+    const Eigen::Array3i mid = cell_of(c);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const Eigen::Array3i at = mid + Eigen::Array3i(dx, dy, dz);
+          if ((at < 0).any() || (at >= kCells).any()) continue;
+          const auto found = cells_.find(key(at));
+          if (found == cells_.end()) continue;
+          for (const std::size_t i : found->second) {
+            if (hits(i)) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  static constexpr int kCells = (1 << 20) + 1;
+
+  Eigen::Array3i cell_of(const Eigen::Vector3d& p) const {
+    const Eigen::Array3d scaled = ((p - origin_) / cell_).array().floor();
+    return scaled.max(0.0).min(double(kCells - 1)).cast<int>();
+  }
+  static std::uint64_t key(const Eigen::Array3i& at) {
+    return (std::uint64_t(at.x()) << 42) | (std::uint64_t(at.y()) << 21) | std::uint64_t(at.z());
+  }
+
+  Eigen::Vector3d origin_;
+  double cell_ = 1.0;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+  std::vector<std::size_t> wide_;
+};
+
 // Reflects a coordinate and its velocity back into [lo, hi].
 void reflect(double& x, double& v, double lo, double hi) {
   if (x < lo) {
@@ -138,9 +208,21 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
   }
 
   Rng rng(seed, kLayoutStream);
+  PlacementGrid grid(bounds, field.radius.hi);
+  for (std::size_t i = 0; i < layout.obstacles.size(); ++i) grid.add(layout.obstacles, i);
+  long long tests = 0;  // tries and sphere tests spent, against kPlacementTests
   for (int k = 0; k < field.count; ++k) {
     bool placed = false;
     for (int t = 0; t < field.placement_tries && !placed; ++t) {
+      if (++tests > kPlacementTests) {
+        throw LayoutError("world.obstacles.count",
+                          "could place only " + std::to_string(k) + " of " +
+                              std::to_string(field.count) +
+                              " spheres without overlap within the placement budget (" +
+                              std::to_string(kPlacementTests) +
+                              " sphere tests in all); use fewer or smaller obstacles, or a "
+                              "larger box");
+      }
       const double radius = draw(rng, field.radius);
       const Eigen::Vector3d lo = (bounds.min.array() + radius).matrix();
       const Eigen::Vector3d hi = (bounds.max.array() - radius).matrix();
@@ -150,7 +232,7 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
       const double sweep = field.motion == MotionKind::kOrbit ? field.orbit_radius : 0.0;
       const double keep = radius + field.clearance + vehicle.radius + sweep;
       if ((c - layout.start).norm() < keep || (c - layout.goal).norm() < keep) continue;
-      if (overlaps_any(layout.obstacles, c, radius)) continue;
+      if (grid.overlaps(layout.obstacles, c, radius, tests)) continue;
       Obstacle o;
       o.center = c;
       o.radius = radius;
@@ -159,6 +241,7 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
       init_motion(o, bounds, field, rng, std::nullopt);
       o.rng = Rng(seed, kWalkStreamBase + 1000000 + static_cast<std::uint64_t>(k));
       layout.obstacles.push_back(o);
+      grid.add(layout.obstacles, layout.obstacles.size() - 1);
       placed = true;
     }
     if (!placed) {

@@ -47,8 +47,13 @@ class LayoutError : public std::runtime_error {
   std::string field_;
 };
 
+// Sphere-overlap tests one layout may spend on random placement before it gives up: with the
+// placement grid a layout of 10^4 spheres takes ~10^6 of them, and this is about a second.
+inline constexpr long long kPlacementTests = 300000000;
+
 // Draws the goal (when random) and the random spheres from `episode_seed`, and adds the listed
-// ones. Gives up after a bounded number of tries with LayoutError, never loops forever.
+// ones. Gives up after a bounded number of tries (placement_tries per sphere, kPlacementTests
+// in all) with LayoutError, never loops forever.
 EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
                           std::uint64_t episode_seed);
 
