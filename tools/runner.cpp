@@ -6,6 +6,8 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "planners/registry.hpp"
@@ -47,7 +49,10 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   r.start = obs->vehicle.position;
   r.goal = obs->goal;
   for (const Obstacle& ob : env.world().obstacles()) r.obstacle_radii.push_back(ob.radius);
-  r.min_clearance = env.world().clearance();
+  // With no spheres the clearance is infinite; the records say the box's diagonal instead, the
+  // farthest any sphere could be (so a finite clearance is never changed), and stay finite.
+  const double no_sphere = (scenario.world.bounds.max - scenario.world.bounds.min).norm();
+  r.min_clearance = std::min(env.world().clearance(), no_sphere);
   r.trajectory.reserve(scenario.task.max_steps + 1);
   r.decision_times_s.reserve(scenario.task.max_steps);
   r.obstacle_centers.reserve((scenario.task.max_steps + 1) * r.obstacle_radii.size());
@@ -63,10 +68,10 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
     TrajectoryRow& row = r.trajectory.back();
     row.action = action;
     row.reward = step.reward;
-    row.clearance = step.clearance;
+    row.clearance = std::min(step.clearance, no_sphere);
     r.episode_return += step.reward;
     r.path_length += (obs->vehicle.position - before).norm();
-    r.min_clearance = std::min(r.min_clearance, step.min_clearance);
+    r.min_clearance = std::min({r.min_clearance, step.min_clearance, no_sphere});
     ++r.steps;
     record(r, *obs, env.world());
     if (step.terminated || step.truncated) {
@@ -84,8 +89,51 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   }
   for (const Eigen::Vector3d& c : r.obstacle_centers) h.add(c);
   r.trajectory_hash = h.value();
+  check_finite(r);
   return r;
 }
+
+bool finite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+}  // namespace
+
+void check_finite(const EpisodeResult& r) {
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error("internal error: episode " + std::to_string(r.index) + ": " + what +
+                             " is not finite");
+  };
+  if (!std::isfinite(r.episode_return)) fail("return");
+  if (!std::isfinite(r.path_length)) fail("path_length");
+  if (!std::isfinite(r.min_clearance)) fail("min_clearance");
+  if (!finite(r.start)) fail("start");
+  if (!finite(r.goal)) fail("goal");
+  for (std::size_t i = 0; i < r.decision_times_s.size(); ++i) {
+    if (!std::isfinite(r.decision_times_s[i])) fail("decision " + std::to_string(i) + ": time");
+  }
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const TrajectoryRow& row = r.trajectory[k];
+    const std::string at = "trajectory row " + std::to_string(k) + ": ";
+    if (!std::isfinite(row.time)) fail(at + "time");
+    if (!finite(row.position)) fail(at + "position");
+    if (!finite(row.velocity)) fail(at + "velocity");
+    if (!std::isfinite(row.reward)) fail(at + "reward");
+    if (!std::isfinite(row.clearance)) fail(at + "clearance");
+  }
+  for (std::size_t i = 0; i < r.obstacle_radii.size(); ++i) {
+    if (!std::isfinite(r.obstacle_radii[i])) fail("obstacle " + std::to_string(i) + ": radius");
+  }
+  const std::size_t n = r.obstacle_radii.size();
+  for (std::size_t j = 0; j < r.obstacle_centers.size(); ++j) {
+    if (!finite(r.obstacle_centers[j])) {
+      fail("obstacle row " + std::to_string(j / n) + ": obstacle " + std::to_string(j % n) +
+           ": centre");
+    }
+  }
+}
+
+namespace {
 
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
@@ -102,6 +150,7 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
   // Planners are built here, on one thread: reading the section is not thread-safe.
   std::vector<std::unique_ptr<Planner>> planners;
   for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
+  check_resources(scenario, planners[0]->clearance_source() == ClearanceSource::kMap);
 
   std::vector<EpisodeResult> results(scenario.episodes);
   std::atomic<int> next{0}, done{0};
@@ -136,6 +185,7 @@ EpisodeResult run_episode(const Scenario& scenario, int index) {
   upto.episodes = index + 1;
   check_layouts(upto);
   const std::unique_ptr<Planner> planner = make_planner(upto.planner, upto);
+  check_resources(upto, planner->clearance_source() == ClearanceSource::kMap);
   Environment env(upto);
   env.set_clearance_source(planner->clearance_source());
   return run_one(upto, index, env, *planner);

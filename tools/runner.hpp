@@ -20,7 +20,7 @@ struct TrajectoryRow {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   int action = -1;         // -1 on the final row (no decision taken there)
   double reward = 0.0;     // reward of the step that followed
-  double clearance = 0.0;  // m at the end of that step
+  double clearance = 0.0;  // m at the end of that step; the box's diagonal with no spheres
 };
 
 struct EpisodeResult {
@@ -30,7 +30,7 @@ struct EpisodeResult {
   int steps = 0;
   double episode_return = 0.0;
   double path_length = 0.0;    // m
-  double min_clearance = 0.0;  // m, over every physics step
+  double min_clearance = 0.0;  // m, over every physics step; the box's diagonal with no spheres
   std::vector<double> decision_times_s;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
@@ -70,6 +70,9 @@ struct RunOptions {
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
 // Runs episode `index` alone, exactly as run_episodes would (same seed, same planner state).
 EpisodeResult run_episode(const Scenario& scenario, int index);
+// Throws std::runtime_error ("internal error: episode 3: trajectory row 12: velocity is not
+// finite") if anything the run would write is NaN or infinite. run_one calls it per episode.
+void check_finite(const EpisodeResult& episode);
 Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s);
 
 // FNV-1a over positions rounded to micrometres: a golden value for determinism tests.
