@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,75 @@ TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {
     EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+// Inputs that used to validate and then crash, hang, run out of memory or write NaN: each is
+// now refused up front, exit 2, one line, nothing written, and fast.
+TEST_F(Cli, HardenedInputsExitTwoQuickly) {
+  const std::string latin1 = write("latin1.yaml", "name: caf\xe9\nepisodes: 1\n");
+  const std::string crowded = write("million.yaml", "world:\n  obstacles:\n    count: 1000000\n");
+  struct Case {
+    std::string args;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"run /dev/zero", "/dev/zero: cannot read it as a scenario"},
+      {"validate /dev/zero", "/dev/zero: cannot read it as a scenario"},
+      {"run " + latin1, "latin1.yaml:1: byte 0xe9 is not UTF-8"},
+      {"run " + tiny() + " --set name=caf\xe9", "--set name=caf\\xe9: byte 0xe9 is not UTF-8"},
+      {"validate " + crowded, "million.yaml:3: world.obstacles.count: must be in [0, 10000]"},
+      {"run " + tiny() + " --set vehicle.mass=1e-310", "vehicle.mass: must be in [0.001, 1000] kg"},
+      {"run " + tiny() + " --set world.physics_rate=1e9", "must be in [1, 10000] Hz, got 1e9"},
+      {"run " + tiny() + " --set task.decision_rate=1e-7", "task.decision_rate: must be in"},
+      {"run " + tiny() + " --set sensor.rays=10000000", "sensor.rays: must be in [1, 4096]"},
+      {"run " + tiny() + " --set task.max_steps=2000000000", "task.max_steps: must be in"},
+      {"run " + tiny() + " --set episodes=1000000000", "episodes: must be in [1, 1000000]"},
+      {"run " + tiny() + " --set 'world.bounds={max: [1.797e308, 10, 10]}'",
+       "world.bounds.max.0: must be in"},
+      {"run " + tiny() + " --set world.map_resolution=1e-4", "world.map_resolution: must be in"},
+      {"run " + tiny() + " --set name=../up", "name: must not contain '/'"},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = dir_ / "out";
+    const auto begin = std::chrono::steady_clock::now();
+    const bool run = c.args.rfind("run ", 0) == 0;
+    const Result r = quadplan(c.args + (run ? " --out " + out.string() : ""));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+    EXPECT_LT(seconds, 10.0) << c.args;
+  }
+}
+
+// At the ends of the ranges a run still writes only finite numbers.
+TEST_F(Cli, RunsAtTheLimitsWriteFiniteNumbers) {
+  for (const char* set : {"vehicle.mass=0.001", "vehicle.mass=1000"}) {
+    const fs::path out = dir_ / "run";
+    const Result r =
+        quadplan("run " + tiny() + " --quiet --force --set " + set +
+                 " --set vehicle.beta=100 --set vehicle.friction=0 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << set << "\n" << r.out;
+    std::ifstream summary_file(out / "summary.json");
+    const std::string summary((std::istreambuf_iterator<char>(summary_file)),
+                              std::istreambuf_iterator<char>());
+    EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
+    for (const char* name : {"episode-0000.csv", "episode-0000-obstacles.csv"}) {
+      std::ifstream csv(out / "trajectories" / name);
+      std::string line;
+      std::getline(csv, line);  // the header
+      while (std::getline(csv, line)) {
+        std::stringstream fields(line);
+        std::string field;
+        while (std::getline(fields, field, ',')) {
+          EXPECT_EQ(field.find("nan"), std::string::npos) << set << ": " << line;
+          EXPECT_EQ(field.find("inf"), std::string::npos) << set << ": " << line;
+        }
+      }
+    }
   }
 }
 
