@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 namespace quadplan {
 namespace {
 
@@ -79,6 +81,43 @@ TEST(Layout, TooManyObstaclesGivesUpWithTheFieldToBlame) {
     EXPECT_EQ(e.field(), "world.obstacles.count");
     EXPECT_NE(std::string(e.what()).find("of 5000"), std::string::npos) << e.what();
   }
+}
+
+// The placement grid: the limit of 10^4 spheres places in well under a second (the old
+// all-pairs test took seconds), and no two random spheres overlap each other or a placed one,
+// however wide the placed ones are.
+TEST(Layout, TenThousandSpheresPlaceQuicklyWithoutOverlap) {
+  WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
+  w.bounds.min = {-100, -100, 0};
+  w.bounds.max = {100, 100, 100};
+  w.obstacles.radius = {0.2, 0.6};
+  PlacedObstacle wide;
+  wide.center = {0, 50, 50};
+  wide.radius = 30;
+  w.obstacles.placed = {wide};
+  const auto begin = std::chrono::steady_clock::now();
+  const EpisodeLayout layout = make_layout(w, fixed_goal(), 3);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  ASSERT_EQ(layout.obstacles.size(), 10001u);
+  EXPECT_LT(seconds, 2.0);
+  for (std::size_t i = 1; i < layout.obstacles.size(); ++i) {
+    const Obstacle& o = layout.obstacles[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      const Obstacle& p = layout.obstacles[j];
+      ASSERT_GE((o.center - p.center).norm(), o.radius + p.radius) << i << " and " << j;
+    }
+  }
+}
+
+TEST(Layout, HopelessPlacementGivesUpQuickly) {
+  // 10^4 spheres of 1.5 m in a 20 m box with 10^5 tries each: the first that cannot fit ends it.
+  WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
+  w.obstacles.radius = {1.5, 1.5};
+  w.obstacles.placement_tries = 100000;
+  const auto begin = std::chrono::steady_clock::now();
+  EXPECT_THROW(make_layout(w, fixed_goal(), 1), LayoutError);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(), 5.0);
 }
 
 TEST(Layout, ImpossibleRandomGoalGivesUp) {
