@@ -886,6 +886,12 @@ void check_resources(const Scenario& s, bool distance_map) {
              pretty_number(limits::kEpisodeObstacleSteps) +
              "); use fewer spheres, or lower task.max_steps or world.physics_rate");
   }
+  if (s.episodes * spheres > limits::kLayoutSpheres) {
+    fail("episodes", "the run would lay out " + pretty_number(s.episodes * spheres) +
+                         " spheres before its first episode (episodes * spheres; limit " +
+                         pretty_number(limits::kLayoutSpheres) +
+                         "); run fewer episodes or use fewer spheres");
+  }
   const double rows = s.episodes * (s.task.max_steps + 1.0);
   if (rows > limits::kTrajectoryRows) {
     fail("episodes", "the run would keep up to " + pretty_number(rows) +

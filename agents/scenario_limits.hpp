@@ -65,6 +65,9 @@ inline constexpr double kMapVoxels = 4e7;
 inline constexpr double kSphereVoxels = 1e7;
 // Voxels one range scan steps through (rays * range / resolution), at every decision.
 inline constexpr double kScanVoxels = 1e7;
+// Spheres laid out before the first episode (episodes * spheres): check_layouts builds every
+// episode's layout up front, at ~25 us a random sphere.
+inline constexpr double kLayoutSpheres = 1e6;
 // Rows kept in memory until the run's files are written: a trajectory row is ~90 bytes (and
 // ~100 bytes of CSV), an obstacle row 24 bytes (~60 of CSV): ~1 GB each at most.
 inline constexpr double kTrajectoryRows = 1e7;

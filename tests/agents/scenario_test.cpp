@@ -590,6 +590,11 @@ const BadCase kBadCases[] = {
      "world.obstacles.count", "sphere moves (spheres * physics steps; limit 1e9)"},
     {"trajectory_rows", "episodes: 1000\ntask:\n  max_steps: 100000\n", 1, "episodes",
      "the run would keep up to 1e8 trajectory rows (episodes * (task.max_steps + 1); limit 1e7)"},
+    {"layout_spheres",
+     "episodes: 1000\nworld:\n  obstacles: {count: 2000, radius: 0.3}\ntask: {max_steps: 1}\n", 1,
+     "episodes",
+     "the run would lay out 2000000 spheres before its first episode (episodes * "
+     "spheres; limit 1000000)"},
     {"obstacle_rows", "episodes: 200\nworld:\n  obstacles: {count: 1000, radius: 0.3}\n", 1,
      "episodes", "3.02e7 obstacle rows"},
     {"friction_huge", "vehicle:\n  friction: 1e9\n", 2, "vehicle.friction",
