@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -107,7 +108,13 @@ TEST(Runner, NonFiniteResultsAreInternalErrors) {
 // outcomes and finite values everywhere the run's files would show them.
 class RandomScenarios : public ::testing::Test {
  protected:
-  std::mt19937_64 gen_{20261215};
+  // QUADPLAN_PROPERTY_SEED and QUADPLAN_PROPERTY_SCENARIOS widen the search by hand.
+  std::mt19937_64 gen_{from_environment("QUADPLAN_PROPERTY_SEED", 20261215)};
+
+  static std::uint64_t from_environment(const char* name, std::uint64_t fallback) {
+    const char* text = std::getenv(name);
+    return text != nullptr ? std::strtoull(text, nullptr, 10) : fallback;
+  }
 
   double uniform(double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(gen_);
@@ -224,8 +231,9 @@ TEST_F(RandomScenarios, LoadRunAndStayFinite) {
                                      ("quadplan_random_" + std::to_string(getpid()) + ".yaml");
   int ran = 0, refused = 0;
   std::map<std::string, int> outcomes;
-  for (int i = 0; ran + refused < 40; ++i) {
-    ASSERT_LT(i, 4000) << "the generator rarely draws a usable scenario";
+  const int wanted = static_cast<int>(from_environment("QUADPLAN_PROPERTY_SCENARIOS", 40));
+  for (int i = 0; ran + refused < wanted; ++i) {
+    ASSERT_LT(i, 100 * wanted) << "the generator rarely draws a usable scenario";
     const std::string yaml = scenario_yaml(i);
     if (yaml.empty()) continue;
     std::ofstream(file) << yaml;
@@ -269,7 +277,7 @@ TEST_F(RandomScenarios, LoadRunAndStayFinite) {
   std::printf("%d scenarios ran, %d refused for their layouts; outcomes:", ran, refused);
   for (const auto& [name, count] : outcomes) std::printf(" %s %d", name.c_str(), count);
   std::printf("\n");
-  EXPECT_GE(ran, 30) << refused << " refused";
+  EXPECT_GE(ran, wanted * 3 / 4) << refused << " refused";
 }
 
 TEST(Summary, CountsOutcomesAndWilsonInterval) {
