@@ -200,6 +200,116 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + bad_action.string(), {"episode-0000.csv:2", "action", "sideways"});
 }
 
+TEST_F(RenderCliTest, EpisodeBelowZeroIsAShortMessage) {
+  // CLI11's NonNegativeNumber printed its upper bound, the largest double: 309 digits.
+  const auto r = quadplan("render " + kDefault + " --episode -1");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--episode: must be >= 0, got -1"), std::string::npos) << r.out;
+  EXPECT_LT(r.out.size(), 100u) << r.out;
+  const auto huge = quadplan("render " + kDefault + " --episode 99999999999");
+  EXPECT_EQ(huge.status, 2) << huge.out;
+  EXPECT_NE(huge.out.find("--episode: must be at most 2147483647"), std::string::npos) << huge.out;
+  EXPECT_EQ(quadplan("render " + kDefault + " --episode two").status, 2);
+}
+
+// A copy of a recorded run of tiny.yaml (2 episodes, 20 steps at most, 3 spheres) with one file
+// changed.
+class HostileRunTest : public RenderCliTest {
+ protected:
+  void SetUp() override {
+    RenderCliTest::SetUp();
+    run_ = tiny_run();
+  }
+  fs::path copy(const std::string& name) {
+    const fs::path to = dir_ / name;
+    fs::copy(run_, to, fs::copy_options::recursive);
+    return to;
+  }
+  // episodes.jsonl with `line` (1-based) replaced by a JSON object of the first episode's fields
+  // with `field` set to `value`.
+  fs::path with_field(const std::string& name, const std::string& field, const std::string& value) {
+    const fs::path to = copy(name);
+    std::ifstream in(to / "episodes.jsonl");
+    std::string first, second;
+    std::getline(in, first);
+    std::getline(in, second);
+    in.close();
+    const std::string key = "\"" + field + "\":";
+    const auto at = first.find(key);
+    EXPECT_NE(at, std::string::npos) << first;
+    const auto end = first.find_first_of(",}", at + key.size());
+    first.replace(at + key.size(), end - at - key.size(), value);
+    std::ofstream(to / "episodes.jsonl") << first << "\n" << second << "\n";
+    return to;
+  }
+  fs::path run_;
+};
+
+TEST_F(HostileRunTest, EpisodeFieldsAreCheckedAgainstTheScenario) {
+  // 99999999999 once wrapped to 1215752192 in an int, and a CSV of that many rows was read.
+  expect_refused("--from " + with_field("steps", "steps", "99999999999").string(),
+                 {"episodes.jsonl:1: steps: must be at most 20 (task.max_steps in scenario.yaml), "
+                  "got 99999999999"});
+  expect_refused("--from " + with_field("negative", "steps", "-1").string(),
+                 {"episodes.jsonl:1: steps: must be >= 0, got -1"});
+  expect_refused("--from " + with_field("float", "steps", "1e300").string(),
+                 {"episodes.jsonl:1: steps: expected a whole number"});
+  expect_refused("--from " + with_field("index", "index", "7").string() + " --overlay",
+                 {"episodes.jsonl:1: index: must be at most 1 (episodes in scenario.yaml is 2)"});
+  expect_refused("--from " + with_field("twice", "index", "1").string() + " --overlay",
+                 {"episodes.jsonl:2: index: 1 is listed twice (also on line 1)"});
+  expect_refused("--from " + with_field("seed", "seed", "-3").string(),
+                 {"episodes.jsonl:1: seed: expected a whole number >= 0, got -3"});
+  // Once a JSON type error, exit status 1.
+  expect_refused("--from " + with_field("outcome", "outcome", "5").string(),
+                 {"episodes.jsonl:1: outcome: unknown 5"});
+}
+
+TEST_F(HostileRunTest, FilesLargerThanTheScenarioAllowsAreNotRead) {
+  // A 339 MB trajectory took 6.1 GB before "expected 29 rows": now its size refuses it (sparse,
+  // so the test writes nothing).
+  const fs::path big = copy("big");
+  fs::resize_file(big / "trajectories" / "episode-0000.csv", 339'000'000);
+  expect_refused("--from " + big.string(), {"episode-0000.csv: too large: 339000000 bytes",
+                                            "21 rows (steps + 1 in episodes.jsonl:1)"});
+
+  // Within the size, more rows than steps + 1: reading stops at the first one too many.
+  const fs::path rows = copy("rows");
+  {
+    std::ofstream csv(rows / "trajectories" / "episode-0000.csv", std::ios::app);
+    for (int i = 0; i < 100; ++i) csv << "21,4.2,0,0,2,0,0,0,,,\n";
+  }
+  expect_refused("--from " + rows.string(),
+                 {"episode-0000.csv:23: more lines than expected", "21 rows"});
+
+  const fs::path obstacles = copy("obstacles");
+  {
+    std::ofstream csv(obstacles / "trajectories" / "episode-0000-obstacles.csv", std::ios::app);
+    csv << "0,0,3,1,1,1,1\n";
+  }
+  expect_refused("--from " + obstacles.string(),
+                 {"episode-0000-obstacles.csv:65: more lines than expected",
+                  "63 rows (a row for each of the 3 obstacles of scenario.yaml at each of the 21 "
+                  "decisions)"});
+
+  const fs::path long_line = copy("long-line");
+  {
+    std::ofstream csv(long_line / "trajectories" / "episode-0000.csv", std::ios::app);
+    csv << std::string(5000, '7') << "\n";
+  }
+  expect_refused("--from " + long_line.string(),
+                 {"episode-0000.csv:23: line longer than 1024 characters"});
+
+  const fs::path lines = copy("lines");
+  {
+    std::ofstream jsonl(lines / "episodes.jsonl", std::ios::app);
+    jsonl << "{}\n";
+  }
+  expect_refused("--from " + lines.string(),
+                 {"episodes.jsonl:3: more lines than expected",
+                  "2 lines, one per episode (episodes in scenario.yaml)"});
+}
+
 TEST_F(RenderCliTest, RunWithRenderPutsTheFirstEpisodesVideosInTheRunFolder) {
   const auto r = quadplan("run " + kTiny + " --quiet --render 1 --out " + out("run"));
   ASSERT_EQ(r.status, 0) << r.out;
