@@ -1,12 +1,17 @@
 #include "planners/learning/networks.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "world/occupancy_map.hpp"
 
@@ -309,70 +314,197 @@ std::string meta_json(const Model& model) {
 
 }  // namespace
 
-void save_model(const std::string& path, const Model& model) {
+void write_file_checked(const fs::path& path, const std::string& bytes, const fs::path& temp) {
+  bool created = false;
+  int fd = -1;
+  auto fail = [&] {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    if (created) ::unlink(temp.c_str());
+    throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(error));
+  };
+  fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail();
+  created = true;
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      fail();
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail();
+  const int closing = fd;
+  fd = -1;
+  if (::close(closing) != 0) fail();
+  if (::rename(temp.c_str(), path.c_str()) != 0) fail();
+}
+
+std::string model_bytes(const Model& model) {
   torch::serialize::OutputArchive archive;
   model.net->save(archive);
   archive.write(kMetaKey, c10::IValue(meta_json(model)));
   archive.write("quadplan.feature_mean", model.normalizer.mean, true);
   archive.write("quadplan.feature_var", model.normalizer.var, true);
-  const fs::path target(path);
-  const fs::path temp = target.parent_path() /
-                        ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  try {
-    archive.save_to(temp.string());
-  } catch (const c10::Error& e) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw std::runtime_error("cannot write " + path + ": " + e.what_without_backtrace());
-  }
-  fs::rename(temp, target);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  return std::move(bytes).str();
 }
+
+void save_model(const std::string& path, const Model& model, const fs::path& temp_dir) {
+  const fs::path target(path);
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp-" + std::to_string(::getpid());
+  write_file_checked(target, model_bytes(model),
+                     (temp_dir.empty() ? target.parent_path() : temp_dir) / name);
+}
+
+namespace {
+
+// One whole-number field of the metadata, within [lo, hi].
+int meta_int(const nlohmann::json& meta, const char* key, int lo, int hi, const std::string& path) {
+  const std::string name = path + ": " + kMetaKey + "." + key + ": ";
+  if (!meta.contains(key)) throw InputError(name + "missing");
+  const nlohmann::json& v = meta[key];
+  if (!v.is_number_integer()) throw InputError(name + "expected a whole number, got " + v.dump());
+  const bool in_range = v.is_number_unsigned()
+                            ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
+                                  static_cast<long long>(v.get<std::uint64_t>()) >= lo
+                            : v.get<long long>() >= lo && v.get<long long>() <= hi;
+  if (!in_range) {
+    throw InputError(name + "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                     ", got " + v.dump());
+  }
+  return v.get<int>();
+}
+
+double meta_number(const nlohmann::json& meta, const char* key, const std::string& path) {
+  const std::string name = path + ": " + kMetaKey + "." + key + ": ";
+  if (!meta.contains(key)) throw InputError(name + "missing");
+  const nlohmann::json& v = meta[key];
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw InputError(name + "expected a finite number, got " + v.dump());
+  }
+  return v.get<double>();
+}
+
+std::string meta_string(const nlohmann::json& meta, const char* key, const std::string& path) {
+  const std::string name = path + ": " + kMetaKey + "." + key + ": ";
+  if (!meta.contains(key)) throw InputError(name + "missing");
+  if (!meta[key].is_string()) throw InputError(name + "expected a string, got " + meta[key].dump());
+  return meta[key].get<std::string>();
+}
+
+NetSpec read_meta(const std::string& text, const std::string& path, double& normalizer_count) {
+  const nlohmann::json meta = nlohmann::json::parse(text, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object()) {
+    throw InputError(path + ": " + kMetaKey + ": not a JSON object");
+  }
+  const std::string format = meta_string(meta, "format", path);
+  if (format != kFormat) throw InputError(path + ": unknown model format '" + format + "'");
+  NetSpec s;
+  s.algo = meta_string(meta, "algo", path);
+  s.net = meta_string(meta, "net", path);
+  s.rays = meta_int(meta, "rays", 1, kMaxRays, path);
+  s.hidden = meta_int(meta, "hidden", 1, kMaxHidden, path);
+  s.embed = meta_int(meta, "embed", 1, kMaxEmbed, path);
+  s.heads = meta_int(meta, "heads", 1, kMaxHeads, path);
+  if (s.embed % s.heads != 0) {
+    throw InputError(path + ": " + kMetaKey + ".heads: must divide embed (" +
+                     std::to_string(s.embed) + "), got " + std::to_string(s.heads));
+  }
+  s.latent = meta_int(meta, "latent", 1, kMaxLatent, path);
+  s.azimuth_cells = meta_int(meta, "azimuth_cells", 1, kMaxCells, path);
+  s.elevation_cells = meta_int(meta, "elevation_cells", 1, kMaxCells, path);
+  s.gamma = meta_number(meta, "gamma", path);
+  if (!(s.gamma > 0 && s.gamma < 1)) {
+    throw InputError(path + ": " + kMetaKey + ".gamma: must be > 0 and < 1, got " +
+                     meta["gamma"].dump());
+  }
+  normalizer_count = meta_number(meta, "normalizer_count", path);
+  if (normalizer_count < 0) {
+    throw InputError(path + ": " + kMetaKey + ".normalizer_count: must be >= 0, got " +
+                     meta["normalizer_count"].dump());
+  }
+  return s;
+}
+
+// Loading a tensor replaces it whatever its shape: check every one against a fresh network's.
+void check_tensor(const torch::Tensor& got, const torch::Tensor& fresh, const std::string& name,
+                  const std::string& path, const NetSpec& s) {
+  if (!got.defined() || got.scalar_type() != fresh.scalar_type() || got.sizes() != fresh.sizes()) {
+    throw InputError(path + ": " + name + ": its shape does not fit " + describe(s) + " (hidden " +
+                     std::to_string(s.hidden) + ")");
+  }
+  if (!torch::isfinite(got).all().item<bool>()) {
+    throw InputError(path + ": " + name + ": holds NaN or infinite values");
+  }
+}
+
+}  // namespace
 
 Model load_model(const std::string& path) {
   std::error_code error;
   if (!fs::is_regular_file(path, error)) throw InputError(path + ": no such model file");
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (error) throw InputError(path + ": cannot read: " + error.message());
+  if (size > kMaxModelBytes) {
+    throw InputError(path + ": too large for a model file: " + std::to_string(size) +
+                     " bytes (at most " + std::to_string(kMaxModelBytes) + ")");
+  }
   torch::serialize::InputArchive archive;
   try {
     archive.load_from(path);
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {
     throw InputError(path + ": not a model file (torch cannot read it)");
   }
   c10::IValue meta_value;
-  if (!archive.try_read(kMetaKey, meta_value) || !meta_value.isString()) {
+  try {
+    if (!archive.try_read(kMetaKey, meta_value) || !meta_value.isString()) {
+      throw InputError(path + ": not a quadplan model file (no " + kMetaKey + ")");
+    }
+  } catch (const c10::Error&) {
     throw InputError(path + ": not a quadplan model file (no " + kMetaKey + ")");
   }
-  NetSpec s;
   double normalizer_count = 0.0;
-  try {
-    const nlohmann::json meta = nlohmann::json::parse(meta_value.toStringRef());
-    if (meta.at("format") != kFormat)
-      throw InputError(path + ": unknown model format " + meta.at("format").dump());
-    s.algo = meta.at("algo");
-    s.net = meta.at("net");
-    s.rays = meta.at("rays");
-    s.hidden = meta.at("hidden");
-    s.embed = meta.at("embed");
-    s.heads = meta.at("heads");
-    s.latent = meta.at("latent");
-    s.azimuth_cells = meta.at("azimuth_cells");
-    s.elevation_cells = meta.at("elevation_cells");
-    s.gamma = meta.at("gamma");
-    normalizer_count = meta.at("normalizer_count");
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": bad " + kMetaKey + " (" + e.what() + ")");
-  }
+  const NetSpec s = read_meta(meta_value.toStringRef(), path, normalizer_count);
   Model model;
   try {
     model = make_model(s);
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }
+  // What a fresh network holds: the parameters' shapes, and the buffers (derived from the spec,
+  // such as the cnn's ray indices) as they must be.
+  std::map<std::string, torch::Tensor> fresh, loaded;
+  for (const auto& p : model.net->named_parameters()) fresh[p.key()] = p->detach().clone();
+  std::map<std::string, torch::Tensor> buffers;
+  for (const auto& b : model.net->named_buffers()) buffers[b.key()] = b->clone();
+  // Clones: reading a tensor replaces its contents in place.
+  const torch::Tensor mean = model.normalizer.mean.clone(), var = model.normalizer.var.clone();
   try {
     model.net->load(archive);
     archive.read("quadplan.feature_mean", model.normalizer.mean, true);
     archive.read("quadplan.feature_var", model.normalizer.var, true);
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {
     throw InputError(path + ": its parameters do not fit " + describe(s));
+  }
+  for (const auto& p : model.net->named_parameters()) loaded[p.key()] = p.value();
+  for (const auto& [name, want] : fresh) check_tensor(loaded[name], want, name, path, s);
+  for (const auto& b : model.net->named_buffers()) {
+    const auto it = buffers.find(b.key());
+    if (it == buffers.end() || !b->defined() || b->scalar_type() != it->second.scalar_type() ||
+        b->sizes() != it->second.sizes() || !torch::equal(*b, it->second)) {
+      throw InputError(path + ": " + b.key() + ": does not match " + describe(s));
+    }
+  }
+  check_tensor(model.normalizer.mean, mean, "quadplan.feature_mean", path, s);
+  check_tensor(model.normalizer.var, var, "quadplan.feature_var", path, s);
+  if ((model.normalizer.var < 0).any().item<bool>()) {
+    throw InputError(path + ": quadplan.feature_var: holds negative variances");
   }
   model.normalizer.count = normalizer_count;
   model.net->eval();

@@ -4,6 +4,8 @@
 
 #include <torch/torch.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,9 +83,32 @@ struct Model {
 };
 Model make_model(const NetSpec& spec);
 
-// Written to a hidden file, then renamed. Throws std::runtime_error when it cannot.
-void save_model(const std::string& path, const Model& model);
-// Throws InputError("PATH: ...") for a missing, unreadable or foreign file.
+// The largest sizes a model file may give: a model file is input, and these bound what loading
+// one allocates (a dueling net at the limits has about 7 M parameters). Training refuses more.
+inline constexpr int kMaxRays = 4096;
+inline constexpr int kMaxHidden = 1024;
+inline constexpr int kMaxEmbed = 512;
+inline constexpr int kMaxHeads = 64;
+inline constexpr int kMaxLatent = 512;
+inline constexpr int kMaxCells = 32;  // azimuth or elevation cells (cnn)
+inline constexpr std::uintmax_t kMaxModelBytes = 256u << 20;
+
+// Writes `bytes` to `temp` (open, write, fsync, close), then renames it to `path`. On failure
+// removes `temp` if it created it and throws std::runtime_error("PATH: cannot write: REASON")
+// with the errno reason. `temp` must be on the same file system as `path`.
+void write_file_checked(const std::filesystem::path& path, const std::string& bytes,
+                        const std::filesystem::path& temp);
+
+// The model file's bytes (serialised in memory: a full disk is a write error, never an exception
+// from inside torch's file writer).
+std::string model_bytes(const Model& model);
+// Written to a hidden file in `temp_dir` (default: beside it), then renamed. Throws
+// std::runtime_error("PATH: cannot write: REASON") when it cannot.
+void save_model(const std::string& path, const Model& model,
+                const std::filesystem::path& temp_dir = {});
+// Throws InputError("PATH: ...") for a missing, unreadable or foreign file, and for one whose
+// metadata or parameters do not make a network within the limits above: wrong shapes, NaN or
+// infinite values, sizes out of range.
 Model load_model(const std::string& path);
 
 // The same spec as text, for model files and error messages.
