@@ -126,13 +126,15 @@ int greedy_action(const Model& model, const EncodedObservation& row) {
 
 int train_dqn(TrainSetup& setup) {
   const DqnParams params = read_params(setup.params, setup.options.steps);
-  prepare_output(setup);
   const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model online = make_model(spec);
   torch::optim::Adam optimizer(online.net->parameters(),
                                torch::optim::AdamOptions(params.learning_rate));
   Checkpoint at;
-  if (setup.options.resume) at = load_checkpoint(setup, online, optimizer);
+  if (setup.options.resume) {
+    at = load_checkpoint(setup, online, optimizer, params.steps, params.steps);
+  }
+  prepare_output(setup);  // after everything read has been checked
   Model target = make_model(spec);
   auto copy_to_target = [&] {
     const torch::NoGradGuard no_grad;
@@ -147,7 +149,7 @@ int train_dqn(TrainSetup& setup) {
   Rng rng(mix64(setup.options.seed ^ static_cast<std::uint64_t>(at.steps)));
   ReplayBuffer buffer(params.buffer);
   NStepQueue queue(params.n_step, params.gamma);
-  LearningCurve curve(setup.out / "learning_curve.csv", setup.options.resume);
+  LearningCurve curve(setup, at);
   EpisodeStats stats;
   stats.set_episodes(at.episodes);
 
@@ -222,11 +224,11 @@ int train_dqn(TrainSetup& setup) {
       show_progress(setup, step, params.steps, stats);
     }
     if (step % params.checkpoint_every == 0 || step == params.steps) {
-      save_checkpoint(setup, online, optimizer, {step, stats.episodes()});
+      save_checkpoint(setup, online, optimizer, {step, stats.episodes(), {}});
     }
   }
   online.net->eval();
-  save_model((setup.out / "model.pt").string(), online);
+  save_model((setup.out / "model.pt").string(), online, temp_folder(setup));
   return 0;
 }
 

@@ -26,8 +26,14 @@ struct TrainOptions {
   std::vector<std::string> params;  // hyperparameters, key=value
 };
 
-// Trains and writes out/model.pt, out/checkpoint.pt, out/learning_curve.csv and out/scenario.yaml.
-// Throws InputError for bad input before training starts.
+// Trains and writes OUT/model.pt, OUT/checkpoint.pt (with optimizer.pt and checkpoint.json),
+// OUT/learning_curve.csv and OUT/scenario.yaml. Throws InputError for bad input before anything
+// is written, the files it resumes from included (checkpoint.json, the model files, the curve).
+// Every temporary file is in one hidden folder, OUT/.partial/: made at the start, removed at the
+// end and on every failure, so removing that one folder cleans up after a killed process. Write
+// failures throw std::runtime_error("PATH: cannot write: REASON"); a fresh run that fails before
+// its first checkpoint removes what it wrote, a later failure keeps the checkpoint for --resume.
+// Resuming keeps the curve's rows up to the checkpoint's step, so env_steps stays increasing.
 int train(const TrainOptions& options);
 
 // A planner section of kind dqn, ppo or hybrid (see planners/learning/README.md).

@@ -1,7 +1,13 @@
 // The learning module's entry point, `train`, and what the two trainers share.
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -51,17 +57,148 @@ double EpisodeStats::mean_return() const {
   return sum / recent_.size();
 }
 
-LearningCurve::LearningCurve(const fs::path& file, bool append)
-    : out_(file, append ? std::ios::app : std::ios::trunc) {
-  if (!out_) throw std::runtime_error("cannot write " + file.string());
-  if (!append) out_ << "env_steps,episodes,mean_return,success_rate,loss,exploration,extra\n";
+namespace {
+
+constexpr const char* kCurveHeader =
+    "env_steps,episodes,mean_return,success_rate,loss,exploration,extra";
+constexpr std::uintmax_t kMaxCheckpointJsonBytes = 64u << 10;
+constexpr std::uintmax_t kMaxCurveBytes = 256u << 20;
+constexpr std::size_t kMaxCurveLine = 1024;
+
+[[noreturn]] void cannot_write(const fs::path& file) {
+  throw std::runtime_error(file.string() + ": cannot write: " + std::strerror(errno));
+}
+
+void write_all(int fd, const std::string& text, const fs::path& file) {
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = ENOSPC;
+      cannot_write(file);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+// The size of a file quadplan wrote and reads back, refused when larger than `max_bytes`.
+std::uintmax_t input_size(const fs::path& file, std::uintmax_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) throw InputError(file.string() + ": missing");
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec) throw InputError(file.string() + ": cannot read: " + ec.message());
+  if (size > max_bytes) {
+    throw InputError(file.string() + ": too large: " + std::to_string(size) + " bytes (" + what +
+                     " takes at most " + std::to_string(max_bytes) + ")");
+  }
+  return size;
+}
+
+// Its bytes.
+std::string read_input(const fs::path& file, std::uintmax_t max_bytes, const std::string& what) {
+  const std::uintmax_t size = input_size(file, max_bytes, what);
+  std::ifstream in(file, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in || in.gcount() != static_cast<std::streamsize>(size)) {
+    throw InputError(file.string() + ": cannot read: " + std::strerror(errno));
+  }
+  return text;
+}
+
+// The line of `text` on which `"key"` first appears (1 when it does not).
+int line_of_key(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return 1;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// A whole number in [lo, hi] from checkpoint.json; `hi_is` says where the bound comes from.
+long long counter(const nlohmann::json& json, const std::string& text, const fs::path& file,
+                  const char* key, long long lo, long long hi, const std::string& hi_is) {
+  const std::string where =
+      file.string() + ":" + std::to_string(line_of_key(text, key)) + ": " + key + ": ";
+  if (!json.contains(key)) throw InputError(file.string() + ": " + key + ": missing");
+  const nlohmann::json& v = json[key];
+  if (!v.is_number_integer()) throw InputError(where + "expected a whole number, got " + v.dump());
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < lo) {
+    throw InputError(where + "must be >= " + std::to_string(lo) + ", got " + v.dump());
+  }
+  const bool above = v.is_number_unsigned()
+                         ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
+                         : v.get<long long>() > hi;
+  if (above) {
+    throw InputError(where + "must be at most " + std::to_string(hi) + " (" + hi_is + "), got " +
+                     v.dump());
+  }
+  return v.get<long long>();
+}
+
+// learning_curve.csv's header and rows up to `steps`. An earlier interrupted run may have left
+// rows past its checkpoint, followed by the resumed run's repeat of them: a row at or before an
+// earlier one replaces the rows from its step on, so what is kept is the history that led here.
+std::string curve_up_to(const fs::path& file, long long steps) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::string(kCurveHeader) + "\n";
+  const std::string text = read_input(file, kMaxCurveBytes, "a learning curve");
+  std::vector<std::pair<long long, std::string>> kept;
+  std::size_t begin = 0;
+  for (int line = 1; begin < text.size(); ++line) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string row = text.substr(begin, end - begin);
+    begin = end + 1;
+    const std::string where = file.string() + ":" + std::to_string(line) + ": ";
+    if (row.size() > kMaxCurveLine) {
+      throw InputError(where + "line longer than " + std::to_string(kMaxCurveLine) + " characters");
+    }
+    if (line == 1) {
+      if (row != kCurveHeader) {
+        throw InputError(where + "header: expected '" + std::string(kCurveHeader) + "'");
+      }
+      continue;
+    }
+    if (row.empty()) continue;
+    if (std::count(row.begin(), row.end(), ',') != 6) {
+      throw InputError(where + "expected 7 fields");
+    }
+    const std::string first = row.substr(0, row.find(','));
+    long long at = 0;
+    const auto [stop, error] = std::from_chars(first.data(), first.data() + first.size(), at);
+    if (error != std::errc() || stop != first.data() + first.size() || at <= 0) {
+      throw InputError(where + "env_steps: expected a whole number > 0, got '" + first + "'");
+    }
+    while (!kept.empty() && kept.back().first >= at) kept.pop_back();
+    kept.emplace_back(at, row);
+  }
+  std::string curve = std::string(kCurveHeader) + "\n";
+  for (const auto& [at, row] : kept) {
+    if (at <= steps) curve += row + "\n";
+  }
+  return curve;
+}
+
+}  // namespace
+
+LearningCurve::LearningCurve(const TrainSetup& setup, const Checkpoint& resumed)
+    : file_(setup.out / "learning_curve.csv") {
+  // Resuming rewrites the curve (through the temporary folder) to end at the checkpoint.
+  write_output(setup, "learning_curve.csv",
+               setup.options.resume ? resumed.curve : std::string(kCurveHeader) + "\n");
+  fd_ = ::open(file_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) cannot_write(file_);
+}
+
+LearningCurve::~LearningCurve() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 void LearningCurve::add(long long steps, const EpisodeStats& stats, double loss, double exploration,
                         double extra) {
-  out_ << steps << ',' << stats.episodes() << ',' << std::setprecision(6) << stats.mean_return()
-       << ',' << stats.success_rate() << ',' << loss << ',' << exploration << ',' << extra << '\n';
-  out_.flush();
+  std::ostringstream row;
+  row << steps << ',' << stats.episodes() << ',' << std::setprecision(6) << stats.mean_return()
+      << ',' << stats.success_rate() << ',' << loss << ',' << exploration << ',' << extra << '\n';
+  write_all(fd_, row.str(), file_);
 }
 
 void show_progress(const TrainSetup& setup, long long steps, long long total,
@@ -73,22 +210,41 @@ void show_progress(const TrainSetup& setup, long long steps, long long total,
   if (steps >= total) std::fputc('\n', stderr);
 }
 
+void write_output(const TrainSetup& setup, const std::string& name, const std::string& bytes) {
+  write_file_checked(setup.out / name, bytes, temp_folder(setup) / name);
+}
+
 void save_checkpoint(const TrainSetup& setup, const Model& model,
                      torch::optim::Optimizer& optimizer, const Checkpoint& checkpoint) {
-  save_model((setup.out / "checkpoint.pt").string(), model);
-  const fs::path optimizer_file = setup.out / "optimizer.pt";
-  const fs::path temp = setup.out / ".optimizer.pt.tmp";
-  torch::save(optimizer, temp.string());
-  fs::rename(temp, optimizer_file);
-  std::ofstream counters(setup.out / ".checkpoint.json.tmp");
-  counters << nlohmann::json{{"steps", checkpoint.steps}, {"episodes", checkpoint.episodes}}.dump()
-           << "\n";
-  counters.close();
-  fs::rename(setup.out / ".checkpoint.json.tmp", setup.out / "checkpoint.json");
+  // Everything is serialised in memory first: torch's file writer throws from a destructor
+  // (std::terminate) when the disk is full.
+  const std::string model_file = model_bytes(model);
+  std::ostringstream optimizer_file;
+  torch::save(optimizer, optimizer_file);
+  const std::string counters =
+      nlohmann::json{{"steps", checkpoint.steps}, {"episodes", checkpoint.episodes}}.dump() + "\n";
+  // checkpoint.json last: it names the step the other two hold.
+  write_output(setup, "checkpoint.pt", model_file);
+  write_output(setup, "optimizer.pt", std::move(optimizer_file).str());
+  write_output(setup, "checkpoint.json", counters);
 }
 
 Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
-                           torch::optim::Optimizer& optimizer) {
+                           torch::optim::Optimizer& optimizer, long long total_steps,
+                           long long max_episodes) {
+  // The counters first: they are the cheapest to check.
+  const fs::path json_file = setup.out / "checkpoint.json";
+  const std::string text = read_input(json_file, kMaxCheckpointJsonBytes, "a checkpoint.json");
+  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    throw InputError(json_file.string() + ": not a JSON object");
+  }
+  Checkpoint checkpoint;
+  checkpoint.steps = counter(json, text, json_file, "steps", 0, total_steps,
+                             "the run's total steps; more with --steps");
+  checkpoint.episodes =
+      counter(json, text, json_file, "episodes", 0, max_episodes, "at most one per step");
+
   const fs::path file = setup.out / "checkpoint.pt";
   Model loaded = load_model(file.string());
   if (describe(loaded.spec) != describe(model.spec) || loaded.spec.hidden != model.spec.hidden) {
@@ -98,19 +254,17 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
   model.net = loaded.net;
   model.normalizer = loaded.normalizer;
   model.net->train();
-  Checkpoint checkpoint;
+  const fs::path optimizer_file = setup.out / "optimizer.pt";
+  // Adam keeps two tensors per parameter: about twice the model.
+  input_size(optimizer_file, 3 * kMaxModelBytes, "an optimizer state");
   try {
     // The optimizer's state refers to the parameters it was built on: rebuild it on the new ones.
     optimizer.param_groups().front().params() = model.net->parameters();
-    torch::load(optimizer, (setup.out / "optimizer.pt").string());
-    std::ifstream counters(setup.out / "checkpoint.json");
-    const nlohmann::json json = nlohmann::json::parse(counters);
-    checkpoint.steps = json.at("steps");
-    checkpoint.episodes = json.at("episodes");
+    torch::load(optimizer, optimizer_file.string());
   } catch (const std::exception& e) {
-    throw InputError((setup.out / "checkpoint.json").string() + ": cannot resume (" + e.what() +
-                     ")");
+    throw InputError(optimizer_file.string() + ": cannot resume (torch cannot read it)");
   }
+  checkpoint.curve = curve_up_to(setup.out / "learning_curve.csv", checkpoint.steps);
   return checkpoint;
 }
 
@@ -119,6 +273,16 @@ NetSpec training_spec(const TrainSetup& setup, int hidden, double gamma) {
   spec.algo = setup.options.algo;
   spec.net = setup.options.net;
   spec.rays = setup.scenario.sensor.rays;
+  if (spec.rays > kMaxRays) {
+    const auto at = setup.scenario.locations.find("sensor.rays");
+    throw InputError((at == setup.scenario.locations.end() ? setup.options.scenario : at->second) +
+                     ": sensor.rays: a learned planner takes at most " + std::to_string(kMaxRays) +
+                     " rays, got " + std::to_string(spec.rays));
+  }
+  if (hidden > kMaxHidden) {
+    throw InputError("--param hidden=" + std::to_string(hidden) + ": hidden: must be at most " +
+                     std::to_string(kMaxHidden));
+  }
   spec.hidden = hidden;
   spec.gamma = gamma;
   return spec;
@@ -126,8 +290,10 @@ NetSpec training_spec(const TrainSetup& setup, int hidden, double gamma) {
 
 void prepare_output(const TrainSetup& setup) {
   fs::create_directories(setup.out);
-  std::ofstream resolved(setup.out / "scenario.yaml");
-  resolved << resolved_yaml(setup.scenario) << "\n";
+  // A temporary folder left by a process that was killed holds nothing to keep.
+  fs::remove_all(temp_folder(setup));
+  fs::create_directory(temp_folder(setup));
+  write_output(setup, "scenario.yaml", resolved_yaml(setup.scenario) + "\n");
 }
 
 namespace {
@@ -181,7 +347,28 @@ int train(const TrainOptions& options) {
   // One intra-op thread: results do not depend on the machine, and environments use the cores.
   torch::set_num_threads(1);
   torch::manual_seed(options.seed);
-  return options.algo == "dqn" ? train_dqn(setup) : train_ppo(setup);
+  std::error_code ec;
+  const bool out_existed = fs::exists(setup.out, ec);
+  try {
+    const int status = options.algo == "dqn" ? train_dqn(setup) : train_ppo(setup);
+    fs::remove_all(temp_folder(setup));
+    return status;
+  } catch (...) {
+    fs::remove_all(temp_folder(setup), ec);
+    // A fresh run that failed before its first checkpoint leaves nothing to resume from: remove
+    // what it wrote (the folder was empty or absent). A checkpoint is kept for --resume.
+    if (!options.resume && !fs::exists(setup.out / "checkpoint.json", ec)) {
+      if (!out_existed) {
+        fs::remove_all(setup.out, ec);
+      } else {
+        for (const char* name :
+             {"scenario.yaml", "learning_curve.csv", "checkpoint.pt", "optimizer.pt", "model.pt"}) {
+          fs::remove(setup.out / name, ec);
+        }
+      }
+    }
+    throw;
+  }
 }
 
 }  // namespace quadplan::learning

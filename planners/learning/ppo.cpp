@@ -80,13 +80,18 @@ struct Slot {
 
 int train_ppo(TrainSetup& setup) {
   const PpoParams params = read_params(setup.params, setup.options.steps);
-  prepare_output(setup);
   const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model model = make_model(spec);
   torch::optim::Adam optimizer(model.net->parameters(),
                                torch::optim::AdamOptions(params.learning_rate));
   Checkpoint at;
-  if (setup.options.resume) at = load_checkpoint(setup, model, optimizer);
+  if (setup.options.resume) {
+    // Each start (the first and every resume, at most one per rollout) resets every environment.
+    const long long starts = params.steps / (static_cast<long long>(params.envs) * params.rollout);
+    at = load_checkpoint(setup, model, optimizer, params.steps,
+                         params.steps + params.envs * (starts + 1));
+  }
+  prepare_output(setup);  // after everything read has been checked
 
   const int n = params.envs, horizon = params.rollout;
   std::vector<std::unique_ptr<Environment>> envs;
@@ -101,7 +106,7 @@ int train_ppo(TrainSetup& setup) {
   for (int e = 0; e < n; ++e)
     encode(envs[e]->reset(training_episode_seed(setup.options.seed, next_episode++)), current[e]);
 
-  LearningCurve curve(setup.out / "learning_curve.csv", setup.options.resume);
+  LearningCurve curve(setup, at);
   std::vector<Slot> slots(static_cast<std::size_t>(n) * horizon);  // [t * n + e]
   std::vector<StepResult> results(n);
   std::vector<int> actions(n);
@@ -260,11 +265,11 @@ int train_ppo(TrainSetup& setup) {
     ++rollout_index;
     if (rollout_index % params.checkpoint_every == 0 || done >= params.steps) {
       model.net->eval();
-      save_checkpoint(setup, model, optimizer, {done, next_episode});
+      save_checkpoint(setup, model, optimizer, {done, next_episode, {}});
     }
   }
   model.net->eval();
-  save_model((setup.out / "model.pt").string(), model);
+  save_model((setup.out / "model.pt").string(), model, temp_folder(setup));
   return 0;
 }
 

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "agents/environment.hpp"
@@ -21,11 +20,23 @@ struct TrainSetup {
   ConfigNode params;  // the --param values as a map; each algorithm reads and finishes it
 };
 
-// Creates the output folder and writes scenario.yaml: trainers call it once their parameters
-// have been read, so bad input leaves nothing behind.
+// Where training keeps its temporary files: one hidden folder, OUT/.partial, made by
+// prepare_output and removed by train() at the end and on every failure.
+inline std::filesystem::path temp_folder(const TrainSetup& setup) {
+  return setup.out / ".partial";
+}
+
+// Creates the output folder and its temporary folder and writes scenario.yaml: trainers call it
+// once their parameters have been read (and a checkpoint to resume from loaded), so bad input
+// leaves nothing behind.
 void prepare_output(const TrainSetup& setup);
 
+// Writes OUT/NAME through the temporary folder (checked, fsync'ed, renamed); throws
+// std::runtime_error("PATH: cannot write: REASON").
+void write_output(const TrainSetup& setup, const std::string& name, const std::string& bytes);
+
 // The network a trainer starts from: the setup's algorithm and network on the scenario's sensor.
+// Throws InputError for sizes a model file could not be loaded back with (networks.hpp).
 NetSpec training_spec(const TrainSetup& setup, int hidden, double gamma);
 
 // Training episodes come from a seed stream of their own, so a model never trains on the
@@ -55,16 +66,23 @@ class EpisodeStats {
   long long episodes_ = 0;
 };
 
-// DIR/learning_curve.csv: one row per report interval. No wall-clock column, so the same seed
-// gives the same file.
+struct Checkpoint;
+
+// OUT/learning_curve.csv: one row per report interval. No wall-clock column, so the same seed
+// gives the same file. Resuming, it starts from the checkpoint's rows (Checkpoint::curve).
 class LearningCurve {
  public:
-  LearningCurve(const std::filesystem::path& file, bool append);
+  LearningCurve(const TrainSetup& setup, const Checkpoint& resumed);
+  ~LearningCurve();
+  LearningCurve(const LearningCurve&) = delete;
+  LearningCurve& operator=(const LearningCurve&) = delete;
+  // Throws std::runtime_error("PATH: cannot write: REASON").
   void add(long long steps, const EpisodeStats& stats, double loss, double exploration,
            double extra);
 
  private:
-  std::ofstream out_;
+  std::filesystem::path file_;
+  int fd_ = -1;
 };
 
 // The progress line on stderr (only on a terminal and unless quiet).
@@ -75,12 +93,20 @@ void show_progress(const TrainSetup& setup, long long steps, long long total,
 struct Checkpoint {
   long long steps = 0;
   long long episodes = 0;
+  // Resuming: learning_curve.csv's header and the rows up to `steps` (those after it were
+  // evaluated after the last checkpoint, and training repeats them).
+  std::string curve;
 };
+// Writes checkpoint.pt, optimizer.pt and checkpoint.json (each serialised in memory, written to
+// the temporary folder, then renamed). Throws std::runtime_error("PATH: cannot write: REASON").
 void save_checkpoint(const TrainSetup& setup, const Model& model,
                      torch::optim::Optimizer& optimizer, const Checkpoint& checkpoint);
-// Restores model and optimizer in place; throws InputError when the checkpoint does not fit.
+// Restores model and optimizer in place and reads learning_curve.csv; throws InputError("FILE:
+// LINE: field: ...") when a file does not fit: steps outside [0, total_steps], episodes outside
+// [0, max_episodes], a checkpoint of another network, a malformed curve. Writes nothing.
 Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
-                           torch::optim::Optimizer& optimizer);
+                           torch::optim::Optimizer& optimizer, long long total_steps,
+                           long long max_episodes);
 
 int train_dqn(TrainSetup& setup);
 int train_ppo(TrainSetup& setup);

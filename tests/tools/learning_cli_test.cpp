@@ -1,9 +1,12 @@
 // The learned planners through the quadplan binary, which loads the learning module on demand.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/tools/run_quadplan.hpp"
@@ -124,6 +127,143 @@ TEST_F(LearningCli, BadTrainArgumentsExitWithStatus2AndWriteNothing) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << args;
   }
+}
+
+std::string train_tiny(const fs::path& out, const std::string& more = "", int steps = 300) {
+  return "train " + kTiny + " --algo dqn --net mlp --steps " + std::to_string(steps) +
+         " --quiet --out " + out.string() +
+         " --param learning_starts=100 --param report_every=100" + more;
+}
+
+// Mounts a tmpfs of `kib` KiB at `at` for the test's lifetime; false where it cannot (not root).
+struct TmpfsMount {
+  fs::path at;
+  bool mounted = false;
+  TmpfsMount(const fs::path& where, int kib) : at(where) {
+    fs::create_directories(at);
+    mounted = ::geteuid() == 0 &&
+              quadplan::testing::run_command("mount -t tmpfs -o size=" + std::to_string(kib) +
+                                             "k tmpfs " + at.string() + " 2>&1")
+                      .status == 0;
+  }
+  ~TmpfsMount() {
+    if (mounted) quadplan::testing::run_command("umount " + at.string());
+  }
+};
+
+// Every file under `dir` whose name says it is temporary.
+std::vector<std::string> temporary_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string name = entry.path().filename();
+    if (name.find(".tmp") != std::string::npos || name.find(".partial") != std::string::npos) {
+      found.push_back(entry.path());
+    }
+  }
+  return found;
+}
+
+TEST_F(LearningCli, TrainPastTheFileSizeLimitExitsOneAndLeavesNoTemporaryFile) {
+  // RLIMIT_FSIZE (ulimit -f, KiB in bash) makes a write past 40 KiB fail with EFBIG, as a full
+  // disk fails with ENOSPC; no privileges needed. optimizer.pt (about 55 KB) is past it: that
+  // write once threw from inside torch's file writer and aborted.
+  const fs::path out = dir_ / "train";
+  const Result r = quadplan::testing::run_command("bash -c \"trap '' XFSZ; ulimit -f 40; exec " +
+                                                  std::string(QUADPLAN_BINARY) + " " +
+                                                  train_tiny(out) + "\" 2>&1");
+  EXPECT_EQ(r.status, 1) << r.out;  // -1 for a signal (SIGABRT)
+  EXPECT_NE(r.out.find("cannot write: File too large"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  // A fresh run with no checkpoint yet keeps nothing: the folder was this process's.
+  EXPECT_FALSE(fs::exists(out)) << r.out;
+  EXPECT_TRUE(temporary_files(dir_).empty());
+}
+
+TEST_F(LearningCli, TrainOnAFullFileSystemExitsOneAndLeavesNoTemporaryFile) {
+  // A real full disk: a 64 KiB tmpfs (needs root; skipped elsewhere).
+  const TmpfsMount disk(dir_ / "disk", 64);
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const Result r = quadplan(train_tiny(disk.at / "train"));
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("cannot write: No space left on device"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(disk.at / "train")) << r.out;
+  EXPECT_TRUE(fs::is_empty(disk.at));
+}
+
+TEST_F(LearningCli, ResumingOnAFullFileSystemKeepsTheCheckpoint) {
+  const fs::path done = dir_ / "done";
+  ASSERT_EQ(quadplan(train_tiny(done)).status, 0);
+  std::uintmax_t bytes = 0;
+  for (const auto& entry : fs::directory_iterator(done)) bytes += fs::file_size(entry.path());
+  // Room for the checkpoint and a few KiB more, not for a second checkpoint beside it.
+  const TmpfsMount disk(dir_ / "disk", static_cast<int>(bytes / 1024) + 24);
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here";
+  const fs::path out = disk.at / "train";
+  fs::create_directories(out);
+  for (const char* file : {"checkpoint.pt", "checkpoint.json", "learning_curve.csv"}) {
+    fs::copy_file(done / file, out / file);
+  }
+  const Result missing = quadplan(train_tiny(out, " --resume", 600));
+  EXPECT_EQ(missing.status, 2) << missing.out;  // bad input: nothing written
+  EXPECT_NE(missing.out.find("optimizer.pt: missing"), std::string::npos) << missing.out;
+  fs::copy_file(done / "optimizer.pt", out / "optimizer.pt");
+  const Result full = quadplan(train_tiny(out, " --resume", 600));
+  EXPECT_EQ(full.status, 1) << full.out;
+  EXPECT_NE(full.out.find("cannot write: No space left on device"), std::string::npos) << full.out;
+  std::ifstream json(out / "checkpoint.json");
+  std::string counters;
+  std::getline(json, counters);
+  EXPECT_NE(counters.find("\"steps\":300"), std::string::npos) << counters;
+  EXPECT_TRUE(temporary_files(disk.at).empty());
+}
+
+TEST_F(LearningCli, HostileCheckpointCountersExitTwoWithOneLine) {
+  const fs::path out = dir_ / "train";
+  ASSERT_EQ(quadplan(train_tiny(out)).status, 0);
+  for (const std::string& steps : {"-2e9", "1e300", "99999999999"}) {
+    std::ofstream(out / "checkpoint.json") << "{\"steps\": " << steps << ", \"episodes\": 3}\n";
+    const Result r = quadplan(train_tiny(out, " --resume"));
+    EXPECT_EQ(r.status, 2) << steps << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find((out / "checkpoint.json").string() + ":1: steps: "), std::string::npos)
+        << r.out;
+  }
+}
+
+std::vector<long long> curve_steps(const fs::path& curve) {
+  std::ifstream in(curve);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<long long> steps;
+  while (std::getline(in, line)) steps.push_back(std::stoll(line));
+  return steps;
+}
+
+TEST_F(LearningCli, ResumingAKilledTrainingKeepsTheCurveIncreasing) {
+  // Killed (SIGKILL) once the curve has a row at 1200 steps, past the checkpoint at 1000 and well
+  // before the next at 2000: the resumed run evaluates 1100 and 1200 again.
+  const fs::path out = dir_ / "train";
+  const std::string params = " --param checkpoint_every=1000 --param report_every=100";
+  const std::string curve = (out / "learning_curve.csv").string();
+  const Result killed = quadplan::testing::run_command(
+      "bash -c '" + std::string(QUADPLAN_BINARY) + " " + train_tiny(out, params, 100000) +
+      " & p=$!; for i in $(seq 1200); do [ -f " + curve + " ] && [ $(wc -l < " + curve +
+      ") -gt 12 ] && break; sleep 0.05; done; kill -9 $p; wait $p; exit 0' 2>&1");
+  ASSERT_EQ(killed.status, 0) << killed.out;
+  std::ifstream json(out / "checkpoint.json");
+  const nlohmann::json counters = nlohmann::json::parse(json);
+  const long long at = counters.at("steps");
+  ASSERT_GT(curve_steps(curve).back(), at) << "killed too late for this test";
+
+  const Result resumed = quadplan(train_tiny(out, params + " --resume", at + 1500));
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  std::vector<long long> want;
+  for (long long step = 100; step <= at + 1500; step += 100) want.push_back(step);
+  EXPECT_EQ(curve_steps(curve), want);
+  EXPECT_TRUE(temporary_files(out).empty());
 }
 
 TEST_F(LearningCli, EveryShippedScenarioValidates) {

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "agents/scenario.hpp"
@@ -200,6 +202,98 @@ TEST_F(LearningTest, BadModelFilesAreClearErrors) {
       << wrong_size;
 }
 
+// A model file as save_model writes it, but with `meta` as its metadata.
+void write_with_meta(const std::string& file, const Model& model, const nlohmann::json& meta) {
+  torch::serialize::OutputArchive archive;
+  model.net->save(archive);
+  archive.write("quadplan.meta", c10::IValue(meta.dump()));
+  archive.write("quadplan.feature_mean", model.normalizer.mean, true);
+  archive.write("quadplan.feature_var", model.normalizer.var, true);
+  archive.save_to(file);
+}
+
+nlohmann::json meta_of(const NetSpec& s) {
+  return {{"format", "quadplan-model-1"},
+          {"algo", s.algo},
+          {"net", s.net},
+          {"rays", s.rays},
+          {"hidden", s.hidden},
+          {"embed", s.embed},
+          {"heads", s.heads},
+          {"latent", s.latent},
+          {"azimuth_cells", s.azimuth_cells},
+          {"elevation_cells", s.elevation_cells},
+          {"gamma", s.gamma},
+          {"normalizer_count", 0.0}};
+}
+
+TEST_F(LearningTest, HostileModelMetadataIsAnInputErrorNamingTheField) {
+  const Model model = make_model(spec_of("dqn", "mlp"));
+  const std::string file = (dir_ / "hostile.pt").string();
+  auto error_with = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json meta = meta_of(model.spec);
+    meta[key] = value;
+    write_with_meta(file, model, meta);
+    return error_of([&] { load_model(file); });
+  };
+  // hidden: 1e9 once allocated 1e9-unit layers.
+  EXPECT_EQ(error_with("hidden", 1000000000),
+            file + ": quadplan.meta.hidden: must be between 1 and 1024, got 1000000000");
+  EXPECT_EQ(error_with("hidden", 1e9),
+            file + ": quadplan.meta.hidden: expected a whole number, got 1000000000.0");
+  EXPECT_EQ(error_with("rays", -1),
+            file + ": quadplan.meta.rays: must be between 1 and 4096, got -1");
+  EXPECT_EQ(error_with("hidden", "64"),
+            file + ": quadplan.meta.hidden: expected a whole number, got \"64\"");
+  EXPECT_EQ(error_with("heads", 3), file + ": quadplan.meta.heads: must divide embed (32), got 3");
+  EXPECT_EQ(error_with("gamma", 1.5), file + ": quadplan.meta.gamma: must be > 0 and < 1, got 1.5");
+  EXPECT_EQ(error_with("algo", 7), file + ": quadplan.meta.algo: expected a string, got 7");
+  EXPECT_EQ(error_with("normalizer_count", -1),
+            file + ": quadplan.meta.normalizer_count: must be >= 0, got -1");
+  nlohmann::json no_net = meta_of(model.spec);
+  no_net.erase("net");
+  write_with_meta(file, model, no_net);
+  EXPECT_EQ(error_of([&] { load_model(file); }), file + ": quadplan.meta.net: missing");
+
+  // Parameters of another size than the metadata says: refused, not loaded into the wrong shape.
+  NetSpec small = model.spec;
+  small.hidden = 16;
+  write_with_meta(file, make_model(small), meta_of(model.spec));
+  EXPECT_NE(error_of([&] { load_model(file); }).find("does not fit dqn/mlp"), std::string::npos)
+      << error_of([&] { load_model(file); });
+  // NaN weights.
+  Model nan = make_model(model.spec);
+  {
+    const torch::NoGradGuard no_grad;
+    nan.net->parameters().front().fill_(std::numeric_limits<float>::quiet_NaN());
+  }
+  save_model(file, nan);
+  EXPECT_NE(error_of([&] { load_model(file); }).find("holds NaN or infinite values"),
+            std::string::npos)
+      << error_of([&] { load_model(file); });
+  Model bad_var = make_model(model.spec);
+  bad_var.normalizer.var = torch::ones({3});
+  save_model(file, bad_var);
+  EXPECT_NE(
+      error_of([&] { load_model(file); }).find("quadplan.feature_var: its shape does not fit"),
+      std::string::npos)
+      << error_of([&] { load_model(file); });
+}
+
+TEST_F(LearningTest, TrainingRefusesSizesAModelFileCannotHold) {
+  TrainOptions options;
+  options.scenario = kStraight;
+  options.out = (dir_ / "big").string();
+  options.params = {"hidden=5000"};
+  EXPECT_EQ(error_of([&] { train(options); }), "--param hidden=5000: hidden: must be at most 1024");
+  options.params = {};
+  options.sets = {"sensor.rays=5000"};
+  EXPECT_NE(
+      error_of([&] { train(options); }).find("sensor.rays: a learned planner takes at most 4096"),
+      std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "big"));
+}
+
 TEST_F(LearningTest, ModelPathsFromTheCommandLineAreRelativeToTheWorkingFolder) {
   save_model((dir_ / "here.pt").string(), make_model(spec_of("dqn", "mlp")));
   const fs::path before = fs::current_path();
@@ -265,6 +359,93 @@ TEST_F(LearningTest, ResumeContinuesFromTheCheckpoint) {
   EXPECT_NE(curve.find("\n900,"), std::string::npos);
   more.net = "dueling";
   EXPECT_NE(error_of([&] { train(more); }).find("not the dqn/dueling"), std::string::npos);
+}
+
+TrainOptions straight_options(const fs::path& out, long long steps) {
+  TrainOptions options;
+  options.scenario = kStraight;
+  options.algo = "dqn";
+  options.net = "mlp";
+  options.steps = steps;
+  options.seed = 5;
+  options.out = out.string();
+  options.quiet = true;
+  options.params = {"learning_starts=200", "report_every=100", "checkpoint_every=300"};
+  return options;
+}
+
+std::vector<long long> curve_steps(const std::string& curve) {
+  std::vector<long long> steps;
+  std::istringstream in(curve);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) steps.push_back(std::stoll(line));
+  return steps;
+}
+
+TEST_F(LearningTest, ResumeKeepsTheCurveRowsUpToTheCheckpoint) {
+  // Killed after evaluating at 700 and 800 with the last checkpoint at 600: the rows past it are
+  // evaluated again after resuming, and appear once.
+  const fs::path out = dir_ / "r";
+  ASSERT_EQ(train(straight_options(out, 600)), 0);
+  {
+    std::ofstream curve(out / "learning_curve.csv", std::ios::app);
+    curve << "700,9,1,1,1,1,1\n800,9,1,1,1,1,1\n";
+  }
+  TrainOptions more = straight_options(out, 1000);
+  more.resume = true;
+  ASSERT_EQ(train(more), 0);
+  const std::string curve = read(out / "learning_curve.csv");
+  EXPECT_EQ(curve_steps(curve),
+            (std::vector<long long>{100, 200, 300, 400, 500, 600, 700, 800, 900, 1000}))
+      << curve;
+  EXPECT_EQ(curve.find("700,9,1,1,1,1,1"), std::string::npos) << curve;
+  // The same curve as training to 1000 in one go.
+  ASSERT_EQ(train(straight_options(dir_ / "once", 1000)), 0);
+  EXPECT_EQ(curve_steps(read(dir_ / "once" / "learning_curve.csv")), curve_steps(curve));
+}
+
+TEST_F(LearningTest, TrainingLeavesNoTemporaryFiles) {
+  const fs::path out = dir_ / "clean";
+  ASSERT_EQ(train(straight_options(out, 300)), 0);
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(out)) names.insert(entry.path().filename());
+  EXPECT_EQ(names, (std::set<std::string>{"checkpoint.json", "checkpoint.pt", "learning_curve.csv",
+                                          "model.pt", "optimizer.pt", "scenario.yaml"}));
+}
+
+TEST_F(LearningTest, HostileCheckpointCountersAreInputErrorsAndWriteNothing) {
+  const fs::path out = dir_ / "c";
+  ASSERT_EQ(train(straight_options(out, 300)), 0);
+  const std::string json = (out / "checkpoint.json").string();
+  const std::string curve = read(out / "learning_curve.csv");
+  const auto written = fs::last_write_time(out / "scenario.yaml");
+  TrainOptions more = straight_options(out, 600);
+  more.resume = true;
+  auto error_with = [&](const std::string& text) {
+    std::ofstream(json) << text;
+    return error_of([&] { train(more); });
+  };
+  // -2e9 and 1e300 once ran (effectively) for ever.
+  EXPECT_EQ(error_with("{\"steps\": -2e9, \"episodes\": 3}"),
+            json + ":1: steps: expected a whole number, got -2000000000.0");
+  EXPECT_EQ(error_with("{\"steps\": 1e300, \"episodes\": 3}"),
+            json + ":1: steps: expected a whole number, got 1e+300");
+  EXPECT_EQ(error_with("{\"steps\": -2000000000, \"episodes\": 3}"),
+            json + ":1: steps: must be >= 0, got -2000000000");
+  EXPECT_EQ(
+      error_with("{\"steps\": 601, \"episodes\": 3}"),
+      json + ":1: steps: must be at most 600 (the run's total steps; more with --steps), got 601");
+  EXPECT_EQ(error_with("{\n\"steps\": 300,\n\"episodes\": -1}"),
+            json + ":3: episodes: must be >= 0, got -1");
+  EXPECT_EQ(error_with("{\"steps\": 300}"), json + ": episodes: missing");
+  EXPECT_EQ(error_with("[300, 3]"), json + ": not a JSON object");
+  EXPECT_EQ(error_with(std::string(100000, ' ')),
+            json + ": too large: 100000 bytes (a checkpoint.json takes at most 65536)");
+  // Nothing was written.
+  EXPECT_EQ(read(out / "learning_curve.csv"), curve);
+  EXPECT_EQ(fs::last_write_time(out / "scenario.yaml"), written);
+  EXPECT_FALSE(fs::exists(out / ".partial"));
 }
 
 TEST_F(LearningTest, BadTrainingInputsAreRejectedBeforeTraining) {
