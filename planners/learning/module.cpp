@@ -264,6 +264,20 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
   } catch (const std::exception& e) {
     throw InputError(optimizer_file.string() + ": cannot resume (torch cannot read it)");
   }
+  // Loading replaces Adam's moment tensors whatever their shapes: they must fit the parameters.
+  for (const torch::Tensor& p : optimizer.param_groups().front().params()) {
+    const auto it = optimizer.state().find(c10::guts::to_string(p.unsafeGetTensorImpl()));
+    if (it == optimizer.state().end()) continue;
+    const auto* adam = dynamic_cast<const torch::optim::AdamParamState*>(it->second.get());
+    const bool fits = adam && adam->step() >= 0 && adam->exp_avg().sizes() == p.sizes() &&
+                      adam->exp_avg_sq().sizes() == p.sizes() &&
+                      torch::isfinite(adam->exp_avg()).all().item<bool>() &&
+                      torch::isfinite(adam->exp_avg_sq()).all().item<bool>();
+    if (!fits) {
+      throw InputError(optimizer_file.string() + ": its state does not fit " + file.string() +
+                       "'s parameters (not saved with it?)");
+    }
+  }
   checkpoint.curve = curve_up_to(setup.out / "learning_curve.csv", checkpoint.steps);
   return checkpoint;
 }

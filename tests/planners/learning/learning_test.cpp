@@ -442,6 +442,16 @@ TEST_F(LearningTest, HostileCheckpointCountersAreInputErrorsAndWriteNothing) {
   EXPECT_EQ(error_with("[300, 3]"), json + ": not a JSON object");
   EXPECT_EQ(error_with(std::string(100000, ' ')),
             json + ": too large: 100000 bytes (a checkpoint.json takes at most 65536)");
+  // An optimizer state saved with another network (hidden 32): its moments do not fit.
+  std::ofstream(json) << "{\"steps\": 300, \"episodes\": 3}\n";
+  TrainOptions other = straight_options(dir_ / "other", 300);
+  other.params.push_back("hidden=32");
+  ASSERT_EQ(train(other), 0);
+  fs::copy_file(dir_ / "other" / "optimizer.pt", out / "optimizer.pt",
+                fs::copy_options::overwrite_existing);
+  EXPECT_NE(error_of([&] { train(more); }).find("optimizer.pt: its state does not fit"),
+            std::string::npos)
+      << error_of([&] { train(more); });
   // Nothing was written.
   EXPECT_EQ(read(out / "learning_curve.csv"), curve);
   EXPECT_EQ(fs::last_write_time(out / "scenario.yaml"), written);
