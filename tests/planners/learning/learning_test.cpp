@@ -405,6 +405,24 @@ TEST_F(LearningTest, ResumeKeepsTheCurveRowsUpToTheCheckpoint) {
   EXPECT_EQ(curve_steps(read(dir_ / "once" / "learning_curve.csv")), curve_steps(curve));
 }
 
+TEST_F(LearningTest, PpoResumeKeepsTheCurveRowsUpToTheCheckpoint) {
+  // 128 steps per rollout, a checkpoint every 2 rollouts.
+  TrainOptions options = straight_options(dir_ / "p", 512);
+  options.algo = "ppo";
+  options.net = "cnn";
+  options.params = {"rollout=32", "envs=4", "checkpoint_every=2"};
+  ASSERT_EQ(train(options), 0);
+  {
+    std::ofstream curve(dir_ / "p" / "learning_curve.csv", std::ios::app);
+    curve << "640,9,1,1,1,1,1\n768,9,1,1,1,1,1\n";
+  }
+  options.steps = 1024;
+  options.resume = true;
+  ASSERT_EQ(train(options), 0);
+  EXPECT_EQ(curve_steps(read(dir_ / "p" / "learning_curve.csv")),
+            (std::vector<long long>{128, 256, 384, 512, 640, 768, 896, 1024}));
+}
+
 TEST_F(LearningTest, TrainingLeavesNoTemporaryFiles) {
   const fs::path out = dir_ / "clean";
   ASSERT_EQ(train(straight_options(out, 300)), 0);
