@@ -13,12 +13,24 @@ option(QUADPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(QUADPLAN_TESTS "Build the GoogleTest suite" ON)
 option(QUADPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(QUADPLAN_LEARNING "Build the learned planners (libtorch), loaded by the tools at run time" ON)
+option(QUADPLAN_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only; see tools/fuzz)" OFF)
 # The learning module links the project's static libraries into a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_compile_options(-Wall -Wextra)
 if(QUADPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(QUADPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "QUADPLAN_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure a fresh build folder with CC=clang CXX=clang++ (tools/fuzz does)")
+  endif()
+  # Coverage for libFuzzer and the sanitizers on every project library; only the harnesses link
+  # libFuzzer itself (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -32,4 +44,7 @@ add_subdirectory(tools)
 if(QUADPLAN_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(QUADPLAN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,14 @@
+# libFuzzer harnesses (QUADPLAN_FUZZ=ON, clang only; the root CMakeLists.txt instruments the
+# project libraries). Run them with tools/fuzz; tests/tools/fuzz_regression_test.cpp replays
+# their corpora and saved findings in the normal suite.
+
+# quadplan_fuzzer(NAME LIBS...): fuzz_NAME from NAME.cpp.
+function(quadplan_fuzzer name)
+  add_executable(fuzz_${name} ${name}.cpp)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN})
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+endfunction()
+
+quadplan_fuzzer(scenario quadplan_app)
+quadplan_fuzzer(run_folder quadplan_app)

@@ -1,0 +1,71 @@
+// The code paths the fuzz harnesses drive, one function per harness, shared with the regression
+// test that replays saved inputs (tests/tools/fuzz_regression_test.cpp). Each returns how the
+// input ended; any exception other than InputError escapes and is a finding.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "agents/config_node.hpp"
+#include "agents/scenario.hpp"
+#include "planners/registry.hpp"
+#include "tests/fuzz/fuzz_input.hpp"
+#include "tools/render_command.hpp"
+
+namespace quadplan::fuzz {
+
+// `scenario` harness: the YAML text, then optionally a line `==> --set <==` followed by one
+// --set string per line, checked as `quadplan validate` checks them (tools/commands.cpp).
+inline const std::string kSetSection = "--set";
+
+inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scratch) {
+  const std::vector<Section> sections = split_sections(input, {kSetSection});
+  std::vector<std::string> sets;
+  // A second `==> --set <==` line adds more strings.
+  for (std::size_t i = 1; i < sections.size(); ++i) {
+    for (std::string& line : split_lines(sections[i].text)) sets.push_back(std::move(line));
+  }
+  scratch.reset();
+  const std::string file = scratch.write("scenario.yaml", sections[0].text).string();
+  try {
+    const Scenario scenario = load_scenario(file, sets);
+    make_planner(scenario.planner, scenario);
+    for (const ConfigNode& section : scenario.compare) make_planner(section, scenario);
+    check_layouts(scenario);
+    resolved_yaml(scenario);
+  } catch (const InputError&) {
+    return Outcome::input_error;
+  }
+  return Outcome::accepted;
+}
+
+// `run_folder` harness: the files of a `quadplan run` output folder, read as `quadplan render
+// --from` reads them (tools/render_command.hpp), then turned into the scenes it would draw (every
+// decision frame of every episode, and the overlay), without drawing them. Files the input has no
+// section for are missing from the folder.
+inline const std::vector<std::string> kRunFolderFiles = {"scenario.yaml", "episodes.jsonl",
+                                                         "trajectories/episode-0000.csv",
+                                                         "trajectories/episode-0000-obstacles.csv"};
+
+inline Outcome run_run_folder_input(std::string_view input, const ScratchDir& scratch) {
+  const std::vector<Section> sections = split_sections(input, kRunFolderFiles);
+  const std::filesystem::path& dir = scratch.reset();
+  for (std::size_t i = 1; i < sections.size(); ++i)
+    scratch.write(sections[i].name, sections[i].text);
+  try {
+    const Scenario scenario = load_run_scenario(dir);
+    const std::vector<EpisodeResult> all = load_run_episodes(dir);
+    overlay_scene(scenario, all);
+    for (const EpisodeResult& episode : load_run_episodes(dir, {0})) {
+      for (int k = 0; k < static_cast<int>(episode.trajectory.size()); ++k) {
+        episode_scene(scenario, episode, k);
+      }
+    }
+  } catch (const InputError&) {
+    return Outcome::input_error;
+  }
+  return Outcome::accepted;
+}
+
+}  // namespace quadplan::fuzz
