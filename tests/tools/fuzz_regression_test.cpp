@@ -97,8 +97,8 @@ TEST(FuzzRegression, RunFolderFindings) {
   replay(kSource / "tests/data/fuzz/run_folder", run_run_folder_input);
 }
 
-// Findings in code other engineers are fixing now (see each folder's README): these crash,
-// hang or exhaust memory on the current loaders, so they do not run by default.
+// Findings in code other engineers are fixing now (listed in tests/data/fuzz/README.md): these
+// crash, hang or exhaust memory on the current loaders, so they do not run by default.
 TEST(FuzzRegression, DISABLED_ScenarioKnownFindings) {
   replay(kSource / "tests/data/fuzz/scenario/known", run_scenario_input);
 }
