@@ -27,6 +27,12 @@ if(QUADPLAN_FUZZ)
     message(FATAL_ERROR "QUADPLAN_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
                         "configure a fresh build folder with CC=clang CXX=clang++ (tools/fuzz does)")
   endif()
+  # Debian's libtorch 1.13 headers do not compile with clang 14 in C++20 (std::vector of the
+  # incomplete c10::IValue in ATen/core/List.h), so the learning module cannot be fuzzed yet.
+  if(QUADPLAN_LEARNING)
+    message(FATAL_ERROR "QUADPLAN_FUZZ=ON needs -DQUADPLAN_LEARNING=OFF: libtorch's headers do "
+                        "not compile with clang 14 in C++20 (tools/fuzz sets it)")
+  endif()
   # Coverage for libFuzzer and the sanitizers on every project library; only the harnesses link
   # libFuzzer itself (tests/fuzz/CMakeLists.txt).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

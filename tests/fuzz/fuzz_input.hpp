@@ -84,6 +84,7 @@ class ScratchDir {
     std::filesystem::remove_all(path_, ec);
   }
 
+  const std::filesystem::path& path() const { return path_; }
   // The folder, emptied.
   const std::filesystem::path& reset() const {
     std::filesystem::remove_all(path_);

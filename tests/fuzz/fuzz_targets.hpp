@@ -3,6 +3,8 @@
 // input ended; any exception other than InputError escapes and is a finding.
 #pragma once
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +65,27 @@ inline Outcome run_run_folder_input(std::string_view input, const ScratchDir& sc
       }
     }
   } catch (const InputError&) {
+    return Outcome::input_error;
+  }
+  return Outcome::accepted;
+}
+
+// `checkpoint` harness: the input is checkpoint.json, the counters `quadplan train --resume`
+// reads. The real reader, learning::load_checkpoint (planners/learning/module.cpp), links libtorch,
+// whose headers do not compile with clang 14 in C++20 (see tests/fuzz/CMakeLists.txt), so this
+// repeats its four JSON lines: parse the file as a stream, then `steps` and `episodes` as long
+// long. There a json::exception becomes an InputError, as here; anything else is a finding.
+inline Outcome run_checkpoint_input(std::string_view input, const ScratchDir& scratch) {
+  scratch.reset();
+  const std::filesystem::path file = scratch.write("checkpoint.json", input);
+  try {
+    std::ifstream counters(file);
+    const nlohmann::json json = nlohmann::json::parse(counters);
+    const long long steps = json.at("steps");
+    const long long episodes = json.at("episodes");
+    (void)steps;
+    (void)episodes;
+  } catch (const nlohmann::json::exception&) {
     return Outcome::input_error;
   }
   return Outcome::accepted;

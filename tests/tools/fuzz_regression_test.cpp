@@ -88,6 +88,12 @@ TEST(FuzzRegression, RunFolderCorpus) {
   EXPECT_GT(r.accepted, 0);
 }
 
+TEST(FuzzRegression, CheckpointCorpus) {
+  const Replay r = replay(kSource / "tests/fuzz/corpus/checkpoint", run_checkpoint_input);
+  EXPECT_GT(r.files, 0);
+  EXPECT_GT(r.accepted, 0);
+}
+
 // Findings whose bugs are fixed: they must stay fixed.
 TEST(FuzzRegression, ScenarioFindings) {
   replay(kSource / "tests/data/fuzz/scenario", run_scenario_input);
@@ -95,6 +101,10 @@ TEST(FuzzRegression, ScenarioFindings) {
 
 TEST(FuzzRegression, RunFolderFindings) {
   replay(kSource / "tests/data/fuzz/run_folder", run_run_folder_input);
+}
+
+TEST(FuzzRegression, CheckpointFindings) {
+  replay(kSource / "tests/data/fuzz/checkpoint", run_checkpoint_input);
 }
 
 // Findings in code other engineers are fixing now (listed in tests/data/fuzz/README.md): these
@@ -105,6 +115,10 @@ TEST(FuzzRegression, DISABLED_ScenarioKnownFindings) {
 
 TEST(FuzzRegression, DISABLED_RunFolderKnownFindings) {
   replay(kSource / "tests/data/fuzz/run_folder/known", run_run_folder_input);
+}
+
+TEST(FuzzRegression, DISABLED_CheckpointKnownFindings) {
+  replay(kSource / "tests/data/fuzz/checkpoint/known", run_checkpoint_input);
 }
 
 }  // namespace
