@@ -55,12 +55,6 @@ bool is_plain_scalar(const YAML::Node& node) {
   return node.IsScalar() && node.Tag() != "!";
 }
 
-std::string format_number(double value) {
-  char buffer[64];
-  auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 // Parses a whole plain scalar as a double. Returns false when it is not a number at all;
 // non-finite values (.nan, .inf, ...) parse and are left to the caller.
 bool parse_double(const std::string& text, double& value) {
@@ -134,6 +128,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
+std::string format_number(double value) {
+  char buffer[64];
+  auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 std::string pretty_number(double value) {
   char buffer[32];
   if (value == std::floor(value) && std::abs(value) < 1e7) {
@@ -154,14 +154,15 @@ std::string pretty_number(double value) {
 
 std::string limits_text(const Limits& limits) {
   std::string text = (limits.lo_open ? "(" : "[") + pretty_number(limits.lo) + ", " +
-                     pretty_number(limits.hi) + "]";
+                     pretty_number(limits.hi) + (limits.hi_open ? ")" : "]");
   if (*limits.unit != '\0') text += std::string(" ") + limits.unit;
   return text;
 }
 
 bool within(double value, const Limits& limits) {
   const bool above_lo = limits.lo_open ? value > limits.lo : value >= limits.lo;
-  return above_lo && value <= limits.hi;
+  const bool below_hi = limits.hi_open ? value < limits.hi : value <= limits.hi;
+  return above_lo && below_hi;
 }
 
 std::size_t invalid_utf8_at(std::string_view text) {

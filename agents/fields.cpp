@@ -7,35 +7,6 @@
 
 namespace quadplan {
 
-bool Limits::contains(double value) const {
-  const bool above_min = min_open ? value > min : value >= min;
-  const bool below_max = max_open ? value < max : value <= max;
-  return above_min && below_max;
-}
-
-namespace {
-
-// Whole numbers as integers ("100000000", not "1e+08").
-std::string bound_text(double value) {
-  if (value == std::floor(value) && std::abs(value) < 1e15) {
-    return std::to_string(static_cast<long long>(value));
-  }
-  return format_number(value);
-}
-
-}  // namespace
-
-std::string Limits::text() const {
-  return std::string(min_open ? "(" : "[") + bound_text(min) + ", " + bound_text(max) +
-         (max_open ? ")" : "]");
-}
-
-std::string format_number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 void FieldVisitor::integer(const char* name, int& value, const char* unit, Limits limits,
                            const char* doc) {
   std::int64_t wide = value;
@@ -45,14 +16,9 @@ void FieldVisitor::integer(const char* name, int& value, const char* unit, Limit
 
 namespace {
 
-std::string with_unit(const Limits& limits, const char* unit) {
-  return limits.text() + (unit != nullptr && *unit != '\0' ? std::string(" ") + unit : "");
-}
-
-void check(const ConfigNode& node, double value, const Limits& limits, const char* unit) {
-  if (!limits.contains(value)) {
-    node.fail("must be in " + with_unit(limits, unit) + ", got " + node.yaml().Scalar());
-  }
+void check(const ConfigNode& node, double value, Limits limits, const char* unit) {
+  limits.unit = unit;
+  node.check_limits(value, limits, node.yaml().Scalar());
 }
 
 std::string join(const std::vector<std::string>& items) {
@@ -158,12 +124,12 @@ void WriteFields::vector3(const char* name, Eigen::Vector3d& value, const char*,
 
 void DocFields::number(const char* name, double& value, const char* unit, Limits limits,
                        const char* doc) {
-  rows.push_back({name, format_number(value), unit, limits.text(), doc});
+  rows.push_back({name, format_number(value), unit, limits_text(limits), doc});
 }
 
 void DocFields::integer(const char* name, std::int64_t& value, const char* unit, Limits limits,
                         const char* doc) {
-  rows.push_back({name, std::to_string(value), unit, limits.text(), doc});
+  rows.push_back({name, std::to_string(value), unit, limits_text(limits), doc});
 }
 
 void DocFields::boolean(const char* name, bool& value, const char* doc) {
@@ -177,7 +143,7 @@ void DocFields::choice(const char* name, std::string& value,
 
 void DocFields::vector3(const char* name, Eigen::Vector3d& value, const char* unit, Limits limits,
                         const char* doc) {
-  rows.push_back({name, vector_text(value), unit, limits.text() + " per axis", doc});
+  rows.push_back({name, vector_text(value), unit, limits_text(limits) + " per axis", doc});
 }
 
 }  // namespace quadplan

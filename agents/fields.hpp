@@ -17,24 +17,15 @@
 
 namespace quadplan {
 
-// The values a number may take: [min, max], either end open.
-struct Limits {
-  double min = 0.0;
-  double max = 0.0;
-  bool min_open = false;  // (min, ...: min itself is refused
-  bool max_open = false;  // ..., max): max itself is refused
-
-  bool contains(double value) const;
-  std::string text() const;  // "[0, 1)", "(0, 1e4]"
-};
-inline Limits closed(double min, double max) {
-  return {min, max, false, false};
+// Limits (agents/config_node.hpp) without a unit: fields give theirs apart, for the docs.
+inline Limits closed(double lo, double hi) {  // [lo, hi]
+  return {lo, hi, "", false, false};
 }
-inline Limits above(double min, double max) {  // (min, max]
-  return {min, max, true, false};
+inline Limits above(double lo, double hi) {  // (lo, hi]
+  return {lo, hi, "", true, false};
 }
-inline Limits open(double min, double max) {  // (min, max)
-  return {min, max, true, true};
+inline Limits open(double lo, double hi) {  // (lo, hi)
+  return {lo, hi, "", true, true};
 }
 
 class FieldVisitor {
@@ -121,9 +112,6 @@ class DocFields final : public FieldVisitor {
 
   std::vector<FieldDoc> rows;
 };
-
-// The shortest text that reads back as the same double ("0.1", "1e-06", "700").
-std::string format_number(double value);
 
 template <class Enum>
 void FieldVisitor::choice(const char* name, Enum& value,

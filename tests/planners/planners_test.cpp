@@ -195,13 +195,13 @@ TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
 
 TEST(Registry, ParametersOutsideTheirRangeNameTheFieldAndTheRange) {
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"{kind: opd, budget: 3}",
-       "test.yaml:1: budget: must be in [7, 100000000] model steps, got 3"},
+      {"{kind: opd, budget: 3}", "test.yaml:1: budget: must be in [7, 1e8] model steps, got 3"},
       {"{kind: opd, gamma: 1}", "gamma: must be in (0, 1), got 1"},
       {"{kind: uniform, depth: 9}", "depth: must be in [1, 8] decisions, got 9"},
       {"{kind: uniform, depth: 2.5}", "depth: expected an integer, got '2.5'"},
       {"{kind: mcts, rollout: sideways}", "rollout: must be one of random, hover; got 'sideways'"},
-      {"{kind: robust, theta_min: [0.1, -1, 0.1]}", "theta_min.1: must be in [0, 100] 1/s, got -1"},
+      {"{kind: robust, theta_min: [0.1, -1, 0.1]}", "theta_min.1: must be >= 0, got -1"},
+      {"{kind: robust, theta_max: 101}", "theta_max: must be in [0, 100] 1/s, got 101"},
       {"{kind: robust, theta_min: 0.6}", "theta_min: must be <= theta_max on every axis"},
       {"{kind: robust, theta_min: 0.6, theta_max: 0.5}", "theta_max: must be >= theta_min"},
       {"{kind: robust, friction: true}", "friction: unknown key"},

@@ -223,7 +223,7 @@ TEST_F(LearningCli, ResumingOnAFullFileSystemKeepsTheCheckpoint) {
 TEST_F(LearningCli, HostileCheckpointCountersExitTwoWithOneLine) {
   const fs::path out = dir_ / "train";
   ASSERT_EQ(quadplan(train_tiny(out)).status, 0);
-  for (const std::string& steps : {"-2e9", "1e300", "99999999999"}) {
+  for (const char* steps : {"-2e9", "1e300", "99999999999"}) {
     std::ofstream(out / "checkpoint.json") << "{\"steps\": " << steps << ", \"episodes\": 3}\n";
     const Result r = quadplan(train_tiny(out, " --resume"));
     EXPECT_EQ(r.status, 2) << steps << "\n" << r.out;

@@ -288,9 +288,9 @@ TEST_F(LearningTest, TrainingRefusesSizesAModelFileCannotHold) {
   EXPECT_EQ(error_of([&] { train(options); }), "--param hidden=5000: hidden: must be at most 1024");
   options.params = {};
   options.sets = {"sensor.rays=5000"};
-  EXPECT_NE(
-      error_of([&] { train(options); }).find("sensor.rays: a learned planner takes at most 4096"),
-      std::string::npos);
+  // The scenario's own limit on rays is the model file's: refused as the scenario loads.
+  EXPECT_NE(error_of([&] { train(options); }).find("sensor.rays: must be in [1, 4096]"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "big"));
 }
 
