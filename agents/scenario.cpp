@@ -1,6 +1,7 @@
 #include "agents/scenario.hpp"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <charconv>
@@ -16,7 +17,6 @@
 
 namespace quadplan {
 namespace {
-
 
 std::string format_vector(const Eigen::Vector3d& v) {
   return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) +
@@ -212,11 +212,45 @@ std::string read_text(const std::string& file) {
   return text;
 }
 
+// Where each document of `text` starts, as far as two. Not YAML::LoadAll: in yaml-cpp 0.7 it
+// never returns on a document the parser cannot start (one beginning with ','; yaml-cpp issue
+// #1040, fixed after 0.7), since each try yields an empty document at the same place.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  std::vector<YAML::Mark> starts;
+};
+
 YAML::Node read_document(const std::string& file) {
   const std::string text = read_text(file);
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
+  DocumentStarts counter;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    const auto& starts = counter.starts;
+    while (parser.HandleNextDocument(counter)) {
+      const std::size_t n = starts.size();
+      if (n >= 2 && starts[n - 1].pos == starts[n - 2].pos) {  // no progress: it would loop
+        const std::size_t at = static_cast<std::size_t>(std::max(starts[n - 1].pos, 0));
+        throw InputError(file + ":" + std::to_string(starts[n - 1].line + 1) +
+                         ": syntax error: a document cannot start with '" +
+                         printable(text.substr(at, 1)) + "'");
+      }
+    }
+    if (starts.size() < 2) document = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
     throw InputError(file + ":" + std::to_string(line) + ": " + nesting_message(e.depth()));
@@ -225,17 +259,17 @@ YAML::Node read_document(const std::string& file) {
     throw InputError(file + ":" + std::to_string(line) +
                      ": syntax error: " + syntax_message(e, text));
   }
-  if (documents.size() > 1) {
-    const YAML::Mark mark = documents[1].Mark();
-    throw InputError(file + ":" + std::to_string(mark.is_null() ? 1 : mark.line + 1) +
-                     ": expected one YAML document, found " + std::to_string(documents.size()));
+  if (counter.starts.size() > 1) {
+    throw InputError(file + ":" + std::to_string(counter.starts[1].line + 1) +
+                     ": expected one YAML document, found " +
+                     std::to_string(counter.starts.size()));
   }
-  if (documents.empty() || documents[0].IsNull()) {
+  if (!document.IsDefined() || document.IsNull()) {
     throw InputError(file +
                      ":1: the file is empty; expected a map of sections (world, vehicle, "
                      "task, sensor, planner, ...)");
   }
-  return documents[0];
+  return document;
 }
 
 // Sets "key.path=value" into `document`; records key.path -> text in `paths`.

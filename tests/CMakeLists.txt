@@ -35,7 +35,7 @@ quadplan_test(render_scene_renderer_test render/scene_renderer_test.cpp quadplan
 quadplan_test(render_video_writer_test render/video_writer_test.cpp quadplan_render)
 quadplan_test(tools_render_cli_test tools/render_cli_test.cpp quadplan_app)
 # Replays the fuzz harnesses' corpora and saved findings (tests/fuzz/, tests/data/fuzz/).
-quadplan_test(tools_fuzz_regression_test tools/fuzz_regression_test.cpp quadplan_app)
+quadplan_test(tools_fuzz_regression_test tools/fuzz_regression_test.cpp quadplan_app quadplan_learning_files)
 if(QUADPLAN_LEARNING)
   # The only test binary linking libtorch (its start-up costs about a second); the CLI tests
   # reach the module through the quadplan binary.

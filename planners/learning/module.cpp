@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "planners/learning/checkpoint_file.hpp"
 #include "planners/learning/training.hpp"
 #include "world/random.hpp"
 
@@ -61,7 +62,6 @@ namespace {
 
 constexpr const char* kCurveHeader =
     "env_steps,episodes,mean_return,success_rate,loss,exploration,extra";
-constexpr std::uintmax_t kMaxCheckpointJsonBytes = 64u << 10;
 constexpr std::uintmax_t kMaxCurveBytes = 256u << 20;
 constexpr std::size_t kMaxCurveLine = 1024;
 
@@ -79,59 +79,6 @@ void write_all(int fd, const std::string& text, const fs::path& file) {
     }
     done += static_cast<std::size_t>(n);
   }
-}
-
-// The size of a file quadplan wrote and reads back, refused when larger than `max_bytes`.
-std::uintmax_t input_size(const fs::path& file, std::uintmax_t max_bytes, const std::string& what) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw InputError(file.string() + ": missing");
-  const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec) throw InputError(file.string() + ": cannot read: " + ec.message());
-  if (size > max_bytes) {
-    throw InputError(file.string() + ": too large: " + std::to_string(size) + " bytes (" + what +
-                     " takes at most " + std::to_string(max_bytes) + ")");
-  }
-  return size;
-}
-
-// Its bytes.
-std::string read_input(const fs::path& file, std::uintmax_t max_bytes, const std::string& what) {
-  const std::uintmax_t size = input_size(file, max_bytes, what);
-  std::ifstream in(file, std::ios::binary);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (!in || in.gcount() != static_cast<std::streamsize>(size)) {
-    throw InputError(file.string() + ": cannot read: " + std::strerror(errno));
-  }
-  return text;
-}
-
-// The line of `text` on which `"key"` first appears (1 when it does not).
-int line_of_key(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find("\"" + key + "\"");
-  if (at == std::string::npos) return 1;
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
-}
-
-// A whole number in [lo, hi] from checkpoint.json; `hi_is` says where the bound comes from.
-long long counter(const nlohmann::json& json, const std::string& text, const fs::path& file,
-                  const char* key, long long lo, long long hi, const std::string& hi_is) {
-  const std::string where =
-      file.string() + ":" + std::to_string(line_of_key(text, key)) + ": " + key + ": ";
-  if (!json.contains(key)) throw InputError(file.string() + ": " + key + ": missing");
-  const nlohmann::json& v = json[key];
-  if (!v.is_number_integer()) throw InputError(where + "expected a whole number, got " + v.dump());
-  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < lo) {
-    throw InputError(where + "must be >= " + std::to_string(lo) + ", got " + v.dump());
-  }
-  const bool above = v.is_number_unsigned()
-                         ? v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
-                         : v.get<long long>() > hi;
-  if (above) {
-    throw InputError(where + "must be at most " + std::to_string(hi) + " (" + hi_is + "), got " +
-                     v.dump());
-  }
-  return v.get<long long>();
 }
 
 // learning_curve.csv's header and rows up to `steps`. An earlier interrupted run may have left
@@ -233,17 +180,11 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
                            torch::optim::Optimizer& optimizer, long long total_steps,
                            long long max_episodes) {
   // The counters first: they are the cheapest to check.
-  const fs::path json_file = setup.out / "checkpoint.json";
-  const std::string text = read_input(json_file, kMaxCheckpointJsonBytes, "a checkpoint.json");
-  const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) {
-    throw InputError(json_file.string() + ": not a JSON object");
-  }
+  const CheckpointCounters counters =
+      read_checkpoint_counters(setup.out / "checkpoint.json", total_steps, max_episodes);
   Checkpoint checkpoint;
-  checkpoint.steps = counter(json, text, json_file, "steps", 0, total_steps,
-                             "the run's total steps; more with --steps");
-  checkpoint.episodes =
-      counter(json, text, json_file, "episodes", 0, max_episodes, "at most one per step");
+  checkpoint.steps = counters.steps;
+  checkpoint.episodes = counters.episodes;
 
   const fs::path file = setup.out / "checkpoint.pt";
   Model loaded = load_model(file.string());

@@ -777,7 +777,7 @@ TEST_F(ScenarioTest, TopLevelMustBeAMap) {
 
 TEST_F(ScenarioTest, OneDocumentOnly) {
   const std::string file = write("two.yaml", "name: a\n---\nname: b\n");
-  EXPECT_EQ(load_error(file).rfind(file + ":3: expected one YAML document, found 2", 0), 0u)
+  EXPECT_EQ(load_error(file).rfind(file + ":2: expected one YAML document, found 2", 0), 0u)
       << load_error(file);
 }
 

@@ -12,9 +12,10 @@ endfunction()
 
 quadplan_fuzzer(scenario quadplan_app)
 quadplan_fuzzer(run_folder quadplan_app)
-# checkpoint.json only as JSON (see fuzz_targets.hpp): no model-file harness, since
-# planners/learning/ cannot be built with clang 14 (the root CMakeLists.txt says why).
-quadplan_fuzzer(checkpoint quadplan_app)
+# checkpoint.json through its reader (planners/learning/checkpoint_file.hpp, torch-free): no
+# model-file harness, since libtorch's headers do not build with clang 14 (see the root
+# CMakeLists.txt).
+quadplan_fuzzer(checkpoint quadplan_app quadplan_learning_files)
 set(fuzzers fuzz_scenario fuzz_run_folder fuzz_checkpoint)
 # What tools/fuzz builds: the harnesses and the libraries under them; not the quadplan binary or
 # the learning module, which fuzzing does not need.

@@ -11,8 +11,10 @@
 
 #include "agents/config_node.hpp"
 #include "agents/scenario.hpp"
+#include "planners/learning/checkpoint_file.hpp"
 #include "planners/registry.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
+#include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
 
 namespace quadplan::fuzz {
@@ -35,7 +37,7 @@ inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scra
     make_planner(scenario.planner, scenario);
     for (const ConfigNode& section : scenario.compare) make_planner(section, scenario);
     check_layouts(scenario);
-    resolved_yaml(scenario);
+    resolved_yaml(with_resolved_planners(scenario));  // as validate prints it
   } catch (const InputError&) {
     return Outcome::input_error;
   }
@@ -79,13 +81,9 @@ inline Outcome run_checkpoint_input(std::string_view input, const ScratchDir& sc
   scratch.reset();
   const std::filesystem::path file = scratch.write("checkpoint.json", input);
   try {
-    std::ifstream counters(file);
-    const nlohmann::json json = nlohmann::json::parse(counters);
-    const long long steps = json.at("steps");
-    const long long episodes = json.at("episodes");
-    (void)steps;
-    (void)episodes;
-  } catch (const nlohmann::json::exception&) {
+    // Bounds as a long run would have them: 1e9 steps, at most one episode per step.
+    learning::read_checkpoint_counters(file, 1000000000LL, 1000000000LL);
+  } catch (const InputError&) {
     return Outcome::input_error;
   }
   return Outcome::accepted;

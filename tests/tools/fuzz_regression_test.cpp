@@ -1,8 +1,8 @@
 // Replays the fuzz harnesses' inputs (tests/fuzz/) through the same code paths, in the normal
 // suite: the committed seed corpora, and the findings saved under tests/data/fuzz/HARNESS/. Each
 // must end in success or an InputError. Findings whose bug is not fixed yet wait in
-// tests/data/fuzz/HARNESS/known/, replayed only by the DISABLED_ tests (run them with
-// --gtest_also_run_disabled_tests); move a file up out of known/ once its bug is fixed.
+// tests/data/fuzz/HARNESS/known/ when a finding is saved before its fix (not replayed: add a
+// DISABLED_ test for it then); move the file up out of known/ with the fix.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -105,20 +105,6 @@ TEST(FuzzRegression, RunFolderFindings) {
 
 TEST(FuzzRegression, CheckpointFindings) {
   replay(kSource / "tests/data/fuzz/checkpoint", run_checkpoint_input);
-}
-
-// Findings in code other engineers are fixing now (listed in tests/data/fuzz/README.md): these
-// crash, hang or exhaust memory on the current loaders, so they do not run by default.
-TEST(FuzzRegression, DISABLED_ScenarioKnownFindings) {
-  replay(kSource / "tests/data/fuzz/scenario/known", run_scenario_input);
-}
-
-TEST(FuzzRegression, DISABLED_RunFolderKnownFindings) {
-  replay(kSource / "tests/data/fuzz/run_folder/known", run_run_folder_input);
-}
-
-TEST(FuzzRegression, DISABLED_CheckpointKnownFindings) {
-  replay(kSource / "tests/data/fuzz/checkpoint/known", run_checkpoint_input);
 }
 
 }  // namespace
