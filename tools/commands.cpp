@@ -1,6 +1,7 @@
 #include "tools/commands.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -81,6 +82,29 @@ int command_validate(const RunArgs& args) {
   return 0;
 }
 
+// The planner parameter tables of scenarios/README.md, from the declarations (a test compares).
+std::string planner_reference() {
+  std::string text;
+  for (const PlannerKind& row : planner_registry()) {
+    if (row.needs_learning_module) continue;
+    std::string doc = row.doc;
+    doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
+    text += "### `" + row.kind + "`\n\n" + doc + ".\n\n";
+    const std::vector<FieldDoc> fields = row.parameters();
+    if (fields.empty()) {
+      text += "No parameters.\n\n";
+      continue;
+    }
+    text += "| field | default | unit | range | meaning |\n|---|---|---|---|---|\n";
+    for (const FieldDoc& f : fields) {
+      text += "| `" + f.name + "` | `" + f.default_text + "` | " + f.unit + " | " + f.range +
+              " | " + f.doc + " |\n";
+    }
+    text += "\n";
+  }
+  return text;
+}
+
 }  // namespace
 
 int main_command(int argc, char** argv) {
@@ -106,6 +130,11 @@ int main_command(int argc, char** argv) {
   validate->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
   validate->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
 
+  bool markdown = false;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "print the declared planner parameters (the tables of scenarios/README.md)");
+  schema->add_flag("--markdown", markdown, "as markdown tables (the only format so far)");
+
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
 
@@ -130,6 +159,10 @@ int main_command(int argc, char** argv) {
   try {
     if (run->parsed()) return command_run(args);
     if (validate->parsed()) return command_validate(args);
+    if (schema->parsed()) {
+      std::cout << planner_reference();
+      return 0;
+    }
     if (bench->parsed()) return command_bench(bench_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);

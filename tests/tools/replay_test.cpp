@@ -79,4 +79,21 @@ TEST_F(Replay, AParameterAPlannerDoesNotDeclareIsAnError) {
   EXPECT_NE(r.out.find("planner.friction: unknown key"), std::string::npos) << r.out;
 }
 
+// scenarios/README.md's planner tables are `quadplan schema --markdown`, as committed.
+TEST(Schema, TheReferenceTablesAreTheDeclarations) {
+  const std::string readme = text_of(kSource + "/scenarios/README.md");
+  const std::string begin = "<!-- BEGIN quadplan schema --markdown -->\n";
+  const std::string end = "<!-- END quadplan schema --markdown -->";
+  const auto from = readme.find(begin);
+  const auto to = readme.find(end);
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  const std::string committed = readme.substr(from + begin.size(), to - from - begin.size());
+  const auto r =
+      quadplan::testing::run_command(std::string(QUADPLAN_BINARY) + " schema --markdown");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, committed) << "regenerate the block in scenarios/README.md with "
+                                 "`quadplan schema --markdown`";
+}
+
 }  // namespace
