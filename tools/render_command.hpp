@@ -12,6 +12,7 @@
 #include "agents/scenario.hpp"
 #include "render/scene.hpp"
 #include "render/scene_renderer.hpp"
+#include "tools/run_folder_reader.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan {
@@ -64,13 +65,6 @@ void render_run(const std::filesystem::path& dir, const Scenario& scenario,
 // are those of the first episode at its start (the same in every episode of a layout with only
 // static placed spheres, such as scenarios/fan.yaml).
 render::Scene overlay_scene(const Scenario& scenario, const std::vector<EpisodeResult>& episodes);
-
-// Reads what `quadplan run` wrote into `dir` (scenario.yaml, episodes.jsonl, trajectories/): the
-// episodes listed by `indices`, or all when empty. Throws InputError naming the file, line and
-// field for anything missing or malformed.
-Scenario load_run_scenario(const std::filesystem::path& dir);
-std::vector<EpisodeResult> load_run_episodes(const std::filesystem::path& dir,
-                                             const std::vector<int>& indices = {});
 
 // Registers the `render` subcommand, filling `args` when parsed.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);
