@@ -2,6 +2,7 @@ add_library(quadplan_agents
   config_node.cpp
   fields.cpp
   scenario.cpp
+  scenario_fields.cpp
   scenario_text.cpp
   quadrotor.cpp
   environment.cpp

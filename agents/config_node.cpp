@@ -486,7 +486,7 @@ std::string ConfigNode::choice(const std::string& key, const std::string& fallba
   return value;
 }
 
-void ConfigNode::finish() const {
+void ConfigNode::finish(const std::string& context) const {
   if (!node_.IsMap()) return;
   const auto asked_it = shared_->asked.find(path_);
   static const std::vector<std::string> kNone;
@@ -523,7 +523,7 @@ void ConfigNode::finish() const {
     if (!known.empty()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      message += " (known: " + list + ")";
+      message += " (known" + (context.empty() ? "" : " for " + context) + ": " + list + ")";
     }
     entry.fail(message);
   }

@@ -100,8 +100,9 @@ class ConfigNode {
   std::string choice(const std::string& key, const std::string& fallback,
                      const std::set<std::string>& choices) const;
 
-  // Throws InputError for any key of this map that was not read.
-  void finish() const;
+  // Throws InputError for any key of this map that was not read; `context` ("motion: orbit")
+  // says whose keys were known.
+  void finish(const std::string& context = "") const;
   [[noreturn]] void fail(const std::string& message) const;
   // "FILE:LINE" (or "--set a.b=c") of this node, for messages built elsewhere.
   std::string location() const;

@@ -150,7 +150,7 @@ void Environment::observe() {
 void check_layouts(const Scenario& scenario) {
   for (int i = 0; i < scenario.episodes; ++i) {
     try {
-      make_layout(scenario.world, scenario.vehicle, episode_seed(scenario.seed, i));
+      make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(i));
     } catch (const LayoutError& e) {
       throw InputError(scenario.error_at(
           e.field(), std::string(e.what()) + " (episode " + std::to_string(i) + ")"));

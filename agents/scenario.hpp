@@ -9,6 +9,7 @@
 
 #include "agents/config_node.hpp"
 #include "agents/task_config.hpp"
+#include "world/random.hpp"
 #include "world/world_config.hpp"
 
 namespace quadplan {
@@ -18,6 +19,9 @@ struct Scenario {
   std::string file;  // where it was read from
   std::uint64_t seed = 1;
   int episodes = 10;
+  // The episodes flown are first_episode, first_episode + 1, ... of `seed` (their seeds and
+  // planner seeds), so one episode of a run can be flown alone (quadplan extract).
+  std::int64_t first_episode = 0;
   WorldConfig world;
   VehicleConfig vehicle;
   TaskConfig task;
@@ -27,10 +31,14 @@ struct Scenario {
   // The `compare:` sections for `quadplan bench`, each a planner section with a unique `label`
   // (checked here); the registry reads the rest, as for `planner`. Empty when not given.
   std::vector<ConfigNode> compare;
-  // "FILE:LINE" (or the --set text) of fields that later checks blame, by key path:
-  // world.obstacles.count, world.obstacles.placed, vehicle.start, vehicle.goal, compare.
+  // "FILE:LINE" (or the --set text) of every field by key path (world.obstacles.count, ...;
+  // the enclosing map's where the file leaves the field out), for checks made later.
   std::map<std::string, std::string> locations;
 
+  // The seed of episode `index` of this scenario (counted from first_episode).
+  std::uint64_t seed_of_episode(int index) const {
+    return episode_seed(seed, static_cast<std::uint64_t>(first_episode + index));
+  }
   // "FILE:LINE: key.path: message", for errors found after loading.
   std::string error_at(const std::string& key_path, const std::string& message) const;
 };

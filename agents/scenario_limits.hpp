@@ -41,6 +41,8 @@ inline constexpr Limits kMaxSteps{1, 100000};
 inline constexpr Limits kGoalTolerance{0.001, 10000, "m"};
 inline constexpr Limits kSafetyDistance{0, 100, "m"};
 inline constexpr Limits kEpisodes{1, 1000000};
+// Episode numbers stay exact in a double (2^53) and in the files' integers.
+inline constexpr Limits kFirstEpisode{0, 1e15};
 // Every ray is cast at every decision.
 inline constexpr Limits kRays{1, 4096};
 inline constexpr Limits kSensorRange{0.01, 10000, "m"};

@@ -43,7 +43,7 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   using Clock = std::chrono::steady_clock;
   EpisodeResult r;
   r.index = index;
-  r.seed = episode_seed(scenario.seed, static_cast<std::uint64_t>(index));
+  r.seed = scenario.seed_of_episode(index);
   planner.reset(r.seed);
   const Observation* obs = &env.reset(r.seed);
   r.start = obs->vehicle.position;

@@ -1,4 +1,5 @@
 add_library(quadplan_world
+  motion.cpp
   obstacles.cpp
   physics_scene.cpp
   collision_scene.cpp

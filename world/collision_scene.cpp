@@ -36,7 +36,7 @@ void CollisionScene::reset(double vehicle_radius, const Eigen::Vector3d& vehicle
     object->setTranslation(o.center);
     object->computeAABB();
     raw.push_back(object.get());
-    s.moving.push_back(o.motion != MotionKind::kStatic);
+    s.moving.push_back(o.moves());
     s.obstacles.push_back(std::move(object));
   }
   s.manager.registerObjects(raw);

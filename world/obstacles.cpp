@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 #include <unordered_map>
+#include <variant>
 #include <vector>
 
 namespace quadplan {
@@ -33,43 +34,66 @@ double draw(Rng& rng, const Range& range) {
   return range.lo == range.hi ? range.lo : rng.uniform(range.lo, range.hi);
 }
 
-// Sets up the motion-specific state of a sphere that starts at `obstacle.center`.
-void init_motion(Obstacle& obstacle, const Bounds& bounds, const ObstacleFieldConfig& field,
-                 Rng& rng, const std::optional<Eigen::Vector3d>& velocity) {
-  const double orbit_radius = field.orbit_radius;
-  obstacle.walk_time_constant = field.walk_time_constant;
-  switch (obstacle.motion) {
-    case MotionKind::kStatic:
-      obstacle.velocity.setZero();
-      break;
-    case MotionKind::kLinear:
-      obstacle.velocity = velocity ? *velocity : random_unit(rng) * obstacle.speed;
-      obstacle.speed = obstacle.velocity.norm();
-      break;
-    case MotionKind::kOrbit: {
-      // A circle around the spawn point; shrunk to the room there so it never leaves the bounds
-      // (every point of it is within orbit_radius of the spawn point on each axis).
-      const Eigen::Vector3d room_lo =
-          obstacle.center - (bounds.min.array() + obstacle.radius).matrix();
-      const Eigen::Vector3d room_hi =
-          (bounds.max.array() - obstacle.radius).matrix() - obstacle.center;
-      obstacle.anchor = obstacle.center;
-      obstacle.orbit_radius =
-          std::max(0.0, std::min({orbit_radius, room_lo.minCoeff(), room_hi.minCoeff()}));
-      obstacle.axis_u = random_unit(rng);
-      obstacle.axis_v = obstacle.axis_u.cross(random_unit(rng));
-      if (obstacle.axis_v.norm() < 1e-6) obstacle.axis_v = obstacle.axis_u.unitOrthogonal();
-      obstacle.axis_v.normalize();
-      obstacle.phase = 0.0;
-      obstacle.center = obstacle.anchor + obstacle.orbit_radius * obstacle.axis_u;
-      obstacle.velocity = obstacle.speed * obstacle.axis_v;
-      if (obstacle.orbit_radius <= 0) obstacle.velocity.setZero();
-      break;
-    }
-    case MotionKind::kRandomWalk:
-      obstacle.velocity = random_unit(rng) * obstacle.speed * rng.uniform();
-      break;
-  }
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+
+// Sets up the motion of a sphere that starts at `obstacle.center`, drawing from `rng` what the
+// motion leaves unset; `noise_key` names a random walk's noise stream when it gives none.
+void start_motion(Obstacle& obstacle, const Bounds& bounds, const ObstacleFieldConfig& field,
+                  Rng& rng, std::uint64_t noise_key) {
+  std::visit(Overloaded{
+                 [&](StaticMotion&) { obstacle.velocity.setZero(); },
+                 [&](LinearMotion& m) {
+                   if (!m.velocity) m.velocity = random_unit(rng) * m.speed;
+                   obstacle.velocity = *m.velocity;
+                   m.speed = m.velocity->norm();
+                 },
+                 [&](OrbitMotion& m) {
+                   // A circle around the spawn point; shrunk to the room there so it never leaves
+                   // the bounds (every point of it is within its radius of the spawn point on each
+                   // axis).
+                   const Eigen::Vector3d room_lo =
+                       obstacle.center - (bounds.min.array() + obstacle.radius).matrix();
+                   const Eigen::Vector3d room_hi =
+                       (bounds.max.array() - obstacle.radius).matrix() - obstacle.center;
+                   m.anchor = obstacle.center;
+                   m.orbit_radius =
+                       std::max(0.0, std::min({m.orbit_radius.value_or(field.orbit_radius),
+                                               room_lo.minCoeff(), room_hi.minCoeff()}));
+                   if (!m.axis_u || !m.axis_v) {
+                     const Eigen::Vector3d u = random_unit(rng);
+                     Eigen::Vector3d v = u.cross(random_unit(rng));
+                     if (v.norm() < 1e-6) v = u.unitOrthogonal();
+                     m.axis_u = u;
+                     m.axis_v = v.normalized();
+                   }
+                   const double c = std::cos(m.phase), s = std::sin(m.phase);
+                   obstacle.center = m.anchor + *m.orbit_radius * (c * *m.axis_u + s * *m.axis_v);
+                   obstacle.velocity = m.speed * (-s * *m.axis_u + c * *m.axis_v);
+                   if (*m.orbit_radius <= 0) obstacle.velocity.setZero();
+                 },
+                 [&](RandomWalkMotion& m) {
+                   m.time_constant = field.walk_time_constant;
+                   if (!m.velocity) m.velocity = random_unit(rng) * m.speed * rng.uniform();
+                   obstacle.velocity = *m.velocity;
+                   if (!m.noise_seed) m.noise_seed = noise_key;
+                   m.noise = Rng::from_key(*m.noise_seed);
+                 },
+             },
+             obstacle.motion);
+}
+
+// The random spheres' motion at `speed`.
+Motion field_motion(MotionKind kind, double speed) {
+  Motion motion = default_motion(kind);
+  std::visit(
+      [&](auto& m) {
+        if constexpr (requires { m.speed; }) m.speed = speed;
+      },
+      motion);
+  return motion;
 }
 
 bool overlaps_any(const std::vector<Obstacle>& obstacles, const Eigen::Vector3d& c, double r) {
@@ -147,17 +171,6 @@ class PlacementGrid {
   std::vector<std::size_t> wide_;
 };
 
-// Reflects a coordinate and its velocity back into [lo, hi].
-void reflect(double& x, double& v, double lo, double hi) {
-  if (x < lo) {
-    x = std::min(hi, 2 * lo - x);
-    v = std::abs(v);
-  } else if (x > hi) {
-    x = std::max(lo, 2 * hi - x);
-    v = -std::abs(v);
-  }
-}
-
 }  // namespace
 
 EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
@@ -179,10 +192,8 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
     o.center = spec.center;
     o.radius = spec.radius;
     o.motion = spec.motion;
-    o.speed = spec.speed;
     Rng rng(seed, kWalkStreamBase + i);
-    init_motion(o, bounds, field, rng, spec.velocity);
-    o.rng = Rng(seed, kWalkStreamBase + 500000 + i);
+    start_motion(o, bounds, field, rng, Rng::key(seed, kWalkStreamBase + 500000 + i));
     layout.obstacles.push_back(o);
   }
 
@@ -236,10 +247,9 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
       Obstacle o;
       o.center = c;
       o.radius = radius;
-      o.motion = field.motion;
-      o.speed = draw(rng, field.speed);
-      init_motion(o, bounds, field, rng, std::nullopt);
-      o.rng = Rng(seed, kWalkStreamBase + 1000000 + static_cast<std::uint64_t>(k));
+      o.motion = field_motion(field.motion, draw(rng, field.speed));
+      start_motion(o, bounds, field, rng,
+                   Rng::key(seed, kWalkStreamBase + 1000000 + static_cast<std::uint64_t>(k)));
       layout.obstacles.push_back(o);
       grid.add(layout.obstacles, layout.obstacles.size() - 1);
       placed = true;
@@ -256,35 +266,23 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
 }
 
 void advance(Obstacle& o, const Bounds& bounds, double dt) {
-  switch (o.motion) {
-    case MotionKind::kStatic:
-      return;
-    case MotionKind::kOrbit: {
-      if (o.orbit_radius <= 0) return;
-      o.phase += o.speed / o.orbit_radius * dt;
-      const double c = std::cos(o.phase), s = std::sin(o.phase);
-      o.center = o.anchor + o.orbit_radius * (c * o.axis_u + s * o.axis_v);
-      o.velocity = o.speed * (-s * o.axis_u + c * o.axis_v);
-      return;
-    }
-    case MotionKind::kRandomWalk: {
-      // Ornstein-Uhlenbeck velocity: relaxes to zero over `tau`, stationary spread speed / 2.
-      const double tau = o.walk_time_constant;
-      const double sigma = 0.5 * o.speed * std::sqrt(2.0 / tau);
-      const double sqrt_dt = std::sqrt(dt);
-      for (int a = 0; a < 3; ++a)
-        o.velocity[a] += -o.velocity[a] / tau * dt + sigma * sqrt_dt * o.rng.normal();
-      const double v = o.velocity.norm();
-      if (v > o.speed) o.velocity *= o.speed / v;
-      [[fallthrough]];
-    }
-    case MotionKind::kLinear:
-      o.center += o.velocity * dt;
-      for (int a = 0; a < 3; ++a) {
-        reflect(o.center[a], o.velocity[a], bounds.min[a] + o.radius, bounds.max[a] - o.radius);
-      }
-      return;
-  }
+  std::visit(
+      [&](auto& motion) {
+        motion.advance({o.center, o.velocity, o.radius, bounds}, dt);
+      },
+      o.motion);
+}
+
+PlacedObstacle placed_at_start(const Obstacle& o) {
+  PlacedObstacle placed{o.center, o.radius, o.motion};
+  std::visit(Overloaded{
+                 [](StaticMotion&) {},
+                 [&](LinearMotion& m) { m.velocity = o.velocity; },
+                 [&](OrbitMotion& m) { placed.center = m.anchor; },
+                 [&](RandomWalkMotion& m) { m.velocity = o.velocity; },
+             },
+             placed.motion);
+  return placed;
 }
 
 }  // namespace quadplan

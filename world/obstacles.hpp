@@ -16,16 +16,9 @@ struct Obstacle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();    // m
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
   double radius = 1.0;                                 // m
-  MotionKind motion = MotionKind::kStatic;
-  double speed = 0.0;  // m/s: linear and orbit speed, random-walk cap
-  // Orbit: circle around `anchor` spanned by `axis_u`, `axis_v`, at `phase` (rad).
-  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();
-  Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();
-  double orbit_radius = 0.0;        // m
-  double phase = 0.0;               // rad
-  double walk_time_constant = 1.0;  // s, random walk's velocity relaxation time
-  Rng rng;                          // random walk's own stream
+  Motion motion;                                       // every parameter set (none left to draw)
+
+  bool moves() const { return !std::holds_alternative<StaticMotion>(motion); }
 };
 
 // Where an episode starts: vehicle start and goal, and the obstacles at time 0.
@@ -59,5 +52,9 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
 
 // Advances one obstacle by `dt` seconds; it never leaves `bounds` (it reflects off them).
 void advance(Obstacle& obstacle, const Bounds& bounds, double dt);
+
+// The obstacle as a placed sphere that flies exactly the same from t = 0: its motion with every
+// drawn value written out (an orbit's centre is its anchor).
+PlacedObstacle placed_at_start(const Obstacle& obstacle);
 
 }  // namespace quadplan

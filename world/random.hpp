@@ -24,10 +24,14 @@ constexpr std::uint64_t episode_seed(std::uint64_t seed, std::uint64_t index) {
 // xoshiro256** generator with a few distributions.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed = 0, std::uint64_t stream = 0) {
-    std::uint64_t x = mix64(seed) ^ mix64(stream * 0x2545f4914f6cdd1dULL + 1);
-    for (auto& word : s_) word = x = mix64(x);
+  explicit Rng(std::uint64_t seed = 0, std::uint64_t stream = 0) : Rng(Key{key(seed, stream)}) {}
+
+  // One 64-bit number that names the stream of (seed, stream): Rng::from_key(key(s, t)) gives
+  // the same numbers as Rng(s, t), so a stream can be written down as one integer.
+  static constexpr std::uint64_t key(std::uint64_t seed, std::uint64_t stream) {
+    return mix64(seed) ^ mix64(stream * 0x2545f4914f6cdd1dULL + 1);
   }
+  static Rng from_key(std::uint64_t key) { return Rng(Key{key}); }
 
   std::uint64_t next() {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
@@ -51,6 +55,14 @@ class Rng {
   }
 
  private:
+  struct Key {
+    std::uint64_t value;
+  };
+  explicit Rng(Key key) {
+    std::uint64_t x = key.value;
+    for (auto& word : s_) word = x = mix64(x);
+  }
+
   static constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
 };

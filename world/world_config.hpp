@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include "world/motion.hpp"
+
 namespace quadplan {
 
 // An axis-aligned box, metres.
@@ -19,21 +21,17 @@ struct Bounds {
   }
 };
 
-enum class MotionKind { kStatic, kLinear, kOrbit, kRandomWalk };
-
 // A closed interval [lo, hi]; lo == hi for a fixed value.
 struct Range {
   double lo = 0.0;
   double hi = 0.0;
 };
 
-// One explicitly listed obstacle.
+// One explicitly listed obstacle; what its motion leaves unset is drawn from the episode seed.
 struct PlacedObstacle {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // m; an orbit's centre
   double radius = 1.0;                               // m
-  MotionKind motion = MotionKind::kStatic;
-  double speed = 0.0;                       // m/s
-  std::optional<Eigen::Vector3d> velocity;  // m/s, linear motion only; random direction when unset
+  Motion motion;
 };
 
 struct ObstacleFieldConfig {

@@ -43,7 +43,7 @@ TEST(Environment, RewardIsInverseDistanceWhenSafe) {
 
 TEST(Environment, RewardIsZeroInsideTheSafetyDistance) {
   Scenario s = open_space();
-  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 1.8, 5), 1.0, MotionKind::kStatic, 0, {}});
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 1.8, 5), 1.0, StaticMotion{}});
   Environment env(s);
   env.reset(1);
   const StepResult r = env.step(kHover);  // clearance 0.5 m < 1 m safety
@@ -64,7 +64,7 @@ TEST(Environment, ReachingTheGoalEndsInSuccess) {
 
 TEST(Environment, CollisionEndsTheEpisode) {
   Scenario s = open_space();
-  s.world.obstacles.placed.push_back({Eigen::Vector3d(3, 0, 5), 1.0, MotionKind::kStatic, 0, {}});
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(3, 0, 5), 1.0, StaticMotion{}});
   Environment env(s);
   env.reset(1);
   StepResult r;

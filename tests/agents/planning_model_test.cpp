@@ -68,7 +68,7 @@ TEST(PlanningModel, MapClearanceAgreesWithSpheres) {
   Scenario s;
   s.vehicle.start = {0, 0, 5};
   s.vehicle.goal = Eigen::Vector3d(8, 0, 5);
-  s.world.obstacles.placed.push_back({Eigen::Vector3d(2.5, 0, 5), 1.0, MotionKind::kStatic, 0, {}});
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(2.5, 0, 5), 1.0, StaticMotion{}});
   Environment env(s);
   env.set_clearance_source(ClearanceSource::kMap);
   const Observation& o = env.reset(1);

@@ -1,6 +1,7 @@
 // Scenario loading: the shipped files, defaults, one row per bad input with its exact location,
 // --set overrides, and the resolved YAML round trip.
 #include "agents/scenario.hpp"
+#include "agents/scenario_fields.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -53,6 +54,16 @@ std::string load_error(const std::string& file, const std::vector<std::string>& 
   return "<loaded without error>";
 }
 
+// A placed sphere as its declared fields write it: equal text, equal sphere.
+std::string placed_yaml(PlacedObstacle placed) {
+  YAML::Node map(YAML::NodeType::Map);
+  WriteFields writer(map);
+  visit_fields(writer, placed);
+  YAML::Emitter out;
+  out << map;
+  return out.c_str();
+}
+
 void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.seed, b.seed);
@@ -78,9 +89,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   for (std::size_t i = 0; i < oa.placed.size(); ++i) {
     EXPECT_EQ(oa.placed[i].center, ob.placed[i].center) << i;
     EXPECT_EQ(oa.placed[i].radius, ob.placed[i].radius) << i;
-    EXPECT_EQ(oa.placed[i].motion, ob.placed[i].motion) << i;
-    EXPECT_EQ(oa.placed[i].speed, ob.placed[i].speed) << i;
-    EXPECT_EQ(oa.placed[i].velocity, ob.placed[i].velocity) << i;
+    EXPECT_EQ(placed_yaml(oa.placed[i]), placed_yaml(ob.placed[i])) << i;
   }
   EXPECT_EQ(a.vehicle.start, b.vehicle.start);
   EXPECT_EQ(a.vehicle.goal, b.vehicle.goal);
@@ -154,8 +163,8 @@ TEST(ShippedScenarios, MovingLoads) {
   EXPECT_EQ(s.world.obstacles.speed.lo, 0.2);
   EXPECT_EQ(s.world.obstacles.speed.hi, 1.0);
   ASSERT_EQ(s.world.obstacles.placed.size(), 2u);
-  EXPECT_EQ(s.world.obstacles.placed[0].motion, MotionKind::kOrbit);
-  EXPECT_EQ(s.world.obstacles.placed[1].motion, MotionKind::kRandomWalk);
+  EXPECT_EQ(motion_kind(s.world.obstacles.placed[0].motion), MotionKind::kOrbit);
+  EXPECT_EQ(motion_kind(s.world.obstacles.placed[1].motion), MotionKind::kRandomWalk);
   EXPECT_FALSE(s.vehicle.goal.has_value());
 }
 
@@ -228,15 +237,14 @@ TEST_F(ScenarioTest, PlacedObstaclesTakeTheirDefaultsAndVelocity) {
   ASSERT_EQ(placed.size(), 3u);
   EXPECT_EQ(placed[0].center, Eigen::Vector3d(3, 0, 2));
   EXPECT_EQ(placed[0].radius, PlacedObstacle{}.radius);
-  EXPECT_EQ(placed[0].motion, MotionKind::kStatic);
-  EXPECT_EQ(placed[0].speed, 0.0);
-  EXPECT_FALSE(placed[0].velocity.has_value());
-  EXPECT_EQ(placed[1].motion, MotionKind::kLinear);
-  ASSERT_TRUE(placed[1].velocity.has_value());
-  EXPECT_EQ(*placed[1].velocity, Eigen::Vector3d(0, 3, 4));
-  EXPECT_EQ(placed[1].speed, 5.0);
-  EXPECT_EQ(placed[2].motion, MotionKind::kOrbit);
-  EXPECT_EQ(placed[2].speed, 2.0);
+  EXPECT_EQ(motion_kind(placed[0].motion), MotionKind::kStatic);
+  ASSERT_EQ(motion_kind(placed[1].motion), MotionKind::kLinear);
+  const auto& linear = std::get<LinearMotion>(placed[1].motion);
+  ASSERT_TRUE(linear.velocity.has_value());
+  EXPECT_EQ(*linear.velocity, Eigen::Vector3d(0, 3, 4));
+  ASSERT_EQ(motion_kind(placed[2].motion), MotionKind::kOrbit);
+  EXPECT_EQ(speed_of(placed[2].motion), 2.0);
+  EXPECT_FALSE(std::get<OrbitMotion>(placed[2].motion).axis_u.has_value());
 }
 
 TEST_F(ScenarioTest, LargestSeedLoads) {
@@ -275,7 +283,8 @@ const BadCase kBadCases[] = {
     {"episodes_zero", "episodes: 0\n", 1, "episodes", "must be > 0, got 0"},
     {"episodes_fraction", "name: x\nepisodes: 2.5\n", 2, "episodes",
      "expected an integer, got '2.5'"},
-    {"episodes_huge", "episodes: 99999999999\n", 1, "episodes", "integer out of range"},
+    {"episodes_huge", "episodes: 99999999999\n", 1, "episodes",
+     "must be in [1, 1000000], got 99999999999"},
     {"seed_negative", "seed: -1\n", 1, "seed", "must be >= 0, got -1"},
     {"seed_fraction", "seed: 1.5\n", 1, "seed", "expected a non-negative integer, got '1.5'"},
     {"seed_too_big", "seed: 18446744073709551616\n", 1, "seed", "must be at most"},
@@ -283,8 +292,8 @@ const BadCase kBadCases[] = {
     {"name_list", "name: [a]\n", 1, "name", "expected a string, got a list of 1 item"},
     {"name_empty", "name: ''\n", 1, "name", "must not be empty"},
     {"unknown_top_level", "name: x\ncomapre: {}\n", 2, "comapre",
-     "unknown key, did you mean 'compare'? (known: name, seed, episodes, world, vehicle, task, "
-     "sensor, planner, compare)"},
+     "unknown key, did you mean 'compare'? (known: name, seed, episodes, first_episode, world, "
+     "vehicle, task, sensor, planner, compare)"},
     {"misspelt_section", "vehicel:\n  start: [0, 0, 2]\n", 1, "vehicel",
      "unknown key, did you mean 'vehicle'?"},
     {"key_not_a_name", "world:\n  [a]: 1\n", 2, "world", "a key is a list of 1 item"},
@@ -363,7 +372,7 @@ const BadCase kBadCases[] = {
     {"clearance_negative", "world:\n  obstacles:\n    clearance: -0.5\n", 3,
      "world.obstacles.clearance", "must be >= 0, got -0.5"},
     {"motion_unknown", "world:\n  obstacles:\n    motion: fly\n", 3, "world.obstacles.motion",
-     "must be one of linear, orbit, random_walk, static; got 'fly'"},
+     "must be one of static, linear, orbit, random_walk; got 'fly'"},
     {"speed_negative", "world:\n  obstacles:\n    speed: -1\n", 3, "world.obstacles.speed",
      "must be >= 0, got -1"},
     {"speed_range_negative", "world:\n  obstacles:\n    speed: [-1, 1]\n", 3,
@@ -393,12 +402,14 @@ const BadCase kBadCases[] = {
      4, "world.obstacles.placed.0.motion", "must be one of"},
     {"placed_speed_negative",
      "world:\n  obstacles:\n    placed:\n"
-     "      - {center: [5, 5, 5], speed: -2}\n",
+     "      - {center: [5, 5, 5], motion: linear, speed: -2}\n",
      4, "world.obstacles.placed.0.speed", "must be >= 0, got -2"},
     {"placed_velocity_not_linear",
      "world:\n  obstacles:\n    placed:\n"
      "      - {center: [5, 5, 5], motion: orbit, velocity: [1, 0, 0]}\n",
-     4, "world.obstacles.placed.0.velocity", "only allowed with motion: linear"},
+     4, "world.obstacles.placed.0.velocity",
+     "unknown key (known for motion: orbit: center, radius, motion, speed, orbit_radius, axis_u, "
+     "axis_v, phase)"},
     {"placed_velocity_and_speed",
      "world:\n  obstacles:\n    placed:\n      - center: [5, 5, 5]\n        motion: linear\n"
      "        speed: 1\n        velocity: [1, 0, 0]\n",
@@ -535,13 +546,13 @@ const BadCase kBadCases[] = {
     {"mass_huge", "vehicle:\n  mass: 1.797e308\n", 2, "vehicle.mass",
      "must be in [0.001, 1000] kg, got 1.797e308"},
     {"count_million", "world:\n  obstacles:\n    count: 1000000\n", 3, "world.obstacles.count",
-     "must be in [0, 10000], got 1000000"},
+     "must be in [0, 10000] spheres, got 1000000"},
     {"count_and_placed_too_many",
      "world:\n  obstacles:\n    count: 10000\n    placed:\n      - {center: [5, 5, 5]}\n", 4,
      "world.obstacles.placed",
      "world.obstacles.count + the placed spheres must be at most 10000 in all, got 10000 + 1"},
     {"placement_tries_huge", "world:\n  obstacles:\n    placement_tries: 1000000\n", 3,
-     "world.obstacles.placement_tries", "must be in [1, 100000], got 1000000"},
+     "world.obstacles.placement_tries", "must be in [1, 100000] tries, got 1000000"},
     {"radius_huge", "world:\n  obstacles:\n    radius: [0.5, 1e6]\n", 3, "world.obstacles.radius",
      "must be in [0.001, 1000] m, got [0.5, 1e6]"},
     {"speed_huge", "world:\n  obstacles:\n    speed: [0, 1000]\n", 3, "world.obstacles.speed",
@@ -578,9 +589,9 @@ const BadCase kBadCases[] = {
     {"sensor_range_huge", "sensor:\n  range: 1e5\n", 2, "sensor.range",
      "must be in [0.01, 10000] m, got 1e5"},
     {"max_steps_two_billion", "task:\n  max_steps: 2000000000\n", 2, "task.max_steps",
-     "must be in [1, 100000], got 2000000000"},
+     "must be in [1, 100000] decisions, got 2000000000"},
     {"max_steps_beyond_int", "task:\n  max_steps: 20000000000\n", 2, "task.max_steps",
-     "integer out of range: must be in [1, 100000], got '20000000000'"},
+     "must be in [1, 100000] decisions, got 20000000000"},
     {"episodes_billion", "episodes: 1000000000\n", 1, "episodes",
      "must be in [1, 1000000], got 1000000000"},
     {"episode_physics_steps", "task:\n  max_steps: 100000\n  decision_rate: 0.5\n", 2,
@@ -992,8 +1003,9 @@ TEST_F(ScenarioTest, LocationsPointAtTheFields) {
   EXPECT_EQ(s.locations.at("task.decision_rate"), file + ":1");  // no task section at all
   EXPECT_EQ(s.error_at("world.obstacles.count", "too many to place"),
             file + ":6: world.obstacles.count: too many to place");
+  // A list item has a line of its own.
   EXPECT_EQ(s.error_at("world.obstacles.placed.0", "overlaps"),
-            file + ":7: world.obstacles.placed.0: overlaps");
+            file + ":8: world.obstacles.placed.0: overlaps");
   EXPECT_EQ(s.error_at("nowhere.at_all", "odd"), file + ": nowhere.at_all: odd");
 }
 

@@ -68,7 +68,7 @@ TEST_P(GoalSeekingPlanner, ReachesTheGoalInFreeSpace) {
 
 TEST_P(AvoidingPlanner, AvoidsAnObstacleOnTheStraightLine) {
   Scenario s = straight_line();
-  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 1.5, MotionKind::kStatic, 0, {}});
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 1.5, StaticMotion{}});
   auto planner = make_planner(section(GetParam()));
   EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
 }
@@ -77,7 +77,7 @@ TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
   Scenario s = straight_line();
   // Crosses the line x = 0 at about the time the vehicle would be there.
   s.world.obstacles.placed.push_back(
-      {Eigen::Vector3d(0, -5, 5), 1.0, MotionKind::kLinear, 0, Eigen::Vector3d(0, 1.0, 0)});
+      {Eigen::Vector3d(0, -5, 5), 1.0, LinearMotion{.velocity = Eigen::Vector3d(0, 1.0, 0)}});
   auto planner = make_planner(section(GetParam()));
   EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
 }

@@ -11,7 +11,7 @@ Obstacle sphere(const Eigen::Vector3d& c, double r, MotionKind motion = MotionKi
   Obstacle o;
   o.center = c;
   o.radius = r;
-  o.motion = motion;
+  o.motion = default_motion(motion);
   return o;
 }
 

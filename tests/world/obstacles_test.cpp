@@ -147,7 +147,7 @@ TEST_P(MotionStaysInside, OverALongRun) {
       const Eigen::Vector3d before = o.center;
       advance(o, w.bounds, 0.01);
       ASSERT_TRUE(w.bounds.contains(o.center, o.radius - 1e-9)) << "step " << step;
-      ASSERT_LE(o.velocity.norm(), o.speed + 1e-9);
+      ASSERT_LE(o.velocity.norm(), speed_of(o.motion) + 1e-9);
       travelled += (o.center - before).norm();
     }
   }
@@ -164,12 +164,12 @@ INSTANTIATE_TEST_SUITE_P(AllMotions, MotionStaysInside,
 
 TEST(Motion, OrbitKeepsItsRadiusAndSpeed) {
   WorldConfig w;
-  w.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 0.5, MotionKind::kOrbit, 1.0, {}});
+  w.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 0.5, OrbitMotion{.speed = 1.0}});
   w.obstacles.orbit_radius = 2.0;
   VehicleConfig v = fixed_goal();
   EpisodeLayout layout = make_layout(w, v, 1);
   Obstacle& o = layout.obstacles[0];
-  EXPECT_DOUBLE_EQ(o.orbit_radius, 2.0);
+  EXPECT_DOUBLE_EQ(*std::get<OrbitMotion>(o.motion).orbit_radius, 2.0);
   for (int i = 0; i < 1000; ++i) {
     advance(o, w.bounds, 0.01);
     EXPECT_NEAR((o.center - Eigen::Vector3d(0, 0, 5)).norm(), 2.0, 1e-9);
@@ -180,7 +180,7 @@ TEST(Motion, OrbitKeepsItsRadiusAndSpeed) {
 TEST(Motion, LinearReflectsOffTheWall) {
   WorldConfig w;
   w.obstacles.placed.push_back(
-      {Eigen::Vector3d(9, 0, 5), 0.5, MotionKind::kLinear, 0.0, Eigen::Vector3d(1, 0, 0)});
+      {Eigen::Vector3d(9, 0, 5), 0.5, LinearMotion{.velocity = Eigen::Vector3d(1, 0, 0)}});
   EpisodeLayout layout = make_layout(w, fixed_goal(), 1);
   Obstacle& o = layout.obstacles[0];
   for (int i = 0; i < 100; ++i) advance(o, w.bounds, 0.01);  // 1 m: hits x = 9.5 and comes back

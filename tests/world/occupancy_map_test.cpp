@@ -11,7 +11,7 @@ Obstacle sphere(const Eigen::Vector3d& c, double r) {
   Obstacle o;
   o.center = c;
   o.radius = r;
-  o.motion = MotionKind::kLinear;
+  o.motion = LinearMotion{};
   return o;
 }
 

@@ -78,9 +78,8 @@ TEST(World, ObstaclesMoveAndTheMapFollows) {
   World world(w, VehicleConfig{}, SensorConfig{});
   world.enable_distance_map(true);
   Obstacle o = sphere({0, 3.5, 2}, 1.0);
-  o.motion = MotionKind::kLinear;
+  o.motion = LinearMotion{.speed = 1.0};
   o.velocity = {0, -1, 0};
-  o.speed = 1.0;
   world.reset(layout_with({o}));
   const double before = world.map().distance({0, 0, 2});
   for (int i = 0; i < 100; ++i) world.step(Eigen::Vector3d::Zero());
