@@ -5,12 +5,12 @@
 #pragma once
 
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "agents/quadrotor.hpp"
+#include "planners/search_budget.hpp"
 #include "world/random.hpp"
 
 namespace quadplan {
@@ -47,15 +47,10 @@ class MctsTree {
     steps_ = 0;
     // Every iteration normally costs a step; the iteration cap ends a search whose every
     // branch is terminal (nothing left to simulate).
-    const auto start = std::chrono::steady_clock::now();
-    for (std::int64_t iteration = 0; steps_ < limits.budget && iteration < limits.budget;
+    SearchBudget search(limits.budget, limits.deadline_ms);
+    for (std::int64_t iteration = 0; search.allows(steps_, 1) && iteration < limits.budget;
          ++iteration) {
       iterate(rng);
-      if (limits.deadline_ms > 0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                  .count() >= limits.deadline_ms) {
-        break;
-      }
     }
   }
 

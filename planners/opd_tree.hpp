@@ -9,12 +9,12 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "agents/quadrotor.hpp"
+#include "planners/search_budget.hpp"
 
 namespace quadplan {
 
@@ -39,8 +39,7 @@ class OpdTree {
 
   // Grows the tree from `root` within `limits`: afresh, or from the subtree reuse() kept.
   void plan(const Model& root, const OpdLimits& limits) {
-    using Clock = std::chrono::steady_clock;
-    const auto start = Clock::now();
+    SearchBudget search(limits.budget, limits.deadline_ms);
     gamma_ = limits.gamma;
     steps_ = 0;
     if (!rerooted_) {
@@ -52,16 +51,11 @@ class OpdTree {
     }
     rerooted_ = false;
     nodes_.reserve(static_cast<std::size_t>(limits.budget) + 1);
-    while (steps_ + kActionCount <= limits.budget) {
+    while (search.allows(steps_, kActionCount)) {
       const int leaf = optimistic_leaf();
       if (leaf < 0) break;  // the best path is exactly known: nothing left to learn
       expand(leaf);
       backup(leaf);
-      if (limits.deadline_ms > 0 &&
-          std::chrono::duration<double, std::milli>(Clock::now() - start).count() >=
-              limits.deadline_ms) {
-        break;
-      }
     }
   }
 

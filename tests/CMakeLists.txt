@@ -25,6 +25,7 @@ quadplan_test(agents_interval_model_test agents/interval_model_test.cpp quadplan
 quadplan_test(planners_planners_test planners/planners_test.cpp quadplan_planners)
 quadplan_test(planners_opd_tree_test planners/opd_tree_test.cpp quadplan_planners)
 quadplan_test(planners_mcts_tree_test planners/mcts_tree_test.cpp quadplan_planners)
+quadplan_test(planners_search_budget_test planners/search_budget_test.cpp quadplan_planners)
 quadplan_test(planners_friction_estimator_test planners/friction_estimator_test.cpp quadplan_planners)
 quadplan_test(tools_runner_test tools/runner_test.cpp quadplan_app)
 quadplan_test(tools_cli_test tools/cli_test.cpp quadplan_app)
