@@ -10,8 +10,9 @@ add_library(quadplan_planners
   uniform.cpp)
 target_link_libraries(quadplan_planners PUBLIC quadplan_agents)
 
-# What training reads back, without libtorch: built always, so the fuzzers and tests reach it.
-add_library(quadplan_learning_files learning/checkpoint_file.cpp)
+# The files training writes and reads back, without libtorch: built always, so the fuzzers and
+# tests reach them.
+add_library(quadplan_learning_files learning/checkpoint_file.cpp learning/checked_write.cpp)
 target_link_libraries(quadplan_learning_files PUBLIC quadplan_agents nlohmann_json::nlohmann_json)
 
 if(QUADPLAN_LEARNING)

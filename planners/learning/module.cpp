@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "planners/learning/checked_write.hpp"
 #include "planners/learning/checkpoint_file.hpp"
 #include "planners/learning/training.hpp"
 #include "world/random.hpp"

@@ -93,12 +93,6 @@ inline constexpr int kMaxLatent = 512;
 inline constexpr int kMaxCells = 32;  // azimuth or elevation cells (cnn)
 inline constexpr std::uintmax_t kMaxModelBytes = 256u << 20;
 
-// Writes `bytes` to `temp` (open, write, fsync, close), then renames it to `path`. On failure
-// removes `temp` if it created it and throws std::runtime_error("PATH: cannot write: REASON")
-// with the errno reason. `temp` must be on the same file system as `path`.
-void write_file_checked(const std::filesystem::path& path, const std::string& bytes,
-                        const std::filesystem::path& temp);
-
 // The model file's bytes (serialised in memory: a full disk is a write error, never an exception
 // from inside torch's file writer).
 std::string model_bytes(const Model& model);
