@@ -13,7 +13,6 @@
 #include "agents/scenario_limits.hpp"
 
 namespace quadplan {
-namespace {
 
 std::string trim(const std::string& text) {
   const auto begin = text.find_first_not_of(" \t");
@@ -21,6 +20,8 @@ std::string trim(const std::string& text) {
   const auto end = text.find_last_not_of(" \t");
   return text.substr(begin, end - begin + 1);
 }
+
+namespace {
 
 // The 1-based line and column of byte `offset` of `text`.
 std::pair<int, int> line_and_column(const std::string& text, std::size_t offset) {

@@ -16,6 +16,9 @@ YAML::Node read_document(const std::string& file);
 void apply_override(YAML::Node& document, const std::string& text,
                     std::map<std::string, std::string>& paths);
 
+// `text` without its leading and trailing spaces and tabs.
+std::string trim(const std::string& text);
+
 // The nesting depth of `root` (maps and lists), and the line where it is deepest.
 int nesting_depth(const YAML::Node& root, int& deepest_line);
 // The message for a document nested deeper than the limit.

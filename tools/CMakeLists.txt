@@ -2,6 +2,7 @@
 add_library(quadplan_app
   runner.cpp
   outputs.cpp
+  result_table.cpp
   output_folder.cpp
   signal_cleanup.cpp
   run_record.cpp

@@ -14,10 +14,12 @@
 #include <thread>
 
 #include "agents/scenario.hpp"
+#include "agents/scenario_text.hpp"
 #include "planners/registry.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
+#include "tools/result_table.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 
@@ -40,13 +42,6 @@ struct BenchPoint {
   Scenario scenario;   // loaded with the --set overrides and this value
   std::vector<PlannerResult> results;
 };
-
-std::string trim(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t");
-  if (begin == std::string::npos) return "";
-  const auto end = text.find_last_not_of(" \t");
-  return text.substr(begin, end - begin + 1);
-}
 
 // Splits at commas outside brackets, braces and quotes; throws (with `bad`) when they do not
 // balance.
@@ -167,37 +162,23 @@ PlannerResult run_planner(const Scenario& point, const ConfigNode& section, cons
   result.kind = planner_kind(scenario);
   result.summary = summarize(episodes, wall);
   write_run_contents(folder / result.label, scenario, episodes, result.summary, threads);
-  result.entry = {
-      {"label", result.label}, {"kind", result.kind}, {"parameters", to_json(resolved_planner_section(section))}};
+  result.entry = {{"label", result.label},
+                  {"kind", result.kind},
+                  {"parameters", to_json(resolved_planner_section(section))}};
   result.entry.update(summary_json(scenario, result.summary, threads));
   return result;
 }
 
 // ---- reporting ------------------------------------------------------------------------------
 
-// A table cell: a '|' in a label would end the cell.
-std::string cell(const std::string& text) {
-  std::string out;
-  for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
-
 std::string planner_table(const std::vector<PlannerResult>& results) {
-  std::ostringstream out;
-  out << "| label | kind | success | 95% CI | collisions | out of bounds | time limits | "
-         "mean decision (ms) | p99 decision (ms) | mean path length (m) | mean steps |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const PlannerResult& r : results) {
-    const Summary& s = r.summary;
-    char numbers[256];
-    std::snprintf(numbers, sizeof numbers,
-                  " %.3f | %.3f-%.3f | %d | %d | %d | %.3f | %.3f | %.2f | %.1f |\n",
-                  s.success_fraction, s.success_ci95_low, s.success_ci95_high, s.collisions,
-                  s.out_of_bounds, s.timeouts, s.mean_decision_time_s * 1e3,
-                  s.p99_decision_time_s * 1e3, s.mean_path_length, s.mean_steps);
-    out << "| " << cell(r.label) << " | " << cell(r.kind) << " |" << numbers;
-  }
-  return out.str();
+  using C = ResultColumn;
+  std::vector<ResultRow> rows;
+  for (const PlannerResult& r : results) rows.push_back({{r.label, r.kind}, r.summary});
+  return result_table({"label", "kind"},
+                      {C::kSuccess, C::kSuccessCi, C::kCollisions, C::kOutOfBounds, C::kTimeLimits,
+                       C::kMeanDecision, C::kP99Decision, C::kPathLength, C::kMeanSteps},
+                      rows);
 }
 
 // Rows: planners; columns: swept values; cells: success fraction. A sweep may change the
@@ -213,12 +194,12 @@ std::string success_table(const std::vector<BenchPoint>& points) {
   }
   std::ostringstream out;
   out << "| label |";
-  for (const BenchPoint& p : points) out << ' ' << cell(p.folder) << " |";
+  for (const BenchPoint& p : points) out << ' ' << table_cell(p.folder) << " |";
   out << "\n|---|";
   for (std::size_t i = 0; i < points.size(); ++i) out << "---|";
   out << '\n';
   for (const std::string& label : labels) {
-    out << "| " << cell(label) << " |";
+    out << "| " << table_cell(label) << " |";
     for (const BenchPoint& p : points) {
       const auto found = std::find_if(p.results.begin(), p.results.end(),
                                       [&](const PlannerResult& r) { return r.label == label; });

@@ -180,20 +180,4 @@ void write_run_contents(const fs::path& folder, const Scenario& scenario,
   write_file(folder / "scenario.yaml", resolved_yaml(with_resolved_planners(scenario)));
 }
 
-std::string summary_table(const Scenario& scenario, const Summary& s) {
-  std::ostringstream out;
-  char line[512];
-  out << "| scenario | planner | episodes | success | 95% CI | collision | out of bounds | "
-         "time limit | mean decision (ms) | p99 decision (ms) | mean steps | wall (s) |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::snprintf(line, sizeof line,
-                "| %s | %s | %d | %.3f | %.3f-%.3f | %d | %d | %d | %.3f | %.3f | %.1f | %.2f |\n",
-                scenario.name.c_str(), planner_kind(scenario).c_str(), s.episodes,
-                s.success_fraction, s.success_ci95_low, s.success_ci95_high, s.collisions,
-                s.out_of_bounds, s.timeouts, s.mean_decision_time_s * 1e3,
-                s.p99_decision_time_s * 1e3, s.mean_steps, s.wall_time_s);
-  out << line;
-  return out.str();
-}
-
 }  // namespace quadplan

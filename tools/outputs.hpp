@@ -39,7 +39,4 @@ void write_run_contents(const std::filesystem::path& folder, const Scenario& sce
                         const std::vector<EpisodeResult>& episodes, const Summary& summary,
                         int threads);
 
-// The summary as an aligned text table, for the terminal.
-std::string summary_table(const Scenario& scenario, const Summary& summary);
-
 }  // namespace quadplan

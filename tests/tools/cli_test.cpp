@@ -29,6 +29,13 @@ TEST_F(Cli, RunWritesEveryOutput) {
   const Result r = quadplan("run " + tiny() + " --out " + out.string() + " --threads 2");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("| tiny |"), std::string::npos) << r.out;
+  // The columns bench's table shares (tools/result_table.cpp), named as there.
+  EXPECT_NE(r.out.find("| scenario | planner | episodes | success | 95% CI | collisions | out of "
+                       "bounds | time limits | mean decision (ms) | p99 decision (ms) | mean "
+                       "steps | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+                       "| tiny | hover | 2 | "),
+            std::string::npos)
+      << r.out;
   std::ifstream summary_file(out / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(summary_file);
   for (const char* key :
