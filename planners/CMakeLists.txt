@@ -1,5 +1,6 @@
 add_library(quadplan_planners
   registry.cpp
+  learned_params.cpp
   model_view.cpp
   friction_estimator.cpp
   opd.cpp

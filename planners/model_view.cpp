@@ -16,13 +16,6 @@ void ModelOptions::visit(FieldVisitor& v) {
            "vehicle.friction's range); the same when the friction is fixed");
 }
 
-ModelOptions read_model_options(const ConfigNode& section) {
-  ModelOptions options;
-  ReadFields reader(section);
-  options.visit(reader);
-  return options;
-}
-
 PlanningModel ModelView::root(const Observation& observation) {
   const PlanningContext& given = *observation.planning;
   const Eigen::Vector3d& p = observation.vehicle.position;

@@ -19,9 +19,6 @@ struct ModelOptions {
 // `clearance` alone, for planners that estimate the friction themselves (robust).
 void visit_clearance(FieldVisitor& v, ClearanceSource& clearance);
 
-// Reads `clearance` and `friction`, the fields every model-based planner shares.
-ModelOptions read_model_options(const ConfigNode& section);
-
 class ModelView {
  public:
   explicit ModelView(const ModelOptions& options) : options_(options) {}

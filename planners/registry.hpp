@@ -56,10 +56,16 @@ PlannerKind uniform_planner();
 PlannerKind opd_planner();
 PlannerKind mcts_planner();
 PlannerKind robust_planner();
+// The learned kinds (planners/learned_params.cpp): parameters declared here, planners built by
+// the learning module.
+PlannerKind dqn_planner();
+PlannerKind ppo_planner();
+PlannerKind hybrid_planner();
 
 // The learned planners (dqn, ppo, hybrid) live in planners/learning/, a module that links
 // libtorch and is loaded only when one is asked for: the application installs the factory that
-// loads it. Without one, those kinds are an InputError naming the section.
+// loads it, and the module reads the section through planners/learned_params.hpp. Without a
+// factory, those kinds are an InputError naming the section.
 using PlannerFactory = std::unique_ptr<Planner> (*)(const ConfigNode& section);
 void set_learned_planner_factory(PlannerFactory factory);
 

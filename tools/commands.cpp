@@ -87,7 +87,6 @@ int command_validate(const RunArgs& args) {
 std::string planner_reference() {
   std::string text;
   for (const PlannerKind& row : planner_registry()) {
-    if (row.needs_learning_module) continue;
     std::string doc = row.doc;
     doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
     text += "### `" + row.kind + "`\n\n" + doc + ".\n\n";

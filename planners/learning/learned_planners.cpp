@@ -1,42 +1,37 @@
 // The planners that act with a trained network: dqn and ppo (greedy on the network's output),
 // and hybrid (a uniform look-ahead on the planning model whose leaves the network values).
-#include <filesystem>
+#include <set>
 
+#include "planners/learned_params.hpp"
 #include "planners/learning/learning.hpp"
 #include "planners/learning/networks.hpp"
 #include "planners/model_view.hpp"
 #include "world/occupancy_map.hpp"
 
 namespace quadplan::learning {
-namespace fs = std::filesystem;
 namespace {
 
-// The `model` field: the file, and where it was named for later messages.
+// The model file of the `model` field, and where it was named for later messages.
 struct LoadedModel {
   Model model;
   std::string path;
   std::string location;  // FILE:LINE of the field, for later messages
 };
 
-LoadedModel read_model(const ConfigNode& section, const std::set<std::string>& algos) {
-  if (!section.has("model")) section.fail("missing field `model` (path of a trained model file)");
-  const ConfigNode field = section.child("model");
-  fs::path path(field.as_string());
-  // A path in the file is relative to the file; one given with --set, to the working folder.
-  if (path.is_relative() && !field.from_command_line()) {
-    path = fs::path(section.file()).parent_path() / path;
-  }
+// `kind` the planner's, `algos` the algorithms whose models it takes.
+LoadedModel load(const ModelFile& file, const std::set<std::string>& algos,
+                 const std::string& kind) {
   LoadedModel loaded;
-  loaded.path = path.lexically_normal().string();
-  loaded.location = field.location();
+  loaded.path = file.path;
+  loaded.location = file.field ? file.field->location() : "";
   try {
     loaded.model = load_model(loaded.path);
   } catch (const InputError& e) {
-    field.fail(e.what());
+    file.fail(e.what());
   }
   if (algos.count(loaded.model.spec.algo) == 0) {
-    field.fail(loaded.path + " holds a " + describe(loaded.model.spec) + ", not a " +
-               section.string("kind", "") + " model");
+    file.fail(loaded.path + " holds a " + describe(loaded.model.spec) + ", not a " + kind +
+              " model");
   }
   return loaded;
 }
@@ -74,12 +69,6 @@ class GreedyNetworkPlanner final : public NetworkPlanner {
   EncodedObservation row_;
 };
 
-struct HybridParams {
-  int depth = 2;       // decisions expanded on the planning model before the network's value
-  double gamma = 0.0;  // discount per decision; 0: the one the model was trained with
-  ModelOptions model;  // clearance source, friction knowledge
-};
-
 // Uniform look-ahead to `depth` on the exact planning model (rewards, collisions, the goal), then
 // every surviving leaf valued by the network in one batch: max Q for a dqn model, the critic's V
 // for a ppo model. The search keeps the near future exact; the network supplies the far one that
@@ -87,7 +76,7 @@ struct HybridParams {
 class HybridPlanner final : public NetworkPlanner {
  public:
   HybridPlanner(LoadedModel loaded, const HybridParams& params)
-      : NetworkPlanner(std::move(loaded)), params_(params), view_(params.model) {
+      : NetworkPlanner(std::move(loaded)), params_(params), view_(params.options) {
     if (params_.gamma == 0.0) params_.gamma = loaded_.model.spec.gamma;
     directions_ = sphere_directions(loaded_.model.spec.rays);
   }
@@ -129,7 +118,7 @@ class HybridPlanner final : public NetworkPlanner {
     }
     return static_cast<int>(std::max_element(best.begin(), best.end()) - best.begin());
   }
-  ClearanceSource clearance_source() const override { return params_.model.clearance; }
+  ClearanceSource clearance_source() const override { return params_.options.clearance; }
   std::int64_t model_steps() const override { return steps_; }
 
  private:
@@ -222,18 +211,11 @@ std::unique_ptr<Planner> make_learned_planner(const ConfigNode& section) {
   torch::set_num_threads(1);
   const std::string kind = section.string("kind", "");
   if (kind == "hybrid") {
-    LoadedModel loaded = read_model(section, {"dqn", "ppo"});
-    HybridParams params;
-    params.depth = section.positive_int("depth", params.depth);
-    if (params.depth > 4) section.child("depth").fail("at most 4 (7^depth leaves per decision)");
-    params.gamma = section.number("gamma", params.gamma);
-    if (section.has("gamma") && !(params.gamma > 0.0 && params.gamma < 1.0)) {
-      section.child("gamma").fail("must be in (0, 1)");
-    }
-    params.model = read_model_options(section);
-    return std::make_unique<HybridPlanner>(std::move(loaded), params);
+    const HybridParams params = read_hybrid_params(section);
+    return std::make_unique<HybridPlanner>(load(params.model, {"dqn", "ppo"}, kind), params);
   }
-  return std::make_unique<GreedyNetworkPlanner>(read_model(section, {kind}));
+  return std::make_unique<GreedyNetworkPlanner>(
+      load(read_network_params(section).model, {kind}, kind));
 }
 
 }  // namespace quadplan::learning

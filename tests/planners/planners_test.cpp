@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <filesystem>
+#include <functional>
 
 #include "planners/registry.hpp"
 
@@ -172,14 +174,16 @@ TEST(Registry, ListsTheKinds) {
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "uniform"), kinds.end());
 }
 
-// Each declared kind writes every parameter it declares, and what it writes reads back as the
-// same section: the run folder's scenario.yaml repeats the run.
+// Each kind writes every parameter it declares, and what it writes reads back as the same
+// section: the run folder's scenario.yaml repeats the run. The learned kinds too: resolving
+// their sections needs neither the learning module nor the model file.
 TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
   for (const PlannerKind& row : planner_registry()) {
-    if (row.needs_learning_module) continue;
     SCOPED_TRACE(row.kind);
     EXPECT_FALSE(row.doc.empty());
-    const YAML::Node resolved = resolved_planner_section(section("{kind: " + row.kind + "}"));
+    const std::string model = row.needs_learning_module ? ", model: m.pt" : "";
+    const YAML::Node resolved =
+        resolved_planner_section(section("{kind: " + row.kind + model + "}"));
     EXPECT_EQ(resolved["kind"].as<std::string>(), row.kind);
     const std::vector<FieldDoc> parameters = row.parameters();
     EXPECT_EQ(resolved.size(), parameters.size() + 1);
@@ -190,6 +194,20 @@ TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
     const YAML::Node again = resolved_planner_section(
         ConfigNode::root(YAML::Load(YAML::Dump(resolved)), "resolved.yaml"));
     EXPECT_EQ(YAML::Dump(again), YAML::Dump(resolved));
+  }
+}
+
+// Each (section, part of the message): `read` throws an InputError with that message.
+void expect_messages(const std::vector<std::pair<std::string, std::string>>& cases,
+                     const std::function<void(const ConfigNode&)>& read) {
+  for (const auto& [text, expected] : cases) {
+    try {
+      read(section(text));
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
+          << text << ": " << e.what();
+    }
   }
 }
 
@@ -206,15 +224,25 @@ TEST(Registry, ParametersOutsideTheirRangeNameTheFieldAndTheRange) {
       {"{kind: robust, theta_min: 0.6, theta_max: 0.5}", "theta_max: must be >= theta_min"},
       {"{kind: robust, friction: true}", "friction: unknown key"},
   };
-  for (const auto& [text, expected] : cases) {
-    try {
-      make_planner(section(text));
-      ADD_FAILURE() << text;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
-          << text << ": " << e.what();
-    }
-  }
+  expect_messages(cases, [](const ConfigNode& s) { make_planner(s); });
+}
+
+// The learned kinds' parameters are checked without the learning module (which this binary has
+// not): resolved_planner_section reads them as make_planner does before it loads the module.
+TEST(Registry, LearnedParametersAreCheckedWithoutTheModule) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{kind: hybrid, model: m.pt, depth: 5}", "depth: must be in [1, 4] decisions, got 5"},
+      {"{kind: hybrid, model: m.pt, gamma: 1}", "gamma: must be in [0, 1), got 1"},
+      {"{kind: hybrid, model: m.pt, clearance: octree}", "clearance: must be one of spheres, map"},
+      {"{kind: hybrid, depth: 2}", "test.yaml:1: missing field `model`"},
+      {"{kind: dqn, model: m.pt, depth: 2}", "test.yaml:1: depth: unknown key"},
+      {"{kind: ppo, model: [1]}", "model: expected a string"},
+  };
+  expect_messages(cases, [](const ConfigNode& s) { resolved_planner_section(s); });
+  const YAML::Node hybrid = resolved_planner_section(section("{kind: hybrid, model: m.pt}"));
+  EXPECT_EQ(hybrid["depth"].as<std::string>(), "2");
+  EXPECT_EQ(hybrid["gamma"].as<std::string>(), "0");
+  EXPECT_EQ(hybrid["model"].as<std::string>(), std::filesystem::absolute("m.pt").string());
 }
 
 TEST(Registry, LearnedKindWithoutModuleNamesTheSection) {

@@ -49,7 +49,9 @@ TEST_F(Replay, TheRunFoldersScenarioRepeatsTheRunForEveryPlannerKind) {
        {"theta_min: [0.1, 0.1, 0.1]", "lambda: 1e-06", "delta: 0.9", "mode: robust"}},
       {"{kind: dqn, model: " + models + "dqn-mlp.pt}", {"model: " + models + "dqn-mlp.pt"}},
       {"{kind: ppo, model: " + models + "ppo-cnn.pt}", {"model: " + models + "ppo-cnn.pt"}},
-      {"{kind: hybrid, depth: 1, model: " + models + "dqn-mlp.pt}", {"depth: 1"}},
+      {"{kind: hybrid, depth: 1, model: " + models + "dqn-mlp.pt}",
+       {"model: " + models + "dqn-mlp.pt", "depth: 1", "gamma: 0", "clearance: spheres",
+        "friction: nominal"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.section);
@@ -77,6 +79,11 @@ TEST_F(Replay, AParameterAPlannerDoesNotDeclareIsAnError) {
                           "/tests/data/tiny.yaml --set 'planner={kind: robust, friction: true}'");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("planner.friction: unknown key"), std::string::npos) << r.out;
+  const auto learned = quadplan(
+      "validate " + kSource + "/tests/data/tiny.yaml --set 'planner={kind: dqn, model: " + kSource +
+      "/scenarios/models/dqn-mlp.pt, depth: 2}'");
+  EXPECT_EQ(learned.status, 2) << learned.out;
+  EXPECT_NE(learned.out.find("planner.depth: unknown key"), std::string::npos) << learned.out;
 }
 
 // scenarios/README.md's planner tables are `quadplan schema --markdown`, as committed.
