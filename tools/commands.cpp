@@ -14,6 +14,7 @@
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
+#include "tools/result_table.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"
@@ -86,7 +87,6 @@ int command_validate(const RunArgs& args) {
 std::string planner_reference() {
   std::string text;
   for (const PlannerKind& row : planner_registry()) {
-    if (row.needs_learning_module) continue;
     std::string doc = row.doc;
     doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
     text += "### `" + row.kind + "`\n\n" + doc + ".\n\n";
