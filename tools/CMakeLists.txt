@@ -10,6 +10,7 @@ add_library(quadplan_app
   bench_command.cpp
   render_command.cpp
   run_folder_reader.cpp
+  schema_command.cpp
   learning_loader.cpp
   train_command.cpp
   commands.cpp)

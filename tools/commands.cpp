@@ -17,6 +17,7 @@
 #include "tools/result_table.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
+#include "tools/schema_command.hpp"
 #include "tools/signal_cleanup.hpp"
 #include "tools/train_command.hpp"
 
@@ -84,27 +85,6 @@ int command_validate(const RunArgs& args) {
 }
 
 // The planner parameter tables of scenarios/README.md, from the declarations (a test compares).
-std::string planner_reference() {
-  std::string text;
-  for (const PlannerKind& row : planner_registry()) {
-    std::string doc = row.doc;
-    doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
-    text += "### `" + row.kind + "`\n\n" + doc + ".\n\n";
-    const std::vector<FieldDoc> fields = row.parameters();
-    if (fields.empty()) {
-      text += "No parameters.\n\n";
-      continue;
-    }
-    text += "| field | default | unit | range | meaning |\n|---|---|---|---|---|\n";
-    for (const FieldDoc& f : fields) {
-      text += "| `" + f.name + "` | `" + f.default_text + "` | " + f.unit + " | " + f.range +
-              " | " + f.doc + " |\n";
-    }
-    text += "\n";
-  }
-  return text;
-}
-
 }  // namespace
 
 int main_command(int argc, char** argv) {
@@ -131,9 +111,12 @@ int main_command(int argc, char** argv) {
   validate->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
 
   bool markdown = false;
+  std::string schema_part = "fields";
   CLI::App* schema = app.add_subcommand(
-      "schema", "print the declared planner parameters (the tables of scenarios/README.md)");
+      "schema", "print the declared scenario fields and planner parameters (scenarios/README.md)");
   schema->add_flag("--markdown", markdown, "as markdown tables (the only format so far)");
+  schema->add_option("--part", schema_part, "fields (the scenario sections) or planners")
+      ->check(CLI::IsMember({"fields", "planners"}));
 
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
@@ -160,7 +143,7 @@ int main_command(int argc, char** argv) {
     if (run->parsed()) return command_run(args);
     if (validate->parsed()) return command_validate(args);
     if (schema->parsed()) {
-      std::cout << planner_reference();
+      std::cout << markdown_reference(schema_part);
       return 0;
     }
     if (bench->parsed()) return command_bench(bench_args);
