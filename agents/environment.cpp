@@ -88,6 +88,7 @@ StepResult Environment::step(int action) {
       outcome_ = Outcome::kReached;
     }
     result.min_clearance = std::min(result.min_clearance, world_->clearance());
+    if (physics_observer_) physics_observer_(*world_);
   }
   ++observation_.step;
   if (outcome_ == Outcome::kRunning && observation_.step >= task_.max_steps) {

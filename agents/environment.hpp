@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -71,6 +72,11 @@ class Environment {
   const Observation& observation() const { return observation_; }
   // Planners that plan on the distance map need it refreshed every decision.
   void set_clearance_source(ClearanceSource source);
+  // Called inside step() after every physics step, once the episode-end rules have judged it,
+  // with the world as it is then (render --frames physics draws each one). Empty (the default):
+  // nothing is called.
+  using PhysicsObserver = std::function<void(const World&)>;
+  void set_physics_observer(PhysicsObserver observer) { physics_observer_ = std::move(observer); }
   int physics_steps_per_decision() const { return physics_steps_; }
   double decision_period() const { return period_; }
   int feature_size() const;
@@ -91,6 +97,7 @@ class Environment {
   PlanningContext context_;
   Observation observation_;
   std::vector<double> ranges_;
+  PhysicsObserver physics_observer_;
 };
 
 }  // namespace quadplan

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 namespace quadplan {
 namespace {
 
@@ -128,6 +130,37 @@ TEST(Environment, SameSeedSameEpisode) {
   for (std::size_t i = 0; i < 10; ++i) {
     EXPECT_EQ(a.observation().obstacles[i].center, b.observation().obstacles[i].center);
   }
+}
+
+TEST(Environment, PhysicsObserverSeesEveryPhysicsStepUntilTheEpisodeEnds) {
+  Scenario s = open_space();
+  s.vehicle.start = {0, 0, 0.305};  // 5 mm above the floor (radius 0.3)
+  Environment env(s);
+  std::vector<Eigen::Vector3d> seen;
+  std::vector<double> times;
+  env.set_physics_observer([&](const World& world) {
+    seen.push_back(world.vehicle().position);
+    times.push_back(world.time());
+  });
+  env.reset(1);
+  ASSERT_EQ(env.physics_steps_per_decision(), 20);
+  env.step(kPlusX);
+  ASSERT_EQ(seen.size(), 20u);
+  EXPECT_EQ(seen.back(), env.observation().vehicle.position);
+  EXPECT_NEAR(times.front(), 0.01, 1e-12);
+  EXPECT_NEAR(times.back(), 0.2, 1e-12);
+  // Down through the floor: the episode ends mid-decision, and so do the calls.
+  const StepResult r = env.step(kMinusZ);
+  EXPECT_EQ(r.outcome, Outcome::kOutOfBounds);
+  EXPECT_GT(seen.size(), 21u);
+  EXPECT_LT(seen.size(), 40u);
+  EXPECT_EQ(seen.back(), env.observation().vehicle.position);
+  // Unset: no more calls.
+  const std::size_t before = seen.size();
+  env.set_physics_observer({});
+  env.reset(1);
+  env.step(kPlusX);
+  EXPECT_EQ(seen.size(), before);
 }
 
 }  // namespace
