@@ -8,6 +8,7 @@ add_library(quadplan_app
   progress.cpp
   bench_command.cpp
   render_command.cpp
+  run_folder.cpp
   run_folder_reader.cpp
   learning_loader.cpp
   train_command.cpp

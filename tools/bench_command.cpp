@@ -18,6 +18,7 @@
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
+#include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 

@@ -14,6 +14,7 @@
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
+#include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"

@@ -1,12 +1,10 @@
-// Writing results: a run's summary.json, episodes.jsonl, trajectories/*.csv and scenario.yaml,
-// alone (`quadplan run`) or as one folder of many (`quadplan bench`), into the temporary folder
-// of an OutputFolder (tools/output_folder.hpp).
+// What the commands' outputs share beyond the run folder (tools/run_folder.hpp): files written
+// whole or not at all, JSON text, the resolved planner sections, the terminal's summary table.
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "agents/scenario.hpp"
 #include "tools/runner.hpp"
@@ -23,21 +21,12 @@ std::string planner_kind(const Scenario& scenario);
 // text, anything else stays a string.
 nlohmann::json to_json(const YAML::Node& node);
 
-nlohmann::json summary_json(const Scenario& scenario, const Summary& summary, int threads);
-nlohmann::json episode_json(const EpisodeResult& episode);
-
 // Writes `text` to a new file `path`; throws std::runtime_error naming the path and the reason
 // (no space, no permission, ...) when it cannot, leaving no partial file.
 void write_file(const std::filesystem::path& path, const std::string& text);
 
 // JSON text; strings that are not UTF-8 (file names may be anything) get U+FFFD, not an error.
 std::string json_text(const nlohmann::json& json, int indent = -1);
-
-// One run's files (summary.json, episodes.jsonl, trajectories/, scenario.yaml) into `folder`,
-// whose parent must exist.
-void write_run_contents(const std::filesystem::path& folder, const Scenario& scenario,
-                        const std::vector<EpisodeResult>& episodes, const Summary& summary,
-                        int threads);
 
 // The summary as an aligned text table, for the terminal.
 std::string summary_table(const Scenario& scenario, const Summary& summary);

@@ -21,6 +21,7 @@
 #include "render/video_writer.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/progress.hpp"
+#include "tools/run_folder.hpp"
 #include "world/obstacles.hpp"
 #include "world/world.hpp"
 

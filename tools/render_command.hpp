@@ -12,7 +12,6 @@
 #include "agents/scenario.hpp"
 #include "render/scene.hpp"
 #include "render/scene_renderer.hpp"
-#include "tools/run_folder_reader.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan {

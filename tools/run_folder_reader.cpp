@@ -1,11 +1,14 @@
-#include "tools/run_folder_reader.hpp"
+// The run folder's reader; its names and its writer are in run_folder.cpp.
+#include "tools/run_folder.hpp"
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -14,11 +17,8 @@
 
 namespace quadplan {
 namespace fs = std::filesystem;
+using namespace run_folder;
 namespace {
-
-// --- Reading a run folder -------------------------------------------------------------------
-// Everything here is input: what is read stays bounded by what the run's scenario.yaml says the
-// files hold (episodes, task.max_steps, obstacles), whatever the files themselves contain.
 
 [[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
   throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
@@ -105,6 +105,27 @@ Eigen::Vector3d vector_field(const nlohmann::json& j, const char* key, const fs:
   return x;
 }
 
+double number_field(const nlohmann::json& j, const char* key, const fs::path& file, int line) {
+  const nlohmann::json& v = field(j, key, file, line);
+  if (!v.is_number()) bad(file, line, std::string(key) + ": expected a number, got " + v.dump());
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) bad(file, line, std::string(key) + ": expected a finite number");
+  return x;
+}
+
+// The writer's 16 hex digits.
+std::uint64_t hash_field(const nlohmann::json& j, const char* key, const fs::path& file, int line) {
+  const nlohmann::json& v = field(j, key, file, line);
+  const std::string* text = v.is_string() ? v.get_ptr<const std::string*>() : nullptr;
+  std::uint64_t x = 0;
+  if (text != nullptr && text->size() == 16) {
+    const char* end = text->data() + text->size();
+    const auto [stop, error] = std::from_chars(text->data(), end, x, 16);
+    if (error == std::errc() && stop == end) return x;
+  }
+  bad(file, line, std::string(key) + ": expected 16 hexadecimal digits, got " + v.dump());
+}
+
 // A whole number in [lo, hi]; `hi_is` says where the upper bound comes from.
 long long integer_field(const nlohmann::json& j, const char* key, const fs::path& file, int line,
                         long long lo, long long hi, const std::string& hi_is) {
@@ -127,7 +148,7 @@ long long integer_field(const nlohmann::json& j, const char* key, const fs::path
 }
 
 std::uint64_t seed_field(const nlohmann::json& j, const fs::path& file, int line) {
-  const nlohmann::json& v = field(j, "seed", file, line);
+  const nlohmann::json& v = field(j, episode_key::kSeed, file, line);
   if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0)) {
     bad(file, line, "seed: expected a whole number >= 0, got " + v.dump());
   }
@@ -196,31 +217,33 @@ int action_index(const std::string& name) {
 
 EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohmann::json& j,
                            int line) {
-  const fs::path jsonl = dir / "episodes.jsonl";
+  namespace key = episode_key;
+  const fs::path jsonl = dir / kEpisodesFile;
   const std::string where = jsonl.filename().string() + ":" + std::to_string(line);
   EpisodeResult e;
-  e.index =
-      static_cast<int>(integer_field(j, "index", jsonl, line, 0, s.episodes - 1,
-                                     "episodes in scenario.yaml is " + std::to_string(s.episodes)));
+  e.index = static_cast<int>(integer_field(
+      j, key::kIndex, jsonl, line, 0, s.episodes - 1,
+      std::string("episodes in ") + kScenarioFile + " is " + std::to_string(s.episodes)));
   e.seed = seed_field(j, jsonl, line);
-  e.steps = static_cast<int>(integer_field(j, "steps", jsonl, line, 0, s.task.max_steps,
-                                           "task.max_steps in scenario.yaml"));
-  e.start = vector_field(j, "start", jsonl, line);
-  e.goal = vector_field(j, "goal", jsonl, line);
-  const nlohmann::json& outcome = field(j, "outcome", jsonl, line);
+  e.steps = static_cast<int>(integer_field(j, key::kSteps, jsonl, line, 0, s.task.max_steps,
+                                           std::string("task.max_steps in ") + kScenarioFile));
+  e.start = vector_field(j, key::kStart, jsonl, line);
+  e.goal = vector_field(j, key::kGoal, jsonl, line);
+  const nlohmann::json& outcome = field(j, key::kOutcome, jsonl, line);
   e.outcome = Outcome::kRunning;
   for (Outcome o :
        {Outcome::kReached, Outcome::kCollision, Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
     if (outcome.is_string() && outcome.get<std::string>() == outcome_name(o)) e.outcome = o;
   }
   if (e.outcome == Outcome::kRunning) bad(jsonl, line, "outcome: unknown " + outcome.dump());
-  char name[32];
-  std::snprintf(name, sizeof name, "episode-%04d", e.index);
+  e.episode_return = number_field(j, key::kReturn, jsonl, line);
+  e.path_length = number_field(j, key::kPathLength, jsonl, line);
+  e.min_clearance = number_field(j, key::kMinClearance, jsonl, line);
+  e.trajectory_hash = hash_field(j, key::kTrajectoryHash, jsonl, line);
 
   // steps <= task.max_steps, so the row counts (and the files' sizes) are bounded.
   const std::uintmax_t decisions = static_cast<std::uintmax_t>(e.steps) + 1;
-  const Csv t(dir / "trajectories" / (std::string(name) + ".csv"),
-              "step,time,x,y,z,vx,vy,vz,action,reward,clearance", decisions,
+  const Csv t(dir / trajectory_file(e.index), kTrajectoryHeader, decisions,
               std::to_string(decisions) + " rows (steps + 1 in " + where + ")");
   if (t.rows.size() != decisions) {
     bad(t.file, 0,
@@ -234,10 +257,15 @@ EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohman
     row.time = t.number(r, 1);
     row.position = {t.number(r, 2), t.number(r, 3), t.number(r, 4)};
     row.velocity = {t.number(r, 5), t.number(r, 6), t.number(r, 7)};
+    // The last row is the final state: no action there, hence no reward or clearance.
     const bool last = r + 1 == t.rows.size();
     row.action = last ? -1 : action_index(t.rows[r][8]);
     if (!last && row.action < 0) {
       bad(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
+    }
+    if (!last) {
+      row.reward = t.number(r, 9);
+      row.clearance = t.number(r, 10);
     }
     e.trajectory.push_back(row);
   }
@@ -249,8 +277,7 @@ EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohman
   const std::string rows_are = std::to_string(expected) + " rows (a row for each of the " +
                                std::to_string(n) + " obstacles of scenario.yaml at each of the " +
                                std::to_string(decisions) + " decisions)";
-  const Csv o(dir / "trajectories" / (std::string(name) + "-obstacles.csv"),
-              "step,time,obstacle,x,y,z,radius", expected, rows_are);
+  const Csv o(dir / obstacles_file(e.index), kObstaclesHeader, expected, rows_are);
   if (o.rows.size() != expected) {
     bad(o.file, 0, "expected " + rows_are + ", got " + std::to_string(o.rows.size()));
   }
@@ -278,7 +305,7 @@ Scenario load_run_scenario(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) {
     throw InputError(dir.string() + ": --from: no such folder (a quadplan run --out folder)");
   }
-  const fs::path file = dir / "scenario.yaml";
+  const fs::path file = dir / kScenarioFile;
   if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing (is this a quadplan run folder?)");
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec) bad(file, 0, "cannot read: " + ec.message());
@@ -293,7 +320,7 @@ Scenario load_run_scenario(const fs::path& dir) {
 std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vector<int>& indices) {
   // scenario.yaml bounds everything else: episodes, steps per episode, obstacles.
   const Scenario scenario = load_run_scenario(dir);
-  const fs::path jsonl = dir / "episodes.jsonl";
+  const fs::path jsonl = dir / kEpisodesFile;
   const std::vector<std::string> lines = lines_of(
       jsonl,
       {static_cast<std::uintmax_t>(scenario.episodes), kMaxJsonLine,
@@ -326,13 +353,13 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
   }
   for (int index : indices) {
     const auto it = std::find_if(listed.begin(), listed.end(), [&](const nlohmann::json& j) {
-      return j.contains("index") && j["index"] == index;
+      return j.contains(episode_key::kIndex) && j[episode_key::kIndex] == index;
     });
     if (it == listed.end()) {
       throw InputError("--episode " + std::to_string(index) + ": not in " + jsonl.string() +
                        " (it lists " + std::to_string(listed.size()) + " episodes, indices " +
-                       listed.front().value("index", nlohmann::json()).dump() + " to " +
-                       listed.back().value("index", nlohmann::json()).dump() + ")");
+                       listed.front().value(episode_key::kIndex, nlohmann::json()).dump() + " to " +
+                       listed.back().value(episode_key::kIndex, nlohmann::json()).dump() + ")");
     }
     episodes.push_back(read_episode(dir, scenario, *it, (*it)["_line"].get<int>()));
   }

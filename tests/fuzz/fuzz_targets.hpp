@@ -16,6 +16,7 @@
 #include "tests/fuzz/fuzz_input.hpp"
 #include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
+#include "tools/run_folder.hpp"
 
 namespace quadplan::fuzz {
 
@@ -45,12 +46,15 @@ inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scra
 }
 
 // `run_folder` harness: the files of a `quadplan run` output folder, read as `quadplan render
-// --from` reads them (tools/render_command.hpp), then turned into the scenes it would draw (every
+// --from` reads them (tools/run_folder.hpp), then turned into the scenes it would draw (every
 // decision frame of every episode, and the overlay), without drawing them. Files the input has no
-// section for are missing from the folder.
-inline const std::vector<std::string> kRunFolderFiles = {"scenario.yaml", "episodes.jsonl",
-                                                         "trajectories/episode-0000.csv",
-                                                         "trajectories/episode-0000-obstacles.csv"};
+// section for are missing from the folder. The sections are named by the files' paths in the
+// folder: scenario.yaml, episodes.jsonl, trajectories/episode-0000.csv and
+// trajectories/episode-0000-obstacles.csv.
+inline const std::vector<std::string> kRunFolderFiles = {
+    run_folder::kScenarioFile, run_folder::kEpisodesFile,
+    run_folder::trajectory_file(0).generic_string(),
+    run_folder::obstacles_file(0).generic_string()};
 
 inline Outcome run_run_folder_input(std::string_view input, const ScratchDir& scratch) {
   const std::vector<Section> sections = split_sections(input, kRunFolderFiles);

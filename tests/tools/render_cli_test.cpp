@@ -11,6 +11,7 @@
 #include "render/scene_renderer.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/render_command.hpp"
+#include "tools/run_folder.hpp"
 
 namespace quadplan {
 namespace {

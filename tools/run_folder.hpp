@@ -1,0 +1,85 @@
+// The run folder: what `quadplan run` (and each planner of `quadplan bench`) writes, and what
+// `render --from`, `extract` and `merge` read back. Its file names, CSV headers and JSON keys are
+// declared here once; the writer (run_folder.cpp) and the reader (run_folder_reader.cpp) both use
+// them, so the two cannot drift apart.
+//
+//   scenario.yaml                           the scenario as run, every default filled in
+//   summary.json                            the run's counts and times, and its record
+//   episodes.jsonl                          one JSON object per episode, in index order
+//   trajectories/episode-NNNN.csv           one row per decision, the last the final state
+//   trajectories/episode-NNNN-obstacles.csv every obstacle at every decision
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "agents/scenario.hpp"
+#include "tools/runner.hpp"
+
+namespace quadplan {
+namespace run_folder {
+
+inline constexpr char kScenarioFile[] = "scenario.yaml";
+inline constexpr char kSummaryFile[] = "summary.json";
+inline constexpr char kEpisodesFile[] = "episodes.jsonl";
+inline constexpr char kTrajectoriesFolder[] = "trajectories";
+
+// Relative to the run folder: trajectories/episode-0007.csv and
+// trajectories/episode-0007-obstacles.csv for episode 7.
+std::filesystem::path trajectory_file(int index);
+std::filesystem::path obstacles_file(int index);
+
+// The CSV headers, hence the columns' order. The last trajectory row (the final state) leaves
+// action, reward and clearance empty.
+inline constexpr char kTrajectoryHeader[] = "step,time,x,y,z,vx,vy,vz,action,reward,clearance";
+inline constexpr char kObstaclesHeader[] = "step,time,obstacle,x,y,z,radius";
+
+// The keys of an episodes.jsonl line.
+namespace episode_key {
+inline constexpr char kIndex[] = "index";
+inline constexpr char kSeed[] = "seed";
+inline constexpr char kOutcome[] = "outcome";  // outcome_name(): reached, collision, ...
+inline constexpr char kSteps[] = "steps";
+inline constexpr char kReturn[] = "return";
+inline constexpr char kPathLength[] = "path_length";      // m
+inline constexpr char kMinClearance[] = "min_clearance";  // m
+inline constexpr char kMeanDecisionTime[] = "mean_decision_time_s";
+inline constexpr char kMaxDecisionTime[] = "max_decision_time_s";
+inline constexpr char kStart[] = "start";                     // [x, y, z]
+inline constexpr char kGoal[] = "goal";                       // [x, y, z]
+inline constexpr char kTrajectoryHash[] = "trajectory_hash";  // 16 hex digits
+}  // namespace episode_key
+
+}  // namespace run_folder
+
+// --- Writing ---------------------------------------------------------------------------------
+
+// The files' contents, as written. bench.json's entries extend summary_json.
+nlohmann::json summary_json(const Scenario& scenario, const Summary& summary, int threads);
+nlohmann::json episode_json(const EpisodeResult& episode);  // one episodes.jsonl line
+std::string trajectory_csv(const EpisodeResult& episode);
+std::string obstacles_csv(const EpisodeResult& episode);
+
+// One run's files into `folder`, which is created (its parent must exist). Throws
+// std::runtime_error naming the file and the reason when one cannot be written.
+void write_run_contents(const std::filesystem::path& folder, const Scenario& scenario,
+                        const std::vector<EpisodeResult>& episodes, const Summary& summary,
+                        int threads);
+
+// --- Reading ---------------------------------------------------------------------------------
+// Every file is input: what is read stays bounded by what the folder's scenario.yaml says it
+// holds (episodes, task.max_steps, obstacles). Anything missing, malformed or too large throws
+// InputError naming the file, line and field.
+
+// The folder's scenario.yaml.
+Scenario load_run_scenario(const std::filesystem::path& dir);
+
+// The episodes listed by `indices` (an index not in episodes.jsonl: "--episode I: not in ..."),
+// or all of them in the file's order when empty. Each holds every field the files record;
+// decision_times_s stays empty (episodes.jsonl keeps only their mean and maximum).
+std::vector<EpisodeResult> load_run_episodes(const std::filesystem::path& dir,
+                                             const std::vector<int>& indices = {});
+
+}  // namespace quadplan
