@@ -1,21 +1,15 @@
 #include "tools/render_command.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "agents/config_node.hpp"
-#include "agents/quadrotor.hpp"
+#include "agents/environment.hpp"
 #include "planners/registry.hpp"
 #include "render/png_writer.hpp"
 #include "render/video_writer.hpp"
@@ -58,35 +52,29 @@ std::vector<Frame> decision_frames(const EpisodeResult& e) {
   return frames;
 }
 
-// Replays the recorded actions in a fresh world built from the episode's seed, exactly as the
-// environment stepped it, keeping every physics step. The replay must meet every recorded
-// decision state: a mismatch (an edited scenario, another build's physics) is an error, not a
-// wrong video.
+// Replays the recorded actions through a fresh environment reset from the episode's seed, keeping
+// every physics step; the environment ends the episode as it did in the run, mid-decision if need
+// be. The replay must meet every recorded decision state: a mismatch (an edited scenario, another
+// build's physics) is an error, not a wrong video.
 std::vector<Frame> physics_frames(const Scenario& s, const EpisodeResult& e) {
-  World world(s.world, s.vehicle, s.sensor);
-  world.reset(make_layout(s.world, s.vehicle, e.seed));
-  const int per_decision =
-      static_cast<int>(std::lround(s.world.physics_rate / s.task.decision_rate));
+  Environment env(s);
   std::vector<Frame> frames;
-  auto keep = [&](int decision) {
+  frames.reserve(static_cast<std::size_t>(e.steps) * env.physics_steps_per_decision() + 1);
+  int decision = 0;
+  auto keep = [&frames, &decision](const World& world) {
     Frame f{world.vehicle().position, world.vehicle().velocity, {}, decision};
+    f.obstacles.reserve(world.obstacles().size());
     for (const Obstacle& o : world.obstacles()) f.obstacles.push_back(o.center);
     frames.push_back(std::move(f));
   };
-  keep(0);
+  env.reset(e.seed);
+  keep(env.world());
+  env.set_physics_observer(keep);
   for (int k = 0; k < e.steps; ++k) {
-    const Eigen::Vector3d accel = s.vehicle.beta * action_direction(e.trajectory[k].action);
-    for (int i = 0; i < per_decision; ++i) {
-      world.step(accel);
-      keep(k);
-      // The environment stops stepping at the end of the episode, mid-decision if need be.
-      if (world.vehicle_collides() || !world.vehicle_in_bounds() ||
-          (world.vehicle().position - e.goal).norm() <= s.task.goal_tolerance) {
-        break;
-      }
-    }
+    decision = k;
+    env.step(e.trajectory[k].action);
     frames.back().decision = k + 1;
-    if ((frames.back().position - e.trajectory[k + 1].position).norm() > 1e-6) {
+    if ((env.observation().vehicle.position - e.trajectory[k + 1].position).norm() > 1e-6) {
       throw InputError("episode " + std::to_string(e.index) + ": decision " +
                        std::to_string(k + 1) +
                        ": replaying the recorded actions does not reach the recorded position; "
