@@ -20,6 +20,7 @@
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
 #include "tools/result_table.hpp"
+#include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 

@@ -15,6 +15,7 @@
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
 #include "tools/result_table.hpp"
+#include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
 #include "tools/schema_command.hpp"
