@@ -3,6 +3,7 @@ add_library(quadplan_agents
   fields.cpp
   scenario.cpp
   scenario_fields.cpp
+  episode_scenario.cpp
   scenario_text.cpp
   quadrotor.cpp
   environment.cpp

@@ -388,11 +388,6 @@ Range ConfigNode::as_range() const {
   return range;
 }
 
-double ConfigNode::number(const std::string& key, double fallback) const {
-  const auto found = optional_child(key);
-  return found ? found->as_number() : fallback;
-}
-
 double ConfigNode::positive(const std::string& key, double fallback) const {
   const auto found = optional_child(key);
   if (!found) return fallback;
@@ -434,33 +429,6 @@ void ConfigNode::check_limits(double value, const Limits& limits,
     fail("must be >= 0, got " + written);
   }
   fail("must be in " + limits_text(limits) + ", got " + written);
-}
-
-double ConfigNode::as_ranged(const Limits& limits) const {
-  const double value = as_number();
-  check_limits(value, limits, node_.Scalar());
-  return value;
-}
-
-double ConfigNode::ranged(const std::string& key, double fallback, const Limits& limits) const {
-  const auto found = optional_child(key);
-  return found ? found->as_ranged(limits) : fallback;
-}
-
-int ConfigNode::ranged_int(const std::string& key, int fallback, const Limits& limits) const {
-  const auto found = optional_child(key);
-  if (!found) return fallback;
-  long long value = 0;
-  const IntParse parsed = is_plain_scalar(found->node_) ? parse_int(found->node_.Scalar(), value)
-                                                        : IntParse::kNotInteger;
-  if (parsed == IntParse::kNotInteger) found->fail("expected an integer, got " + found->describe());
-  if (parsed == IntParse::kOutOfRange || value < std::numeric_limits<int>::min() ||
-      value > std::numeric_limits<int>::max()) {
-    found->fail("integer out of range: must be in " + limits_text(limits) + ", got " +
-                found->describe());
-  }
-  found->check_limits(static_cast<double>(value), limits, std::to_string(value));
-  return static_cast<int>(value);
 }
 
 bool ConfigNode::boolean(const std::string& key, bool fallback) const {

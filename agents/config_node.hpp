@@ -79,20 +79,14 @@ class ConfigNode {
   Eigen::Vector3d as_vector3() const;  // [x, y, z], finite
   Range as_range() const;              // a number or [min, max] with min <= max
 
-  // Keyed getters with defaults. `number` checks finiteness; positive() etc. check more.
-  double number(const std::string& key, double fallback) const;
+  // Keyed getters with defaults (the training options; declared fields use ReadFields).
   double positive(const std::string& key, double fallback) const;      // > 0
   double non_negative(const std::string& key, double fallback) const;  // >= 0
   int positive_int(const std::string& key, int fallback) const;        // > 0
   int non_negative_int(const std::string& key, int fallback) const;    // >= 0
-  // Within `limits`, else "must be in [1, 10000] Hz, got 1e9". A value that is not even of the
-  // right sign (<= 0 for a positive range, < 0 for one from 0) gets the shorter "must be > 0,
-  // got -5" (or ">= 0") that positive() and non_negative() give.
-  double ranged(const std::string& key, double fallback, const Limits& limits) const;
-  int ranged_int(const std::string& key, int fallback, const Limits& limits) const;
-  // This node's number within `limits`; check_limits() fails at this node for a value read
-  // from it (or from its items, as for [min, max]), quoting `written` as what was given.
-  double as_ranged(const Limits& limits) const;
+  // Fails at this node for a value read from it (or from its items, as for [min, max]) outside
+  // `limits`, quoting `written` as what was given: "must be in [1, 10000] Hz, got 1e9", or the
+  // shorter "must be > 0, got -5" (">= 0") for a value not even of the right sign.
   void check_limits(double value, const Limits& limits, const std::string& written) const;
   bool boolean(const std::string& key, bool fallback) const;
   std::string string(const std::string& key, const std::string& fallback) const;

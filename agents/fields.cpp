@@ -374,6 +374,16 @@ void WriteFields::alternatives(const char* name, std::size_t& index,
 
 // ---- documenting ------------------------------------------------------------------------------
 
+namespace {
+
+// The range without its unit: the unit has a column of its own.
+std::string range_of(Limits limits) {
+  limits.unit = "";
+  return limits_text(limits);
+}
+
+}  // namespace
+
 void DocFields::add(const char* name, std::string default_text, std::string unit, std::string range,
                     const char* doc) {
   rows.push_back({section_, name, std::move(default_text), std::move(unit), std::move(range), doc});
@@ -381,12 +391,12 @@ void DocFields::add(const char* name, std::string default_text, std::string unit
 
 void DocFields::number(const char* name, double& value, const char* unit, Limits limits,
                        const char* doc) {
-  add(name, format_number(value), unit, limits_text(limits), doc);
+  add(name, format_number(value), unit, range_of(limits), doc);
 }
 
 void DocFields::integer(const char* name, std::int64_t& value, const char* unit, Limits limits,
                         const char* doc) {
-  add(name, std::to_string(value), unit, "integer " + limits_text(limits), doc);
+  add(name, std::to_string(value), unit, "integer " + range_of(limits), doc);
 }
 
 void DocFields::seed(const char* name, std::uint64_t& value, const char* doc) {
@@ -408,7 +418,7 @@ void DocFields::choice(const char* name, std::string& value,
 
 void DocFields::vector3(const char* name, Eigen::Vector3d& value, const char* unit, Limits limits,
                         const char* doc) {
-  add(name, vector_text(value), unit, limits_text(limits) + " per axis", doc);
+  add(name, vector_text(value), unit, range_of(limits) + " per axis", doc);
 }
 
 void DocFields::point(const char* name, Eigen::Vector3d& value, const char* unit, Limits limits,
@@ -417,18 +427,18 @@ void DocFields::point(const char* name, Eigen::Vector3d& value, const char* unit
   std::string shown = "[";
   shown += format_number(value.x()) + ", " + format_number(value.y()) + ", " +
            format_number(value.z()) + "]";
-  add(name, shown, unit, "[x, y, z], each in " + limits_text(limits), doc);
+  add(name, shown, unit, "[x, y, z], each in " + range_of(limits), doc);
 }
 
 void DocFields::range(const char* name, Range& value, const char* unit, Limits limits,
                       const char* doc) {
-  add(name, range_text(value), unit, "number or [min, max] within " + limits_text(limits), doc);
+  add(name, range_text(value), unit, "number or [min, max] within " + range_of(limits), doc);
 }
 
 void DocFields::vector_range(const char* name, Eigen::Vector3d& lo, std::optional<Eigen::Vector3d>&,
                              const char* unit, Limits limits, const char* doc) {
   add(name, vector_text(lo), unit,
-      "number, [x, y, z] or {min, max} of them, each in " + limits_text(limits), doc);
+      "number, [x, y, z] or {min, max} of them, each in " + range_of(limits), doc);
 }
 
 void DocFields::optional(const char*, bool&, const char* unset_word, const char* unset_doc,

@@ -146,7 +146,8 @@ void check_fields(const Scenario& s) {
 
   // The physics step is explicit in the friction: theta dt past 1 oscillates, past 2 diverges.
   const VehicleConfig& vehicle = s.vehicle;
-  const double theta = vehicle.friction_max.value_or(vehicle.friction).maxCoeff();
+  const double theta = std::max(vehicle.friction_max.value_or(vehicle.friction).maxCoeff(),
+                                vehicle.true_friction.value_or(vehicle.friction).maxCoeff());
   if (theta / world.physics_rate > limits::kFrictionStep) {
     fail("vehicle.friction",
          "theta " + format_number(theta) +

@@ -115,7 +115,8 @@ void visit_fields(FieldVisitor& v, RandomWalkMotion& m) {
 
 void visit_fields(FieldVisitor& v, PlacedObstacle& p) {
   if (const ConfigNode* node = v.reading(); node && !node->has("center")) node->child("center");
-  v.point("center", p.center, limits::kCoordinate, "its centre (an orbit's: the circle's)");
+  v.point("center", p.center, limits::kCoordinate,
+          "required: its centre (an orbit's: the circle's)");
   v.number("radius", p.radius, limits::kRadius, "");
   v.variant_of("motion", p.motion, motion_names(), "how it moves");
 }
@@ -165,6 +166,11 @@ void visit_fields(FieldVisitor& v, VehicleConfig& c) {
   v.number("mass", c.mass, limits::kMass, "");
   v.vector_range("friction", c.friction, c.friction_max, "1/s", limits::kFriction,
                  "linear friction theta per axis; {min, max}: drawn per episode and axis");
+  v.optional_field("true_friction", c.true_friction, nullptr, "drawn",
+                   [](FieldVisitor& w, Eigen::Vector3d& theta) {
+                     w.vector3("true_friction", theta, "1/s", limits::kFriction,
+                               "the episode's true theta; planners still see friction");
+                   });
   v.number("beta", c.beta, limits::kBeta, "acceleration per unit action");
 }
 

@@ -12,6 +12,7 @@ add_library(quadplan_app
   run_folder.cpp
   run_folder_reader.cpp
   schema_command.cpp
+  extract_command.cpp
   learning_loader.cpp
   train_command.cpp
   commands.cpp)

@@ -9,6 +9,7 @@
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
 #include "tools/bench_command.hpp"
+#include "tools/extract_command.hpp"
 #include "tools/learning_loader.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
@@ -119,6 +120,9 @@ int main_command(int argc, char** argv) {
   schema->add_option("--part", schema_part, "fields (the scenario sections) or planners")
       ->check(CLI::IsMember({"fields", "planners"}));
 
+  ExtractArgs extract_args;
+  CLI::App* extract = add_extract_command(app, extract_args);
+
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
 
@@ -147,6 +151,7 @@ int main_command(int argc, char** argv) {
       std::cout << markdown_reference(schema_part);
       return 0;
     }
+    if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);

@@ -66,6 +66,4 @@ nlohmann::json to_json(const YAML::Node& node) {
   return text;
 }
 
-}
-
 }  // namespace quadplan

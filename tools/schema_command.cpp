@@ -14,8 +14,8 @@ std::string table(const std::vector<FieldDoc>& rows) {
   std::string text = "| field | default | unit | range | meaning |\n|---|---|---|---|---|\n";
   for (const FieldDoc& f : rows) {
     const std::string shown = f.default_text.empty() ? "" : "`" + f.default_text + "`";
-    text += "| `" + f.name + "` | " + shown + " | " + f.unit + " | " + f.range + " | " + f.doc +
-            " |\n";
+    text +=
+        "| `" + f.name + "` | " + shown + " | " + f.unit + " | " + f.range + " | " + f.doc + " |\n";
   }
   return text;
 }

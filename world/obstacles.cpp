@@ -178,7 +178,9 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
   EpisodeLayout layout;
   layout.start = vehicle.start;
   layout.friction = vehicle.friction;
-  if (vehicle.friction_max) {
+  if (vehicle.true_friction) {
+    layout.friction = *vehicle.true_friction;
+  } else if (vehicle.friction_max) {
     Rng rng(seed, kFrictionStream);
     for (int a = 0; a < 3; ++a)
       layout.friction[a] = rng.uniform(vehicle.friction[a], (*vehicle.friction_max)[a]);

@@ -63,6 +63,8 @@ struct VehicleConfig {
   Eigen::Vector3d friction{0.3, 0.3, 0.3};  // theta per axis, 1/s (the lower end when drawn)
   // Set: each episode draws theta per axis uniformly in [friction, friction_max].
   std::optional<Eigen::Vector3d> friction_max;
+  // Set: the episode's true theta, 1/s, instead of one drawn (planners still see the range).
+  std::optional<Eigen::Vector3d> true_friction;
   double beta = 1.0;  // m/s^2 per unit action
 };
 

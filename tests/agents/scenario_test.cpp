@@ -487,7 +487,7 @@ const BadCase kBadCases[] = {
     {"beta_zero", "vehicle:\n  beta: 0\n", 2, "vehicle.beta", "must be > 0, got 0"},
     {"vehicle_unknown", "vehicle:\n  start: [0, 0, 2]\n  frction: 0.3\n", 3, "vehicle.frction",
      "unknown key, did you mean 'friction'? (known: start, goal, min_goal_distance, radius, mass, "
-     "friction, beta)"},
+     "friction, true_friction, beta)"},
     // task
     {"decision_rate_zero", "task:\n  decision_rate: 0\n", 2, "task.decision_rate",
      "must be > 0, got 0"},

@@ -78,8 +78,9 @@ TEST_P(AvoidingPlanner, AvoidsAnObstacleOnTheStraightLine) {
 TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
   Scenario s = straight_line();
   // Crosses the line x = 0 at about the time the vehicle would be there.
-  s.world.obstacles.placed.push_back(
-      {Eigen::Vector3d(0, -5, 5), 1.0, LinearMotion{.velocity = Eigen::Vector3d(0, 1.0, 0)}});
+  LinearMotion crossing;
+  crossing.velocity = Eigen::Vector3d(0, 1.0, 0);
+  s.world.obstacles.placed.push_back({Eigen::Vector3d(0, -5, 5), 1.0, crossing});
   auto planner = make_planner(section(GetParam()));
   EXPECT_EQ(fly(s, *planner).first, Outcome::kReached);
 }

@@ -86,21 +86,25 @@ TEST_F(Replay, AParameterAPlannerDoesNotDeclareIsAnError) {
   EXPECT_NE(learned.out.find("planner.depth: unknown key"), std::string::npos) << learned.out;
 }
 
-// scenarios/README.md's planner tables are `quadplan schema --markdown`, as committed.
+// scenarios/README.md's field and planner tables are `quadplan schema --markdown`, as committed.
 TEST(Schema, TheReferenceTablesAreTheDeclarations) {
   const std::string readme = text_of(kSource + "/scenarios/README.md");
-  const std::string begin = "<!-- BEGIN quadplan schema --markdown -->\n";
-  const std::string end = "<!-- END quadplan schema --markdown -->";
-  const auto from = readme.find(begin);
-  const auto to = readme.find(end);
-  ASSERT_NE(from, std::string::npos);
-  ASSERT_NE(to, std::string::npos);
-  const std::string committed = readme.substr(from + begin.size(), to - from - begin.size());
-  const auto r =
-      quadplan::testing::run_command(std::string(QUADPLAN_BINARY) + " schema --markdown");
-  ASSERT_EQ(r.status, 0);
-  EXPECT_EQ(r.out, committed) << "regenerate the block in scenarios/README.md with "
-                                 "`quadplan schema --markdown`";
+  for (const std::string part : {"fields", "planners"}) {
+    SCOPED_TRACE(part);
+    const std::string command = "quadplan schema --markdown --part " + part;
+    const std::string begin = "<!-- BEGIN " + command + " -->\n";
+    const std::string end = "<!-- END " + command + " -->";
+    const auto from = readme.find(begin);
+    const auto to = readme.find(end);
+    ASSERT_NE(from, std::string::npos);
+    ASSERT_NE(to, std::string::npos);
+    const std::string committed = readme.substr(from + begin.size(), to - from - begin.size());
+    const auto r = quadplan::testing::run_command(std::string(QUADPLAN_BINARY) +
+                                                  " schema --markdown --part " + part);
+    ASSERT_EQ(r.status, 0);
+    EXPECT_EQ(r.out, committed) << "regenerate the block in scenarios/README.md with `" << command
+                                << "`";
+  }
 }
 
 }  // namespace

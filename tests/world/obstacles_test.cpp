@@ -164,7 +164,9 @@ INSTANTIATE_TEST_SUITE_P(AllMotions, MotionStaysInside,
 
 TEST(Motion, OrbitKeepsItsRadiusAndSpeed) {
   WorldConfig w;
-  w.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 0.5, OrbitMotion{.speed = 1.0}});
+  OrbitMotion orbit;
+  orbit.speed = 1.0;
+  w.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 0.5, orbit});
   w.obstacles.orbit_radius = 2.0;
   VehicleConfig v = fixed_goal();
   EpisodeLayout layout = make_layout(w, v, 1);
@@ -179,8 +181,9 @@ TEST(Motion, OrbitKeepsItsRadiusAndSpeed) {
 
 TEST(Motion, LinearReflectsOffTheWall) {
   WorldConfig w;
-  w.obstacles.placed.push_back(
-      {Eigen::Vector3d(9, 0, 5), 0.5, LinearMotion{.velocity = Eigen::Vector3d(1, 0, 0)}});
+  LinearMotion linear;
+  linear.velocity = Eigen::Vector3d(1, 0, 0);
+  w.obstacles.placed.push_back({Eigen::Vector3d(9, 0, 5), 0.5, linear});
   EpisodeLayout layout = make_layout(w, fixed_goal(), 1);
   Obstacle& o = layout.obstacles[0];
   for (int i = 0; i < 100; ++i) advance(o, w.bounds, 0.01);  // 1 m: hits x = 9.5 and comes back

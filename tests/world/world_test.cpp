@@ -78,7 +78,9 @@ TEST(World, ObstaclesMoveAndTheMapFollows) {
   World world(w, VehicleConfig{}, SensorConfig{});
   world.enable_distance_map(true);
   Obstacle o = sphere({0, 3.5, 2}, 1.0);
-  o.motion = LinearMotion{.speed = 1.0};
+  LinearMotion linear;
+  linear.speed = 1.0;
+  o.motion = linear;
   o.velocity = {0, -1, 0};
   world.reset(layout_with({o}));
   const double before = world.map().distance({0, 0, 2});
