@@ -76,7 +76,7 @@ PlannerKind learned_row(const char* kind, const char* doc, const char* model_doc
     return map;
   };
   row.parameters = [model_doc] {
-    std::vector<FieldDoc> rows = {{"model", "(required)", "", "a file path", model_doc}};
+    std::vector<FieldDoc> rows = {{"", "model", "(required)", "", "a file path", model_doc}};
     Params params;
     DocFields docs;
     params.visit(docs);

@@ -132,7 +132,7 @@ TEST(ShippedScenarios, DefaultLoads) {
   ASSERT_TRUE(s.planner.has_value());
   EXPECT_EQ(s.planner->string("kind", ""), "uniform");
   EXPECT_EQ(s.planner->positive_int("depth", 0), 3);
-  EXPECT_EQ(s.planner->number("gamma", 0.0), 0.9);
+  EXPECT_EQ(s.planner->child("gamma").as_number(), 0.9);
   s.planner->finish();
 }
 
