@@ -71,8 +71,17 @@ std::string result_table(const std::vector<std::string>& name_headers,
   std::string text = header + "\n" + rule + "\n";
   for (const ResultRow& row : rows) {
     text += "|";
-    for (const std::string& name : row.names) text += " " + table_cell(name) + " |";
-    for (const ResultColumn c : columns) text += " " + spec(c).cell(row.summary) + " |";
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on " " + std::string.
+    for (const std::string& name : row.names) {
+      text += ' ';
+      text += table_cell(name);
+      text += " |";
+    }
+    for (const ResultColumn c : columns) {
+      text += ' ';
+      text += spec(c).cell(row.summary);
+      text += " |";
+    }
     text += "\n";
   }
   return text;
