@@ -38,6 +38,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// Spelt out: clang before 17 has no deduction of an aggregate's template arguments.
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 // Sets up the motion of a sphere that starts at `obstacle.center`, drawing from `rng` what the
 // motion leaves unset; `noise_key` names a random walk's noise stream when it gives none.
