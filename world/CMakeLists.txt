@@ -1,5 +1,6 @@
 add_library(quadplan_world
   motion.cpp
+  variates.cpp
   obstacles.cpp
   physics_scene.cpp
   collision_scene.cpp

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <unordered_map>
 #include <variant>
@@ -11,27 +12,55 @@
 namespace quadplan {
 namespace {
 
-// Streams of an episode's randomness, so that adding draws to one leaves the others unchanged.
-constexpr std::uint64_t kLayoutStream = 1;
-constexpr std::uint64_t kGoalStream = 2;
-constexpr std::uint64_t kFrictionStream = 3;
-constexpr std::uint64_t kWalkStreamBase = 1000;
+// Random-walk noise streams: keys derived from the episode seed, not draws (a walk's noise is
+// drawn as the episode runs).
+constexpr std::uint64_t kPlacedNoiseStreamBase = kPlacedStreamBase + 500000;
+constexpr std::uint64_t kRandomNoiseStreamBase = kPlacedStreamBase + 1000000;
 constexpr int kGoalTries = 10000;
 
-Eigen::Vector3d uniform_in(Rng& rng, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  return {rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z())};
+// The draws of one thing (a sphere, the goal, the friction) from its stream.
+struct Draws {
+  Variates& variates;
+  std::uint64_t stream;
+  int slot = 0;
+
+  double uniform(DrawQuantity quantity, int offset = 0) {
+    return variates.uniform({stream, slot, DrawQuantity(static_cast<int>(quantity) + offset)});
+  }
+  double uniform(DrawQuantity quantity, double lo, double hi) {
+    return lo + (hi - lo) * uniform(quantity);
+  }
+  // Box-Muller from the two uniforms at `quantity` + offset, + offset + 1.
+  double normal(DrawQuantity quantity, int offset) {
+    const double u1 = 1.0 - uniform(quantity, offset);
+    const double u2 = uniform(quantity, offset + 1);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+Eigen::Vector3d uniform_in(Draws& d, DrawQuantity first, const Eigen::Vector3d& lo,
+                           const Eigen::Vector3d& hi) {
+  const auto q = [&](int axis) { return DrawQuantity(static_cast<int>(first) + axis); };
+  // A braced list is evaluated left to right: x, y, z.
+  return {d.uniform(q(0), lo.x(), hi.x()), d.uniform(q(1), lo.y(), hi.y()),
+          d.uniform(q(2), lo.z(), hi.z())};
 }
 
-Eigen::Vector3d random_unit(Rng& rng) {
+Eigen::Vector3d random_unit(Draws& d, DrawQuantity first) {
   for (;;) {
-    Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
-    const double n = d.norm();
-    if (n > 1e-9) return d / n;
+    // Drawn z, y, x: the order g++ evaluated the arguments of the constructor call this replaced
+    // (an unspecified order, so clang flew other episodes), kept so the episodes stay the same.
+    const double z = d.normal(first, 4);
+    const double y = d.normal(first, 2);
+    const double x = d.normal(first, 0);
+    const Eigen::Vector3d v(x, y, z);
+    const double n = v.norm();
+    if (n > 1e-9) return v / n;
   }
 }
 
-double draw(Rng& rng, const Range& range) {
-  return range.lo == range.hi ? range.lo : rng.uniform(range.lo, range.hi);
+double draw(Draws& d, DrawQuantity quantity, const Range& range) {
+  return range.lo == range.hi ? range.lo : d.uniform(quantity, range.lo, range.hi);
 }
 
 template <class... F>
@@ -42,14 +71,14 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-// Sets up the motion of a sphere that starts at `obstacle.center`, drawing from `rng` what the
+// Sets up the motion of a sphere that starts at `obstacle.center`, drawing from `d` what the
 // motion leaves unset; `noise_key` names a random walk's noise stream when it gives none.
 void start_motion(Obstacle& obstacle, const Bounds& bounds, const ObstacleFieldConfig& field,
-                  Rng& rng, std::uint64_t noise_key) {
+                  Draws& d, std::uint64_t noise_key) {
   std::visit(Overloaded{
                  [&](StaticMotion&) { obstacle.velocity.setZero(); },
                  [&](LinearMotion& m) {
-                   if (!m.velocity) m.velocity = random_unit(rng) * m.speed;
+                   if (!m.velocity) m.velocity = random_unit(d, DrawQuantity::kDirection) * m.speed;
                    obstacle.velocity = *m.velocity;
                    m.speed = m.velocity->norm();
                  },
@@ -66,8 +95,8 @@ void start_motion(Obstacle& obstacle, const Bounds& bounds, const ObstacleFieldC
                        std::max(0.0, std::min({m.orbit_radius.value_or(field.orbit_radius),
                                                room_lo.minCoeff(), room_hi.minCoeff()}));
                    if (!m.axis_u || !m.axis_v) {
-                     const Eigen::Vector3d u = random_unit(rng);
-                     Eigen::Vector3d v = u.cross(random_unit(rng));
+                     const Eigen::Vector3d u = random_unit(d, DrawQuantity::kDirection);
+                     Eigen::Vector3d v = u.cross(random_unit(d, DrawQuantity::kSecondDirection));
                      if (v.norm() < 1e-6) v = u.unitOrthogonal();
                      m.axis_u = u;
                      m.axis_v = v.normalized();
@@ -79,7 +108,12 @@ void start_motion(Obstacle& obstacle, const Bounds& bounds, const ObstacleFieldC
                  },
                  [&](RandomWalkMotion& m) {
                    m.time_constant = field.walk_time_constant;
-                   if (!m.velocity) m.velocity = random_unit(rng) * m.speed * rng.uniform();
+                   if (!m.velocity) {
+                     // Fraction first: g++'s order for the expression this replaced.
+                     const double fraction = d.uniform(DrawQuantity::kSpeedFraction);
+                     const Eigen::Vector3d direction = random_unit(d, DrawQuantity::kDirection);
+                     m.velocity = direction * m.speed * fraction;
+                   }
                    obstacle.velocity = *m.velocity;
                    if (!m.noise_seed) m.noise_seed = noise_key;
                    m.noise = Rng::from_key(*m.noise_seed);
@@ -178,15 +212,23 @@ class PlacementGrid {
 
 EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
                           std::uint64_t seed) {
+  SeededVariates prior(seed);
+  return make_layout(world, vehicle, seed, prior);
+}
+
+EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
+                          std::uint64_t seed, Variates& variates) {
   EpisodeLayout layout;
   layout.start = vehicle.start;
   layout.friction = vehicle.friction;
   if (vehicle.true_friction) {
     layout.friction = *vehicle.true_friction;
   } else if (vehicle.friction_max) {
-    Rng rng(seed, kFrictionStream);
-    for (int a = 0; a < 3; ++a)
-      layout.friction[a] = rng.uniform(vehicle.friction[a], (*vehicle.friction_max)[a]);
+    Draws d{variates, kFrictionStream};
+    for (int a = 0; a < 3; ++a) {
+      layout.friction[a] = d.uniform(DrawQuantity(static_cast<int>(DrawQuantity::kFrictionX) + a),
+                                     vehicle.friction[a], (*vehicle.friction_max)[a]);
+    }
   }
   const Bounds& bounds = world.bounds;
   const ObstacleFieldConfig& field = world.obstacles;
@@ -197,8 +239,8 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
     o.center = spec.center;
     o.radius = spec.radius;
     o.motion = spec.motion;
-    Rng rng(seed, kWalkStreamBase + i);
-    start_motion(o, bounds, field, rng, Rng::key(seed, kWalkStreamBase + 500000 + i));
+    Draws d{variates, kPlacedStreamBase + i, static_cast<int>(i)};
+    start_motion(o, bounds, field, d, Rng::key(seed, kPlacedNoiseStreamBase + i));
     layout.obstacles.push_back(o);
   }
 
@@ -206,12 +248,12 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
   if (vehicle.goal) {
     layout.goal = *vehicle.goal;
   } else {
-    Rng rng(seed, kGoalStream);
+    Draws d{variates, kGoalStream};
     const Eigen::Vector3d lo = (bounds.min.array() + vehicle.radius).matrix();
     const Eigen::Vector3d hi = (bounds.max.array() - vehicle.radius).matrix();
     bool found = false;
     for (int t = 0; t < kGoalTries && !found; ++t) {
-      layout.goal = uniform_in(rng, lo, hi);
+      layout.goal = uniform_in(d, DrawQuantity::kGoalX, lo, hi);
       found = (layout.goal - layout.start).norm() >= vehicle.min_goal_distance &&
               !overlaps_any(layout.obstacles, layout.goal, vehicle.radius);
     }
@@ -223,11 +265,11 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
     }
   }
 
-  Rng rng(seed, kLayoutStream);
   PlacementGrid grid(bounds, field.radius.hi);
   for (std::size_t i = 0; i < layout.obstacles.size(); ++i) grid.add(layout.obstacles, i);
   long long tests = 0;  // tries and sphere tests spent, against kPlacementTests
   for (int k = 0; k < field.count; ++k) {
+    Draws d{variates, kLayoutStream, k};
     bool placed = false;
     for (int t = 0; t < field.placement_tries && !placed; ++t) {
       if (++tests > kPlacementTests) {
@@ -239,11 +281,11 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
                               " sphere tests in all); use fewer or smaller obstacles, or a "
                               "larger box");
       }
-      const double radius = draw(rng, field.radius);
+      const double radius = draw(d, DrawQuantity::kRadius, field.radius);
       const Eigen::Vector3d lo = (bounds.min.array() + radius).matrix();
       const Eigen::Vector3d hi = (bounds.max.array() - radius).matrix();
       if ((lo.array() > hi.array()).any()) continue;  // this radius does not fit the box at all
-      const Eigen::Vector3d c = uniform_in(rng, lo, hi);
+      const Eigen::Vector3d c = uniform_in(d, DrawQuantity::kCentreX, lo, hi);
       // An orbiting sphere sweeps its circle: keep the whole circle clear of start and goal.
       const double sweep = field.motion == MotionKind::kOrbit ? field.orbit_radius : 0.0;
       const double keep = radius + field.clearance + vehicle.radius + sweep;
@@ -252,9 +294,9 @@ EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle
       Obstacle o;
       o.center = c;
       o.radius = radius;
-      o.motion = field_motion(field.motion, draw(rng, field.speed));
-      start_motion(o, bounds, field, rng,
-                   Rng::key(seed, kWalkStreamBase + 1000000 + static_cast<std::uint64_t>(k)));
+      o.motion = field_motion(field.motion, draw(d, DrawQuantity::kSpeed, field.speed));
+      start_motion(o, bounds, field, d,
+                   Rng::key(seed, kRandomNoiseStreamBase + static_cast<std::uint64_t>(k)));
       layout.obstacles.push_back(o);
       grid.add(layout.obstacles, layout.obstacles.size() - 1);
       placed = true;

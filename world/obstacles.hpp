@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "world/random.hpp"
+#include "world/variates.hpp"
 #include "world/world_config.hpp"
 
 namespace quadplan {
@@ -49,6 +50,10 @@ inline constexpr long long kPlacementTests = 300000000;
 // in all) with LayoutError, never loops forever.
 EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
                           std::uint64_t episode_seed);
+// The same with the draws taken from `variates` (SeededVariates(episode_seed) gives the above);
+// the episode seed still names the random walks' noise streams.
+EpisodeLayout make_layout(const WorldConfig& world, const VehicleConfig& vehicle,
+                          std::uint64_t episode_seed, Variates& variates);
 
 // Advances one obstacle by `dt` seconds; it never leaves `bounds` (it reflects off them).
 void advance(Obstacle& obstacle, const Bounds& bounds, double dt);

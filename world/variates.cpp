@@ -1,0 +1,35 @@
+#include "world/variates.hpp"
+
+namespace quadplan {
+
+std::string DrawSite::name() const {
+  static constexpr const char* kNames[] = {
+      "friction x", "friction y", "friction z", "goal x", "goal y", "goal z", "radius",
+      "centre x", "centre y", "centre z", "speed"};
+  const int q = static_cast<int>(quantity);
+  std::string what;
+  if (q < static_cast<int>(std::size(kNames))) {
+    what = kNames[q];
+  } else if (quantity == DrawQuantity::kSpeedFraction) {
+    what = "initial speed fraction";
+  } else {
+    const bool second = q >= static_cast<int>(DrawQuantity::kSecondDirection);
+    const int part = q - static_cast<int>(second ? DrawQuantity::kSecondDirection
+                                                 : DrawQuantity::kDirection);
+    what = std::string(second ? "second direction" : "direction") + " normal " +
+           std::to_string(part / 2) + (part % 2 ? " angle" : " radius");
+  }
+  if (stream == kLayoutStream) return "random sphere " + std::to_string(slot) + ": " + what;
+  if (stream >= kPlacedStreamBase) return "placed sphere " + std::to_string(slot) + ": " + what;
+  return what;
+}
+
+double SeededVariates::uniform(const DrawSite& site) {
+  for (auto& [stream, rng] : streams_) {
+    if (stream == site.stream) return rng.uniform();
+  }
+  streams_.emplace_back(site.stream, Rng(seed_, site.stream));
+  return streams_.back().second.uniform();
+}
+
+}  // namespace quadplan
