@@ -2,7 +2,6 @@
 
 #include <string>
 
-#include "world/obstacles.hpp"
 
 namespace quadplan {
 
@@ -17,8 +16,14 @@ Scenario episode_scenario(const Scenario& run, int index) {
   } catch (const LayoutError& e) {
     throw InputError(run.error_at(e.field(), e.what()));
   }
+  return layout_scenario(run, index, layout,
+                         run.name + "-episode-" + std::to_string(run.first_episode + index));
+}
+
+Scenario layout_scenario(const Scenario& run, std::int64_t index, const EpisodeLayout& layout,
+                         std::string name) {
   Scenario s = run;
-  s.name = run.name + "-episode-" + std::to_string(run.first_episode + index);
+  s.name = std::move(name);
   s.episodes = 1;
   s.first_episode = run.first_episode + index;
   s.vehicle.start = layout.start;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "agents/scenario.hpp"
+#include "world/obstacles.hpp"
 
 namespace quadplan {
 
@@ -12,5 +13,10 @@ namespace quadplan {
 // numbers). Running it gives the same trajectory, hash for hash. Throws InputError when the
 // index is not one of the run's or its layout cannot be built.
 Scenario episode_scenario(const Scenario& run, int index);
+
+// The scenario that flies `layout` as episode `index` of `run` (its seed: the planner's numbers
+// and the random walks' noise), named `name`: the layout written out as episode_scenario does.
+Scenario layout_scenario(const Scenario& run, std::int64_t index, const EpisodeLayout& layout,
+                         std::string name);
 
 }  // namespace quadplan

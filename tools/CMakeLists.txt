@@ -13,6 +13,11 @@ add_library(quadplan_app
   run_folder_reader.cpp
   schema_command.cpp
   extract_command.cpp
+  stress.cpp
+  stress_methods.cpp
+  stress_shrink.cpp
+  stress_command.cpp
+  plot.cpp
   learning_loader.cpp
   train_command.cpp
   commands.cpp)

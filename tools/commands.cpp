@@ -21,6 +21,7 @@
 #include "tools/runner.hpp"
 #include "tools/schema_command.hpp"
 #include "tools/signal_cleanup.hpp"
+#include "tools/stress_command.hpp"
 #include "tools/train_command.hpp"
 
 namespace quadplan {
@@ -126,6 +127,9 @@ int main_command(int argc, char** argv) {
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
 
+  StressArgs stress_args;
+  CLI::App* stress = add_stress_command(app, stress_args);
+
   RenderArgs render_args;
   CLI::App* render = add_render_command(app, render_args);
 
@@ -153,6 +157,7 @@ int main_command(int argc, char** argv) {
     }
     if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
+    if (stress->parsed()) return command_stress(stress_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);
   } catch (const InputError& e) {

@@ -39,13 +39,20 @@ void record(EpisodeResult& r, const Observation& o, const World& world) {
   for (const Obstacle& ob : world.obstacles()) r.obstacle_centers.push_back(ob.center);
 }
 
-EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+bool finite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+}  // namespace
+
+EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayout& layout,
+                          Environment& env, Planner& planner) {
   using Clock = std::chrono::steady_clock;
   EpisodeResult r;
   r.index = index;
   r.seed = scenario.seed_of_episode(index);
   planner.reset(r.seed);
-  const Observation* obs = &env.reset(r.seed);
+  const Observation* obs = &env.reset(layout);
   r.start = obs->vehicle.position;
   r.goal = obs->goal;
   for (const Obstacle& ob : env.world().obstacles()) r.obstacle_radii.push_back(ob.radius);
@@ -93,8 +100,12 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   return r;
 }
 
-bool finite(const Eigen::Vector3d& v) {
-  return v.allFinite();
+namespace {
+
+EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+  const EpisodeLayout layout = make_layout(scenario.world, scenario.vehicle,
+                                           scenario.seed_of_episode(index));
+  return fly_episode(scenario, index, layout, env, planner);
 }
 
 }  // namespace

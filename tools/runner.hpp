@@ -10,6 +10,8 @@
 
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
+#include "planners/planner.hpp"
+#include "world/obstacles.hpp"
 
 namespace quadplan {
 
@@ -68,6 +70,10 @@ struct RunOptions {
 // Runs all episodes of the scenario with its planner. Throws InputError for a bad planner
 // section or an impossible layout, before any episode runs.
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
+// Flies `layout` as episode `index` of the scenario (its seed drives the planner) in `env`, which
+// `planner` drives: what run_episodes does for each episode once its layout is drawn.
+EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayout& layout,
+                          Environment& env, Planner& planner);
 // Runs episode `index` alone, exactly as run_episodes would (same seed, same planner state).
 EpisodeResult run_episode(const Scenario& scenario, int index);
 // Throws std::runtime_error ("internal error: episode 3: trajectory row 12: velocity is not

@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <string>
 #include <unordered_map>
 #include <variant>
@@ -30,11 +29,8 @@ struct Draws {
   double uniform(DrawQuantity quantity, double lo, double hi) {
     return lo + (hi - lo) * uniform(quantity);
   }
-  // Box-Muller from the two uniforms at `quantity` + offset, + offset + 1.
   double normal(DrawQuantity quantity, int offset) {
-    const double u1 = 1.0 - uniform(quantity, offset);
-    const double u2 = uniform(quantity, offset + 1);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    return variates.normal({stream, slot, DrawQuantity(static_cast<int>(quantity) + offset)});
   }
 };
 
@@ -50,8 +46,8 @@ Eigen::Vector3d random_unit(Draws& d, DrawQuantity first) {
   for (;;) {
     // Drawn z, y, x: the order g++ evaluated the arguments of the constructor call this replaced
     // (an unspecified order, so clang flew other episodes), kept so the episodes stay the same.
-    const double z = d.normal(first, 4);
-    const double y = d.normal(first, 2);
+    const double z = d.normal(first, 2);
+    const double y = d.normal(first, 1);
     const double x = d.normal(first, 0);
     const Eigen::Vector3d v(x, y, z);
     const double n = v.norm();

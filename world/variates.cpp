@@ -1,5 +1,8 @@
 #include "world/variates.hpp"
 
+#include <cmath>
+#include <numbers>
+
 namespace quadplan {
 
 std::string DrawSite::name() const {
@@ -16,12 +19,17 @@ std::string DrawSite::name() const {
     const bool second = q >= static_cast<int>(DrawQuantity::kSecondDirection);
     const int part = q - static_cast<int>(second ? DrawQuantity::kSecondDirection
                                                  : DrawQuantity::kDirection);
-    what = std::string(second ? "second direction" : "direction") + " normal " +
-           std::to_string(part / 2) + (part % 2 ? " angle" : " radius");
+    what = std::string(second ? "second direction" : "direction") + " " + "xyz"[part];
   }
   if (stream == kLayoutStream) return "random sphere " + std::to_string(slot) + ": " + what;
   if (stream >= kPlacedStreamBase) return "placed sphere " + std::to_string(slot) + ": " + what;
   return what;
+}
+
+double Variates::normal(const DrawSite& site) {
+  const double u1 = 1.0 - uniform(site);
+  const double u2 = uniform(site);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 double SeededVariates::uniform(const DrawSite& site) {

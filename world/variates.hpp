@@ -18,16 +18,16 @@ inline constexpr std::uint64_t kGoalStream = 2;
 inline constexpr std::uint64_t kFrictionStream = 3;
 inline constexpr std::uint64_t kPlacedStreamBase = 1000;  // + the placed sphere's index
 
-// What one uniform draw decides. A direction is three Box-Muller normals of two uniforms each.
+// What one draw decides. A direction is three standard normals (normalised).
 enum class DrawQuantity : int {
   kFrictionX, kFrictionY, kFrictionZ,
   kGoalX, kGoalY, kGoalZ,
   kRadius,
   kCentreX, kCentreY, kCentreZ,
   kSpeed,
-  kDirection,       // kDirection + 0..5: the first drawn direction (motion or orbit axis u)
-  kSecondDirection = kDirection + 6,  // + 0..5: an orbit's second axis
-  kSpeedFraction = kSecondDirection + 6,  // a random walk's initial speed, as a fraction of its cap
+  kDirection,  // kDirection + 0..2: normals of the first direction (motion or orbit axis u)
+  kSecondDirection = kDirection + 3,  // + 0..2: an orbit's second axis
+  kSpeedFraction = kSecondDirection + 3,  // a random walk's initial speed, as a fraction of its cap
   kCount
 };
 
@@ -48,6 +48,9 @@ class Variates {
  public:
   virtual ~Variates() = default;
   virtual double uniform(const DrawSite& site) = 0;  // in [0, 1)
+  // A standard normal: Box-Muller from two uniforms of the site (Rng::normal's numbers), the
+  // cosine branch only.
+  virtual double normal(const DrawSite& site);
 };
 
 // The scenario's own sampler: each site's stream seeded from the episode seed, draws in the
