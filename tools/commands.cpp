@@ -116,10 +116,11 @@ int main_command(int argc, char** argv) {
   bool markdown = false;
   std::string schema_part = "fields";
   CLI::App* schema = app.add_subcommand(
-      "schema", "print the declared scenario fields and planner parameters (scenarios/README.md)");
+      "schema", "print the declared scenario fields, planner and stress method parameters (scenarios/README.md)");
   schema->add_flag("--markdown", markdown, "as markdown tables (the only format so far)");
-  schema->add_option("--part", schema_part, "fields (the scenario sections) or planners")
-      ->check(CLI::IsMember({"fields", "planners"}));
+  schema->add_option("--part", schema_part,
+                     "fields (the scenario sections), planners or stress (the stress methods)")
+      ->check(CLI::IsMember({"fields", "planners", "stress"}));
 
   ExtractArgs extract_args;
   CLI::App* extract = add_extract_command(app, extract_args);

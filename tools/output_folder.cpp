@@ -17,6 +17,7 @@
 
 #include "agents/config_node.hpp"
 #include "tools/outputs.hpp"
+#include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"
 
 namespace quadplan {
@@ -61,12 +62,6 @@ Listing listing_of(const fs::path& dir) {
   return listing;
 }
 
-std::string hex(std::uint64_t value) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
-  return buffer;
-}
-
 // Throws InputError unless `dir` holds quadplan's marker and exactly what it lists.
 void check_written_by_quadplan(const fs::path& dir) {
   const fs::path marker = dir / kOutputMarker;
@@ -88,7 +83,7 @@ void check_written_by_quadplan(const fs::path& dir) {
   }
   const Listing now = listing_of(dir);
   const std::size_t written = json["entries"].get<std::size_t>();
-  if (now.entries != written || hex(now.hash) != json["listing"].get<std::string>()) {
+  if (now.entries != written || hash_hex(now.hash) != json["listing"].get<std::string>()) {
     throw InputError(refuse + "exactly as it wrote it; it held " + std::to_string(written) +
                      " files and folders, now " + std::to_string(now.entries) +
                      " with other names (move what you added away, or pick another --out)");
@@ -258,7 +253,7 @@ void OutputFolder::commit() {
   write_file(staging_ / kOutputMarker, nlohmann::json{{"format", kMarkerFormat},
                                                       {"version", 1},
                                                       {"entries", listing.entries},
-                                                      {"listing", hex(listing.hash)}}
+                                                      {"listing", hash_hex(listing.hash)}}
                                                .dump() +
                                            "\n");
   std::error_code ec;

@@ -15,12 +15,6 @@ namespace fs = std::filesystem;
 namespace run_folder {
 namespace {
 
-std::string hex(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
-
 std::string episode_stem(int index) {
   char name[32];
   std::snprintf(name, sizeof name, "episode-%04d", index);
@@ -119,7 +113,7 @@ nlohmann::json episode_json(const EpisodeResult& e) {
       {key::kMaxDecisionTime, max},
       {key::kStart, {e.start.x(), e.start.y(), e.start.z()}},
       {key::kGoal, {e.goal.x(), e.goal.y(), e.goal.z()}},
-      {key::kTrajectoryHash, hex(e.trajectory_hash)},
+      {key::kTrajectoryHash, hash_hex(e.trajectory_hash)},
   };
 }
 

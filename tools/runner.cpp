@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -238,6 +239,12 @@ Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s
   s.p50_decision_time_s = percentile(times, 0.5);
   s.p99_decision_time_s = percentile(times, 0.99);
   return s;
+}
+
+std::string hash_hex(std::uint64_t hash) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
+  return buffer;
 }
 
 std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes) {

@@ -83,6 +83,8 @@ Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s
 
 // FNV-1a over positions rounded to micrometres: a golden value for determinism tests.
 std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes);
+// A hash as 16 hex digits, as the run folder and summaries write it.
+std::string hash_hex(std::uint64_t hash);
 
 // Wilson score interval of a binomial proportion at 95%.
 std::pair<double, double> wilson_interval(int successes, int trials);

@@ -6,6 +6,7 @@
 #include "agents/config_node.hpp"
 #include "agents/scenario_fields.hpp"
 #include "planners/registry.hpp"
+#include "tools/stress.hpp"
 
 namespace quadplan {
 namespace {
@@ -59,12 +60,25 @@ std::string planner_reference() {
   return text;
 }
 
+std::string stress_reference() {
+  std::string text;
+  for (const StressMethodKind& row : stress_methods()) {
+    std::string doc = row.doc;
+    doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
+    text += "### `" + row.name + "`\n\n" + doc + ".\n\n";
+    const std::vector<FieldDoc> fields = row.parameters();
+    text += fields.empty() ? "No parameters.\n\n" : table(fields) + "\n";
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string markdown_reference(const std::string& part) {
   if (part == "fields") return field_reference();
   if (part == "planners") return planner_reference();
-  throw InputError("--part " + part + ": must be fields or planners");
+  if (part == "stress") return stress_reference();
+  throw InputError("--part " + part + ": must be fields, planners or stress");
 }
 
 }  // namespace quadplan

@@ -282,7 +282,7 @@ int command_stress(const StressArgs& args) {
                           {"outcome", outcome_name(e.outcome)},
                           {"robustness", e.robustness},
                           {"obstacles", e.obstacles},
-                          {"trajectory_hash", e.trajectory_hash},
+                          {"trajectory_hash", hash_hex(e.trajectory_hash)},
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
                                           f.replayed.outcome == e.outcome}};
     if (f.shrunk) {

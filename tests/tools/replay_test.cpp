@@ -89,7 +89,7 @@ TEST_F(Replay, AParameterAPlannerDoesNotDeclareIsAnError) {
 // scenarios/README.md's field and planner tables are `quadplan schema --markdown`, as committed.
 TEST(Schema, TheReferenceTablesAreTheDeclarations) {
   const std::string readme = text_of(kSource + "/scenarios/README.md");
-  for (const std::string part : {"fields", "planners"}) {
+  for (const std::string part : {"fields", "planners", "stress"}) {
     SCOPED_TRACE(part);
     const std::string command = "quadplan schema --markdown --part " + part;
     const std::string begin = "<!-- BEGIN " + command + " -->\n";
