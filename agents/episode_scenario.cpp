@@ -2,7 +2,6 @@
 
 #include <string>
 
-
 namespace quadplan {
 
 Scenario episode_scenario(const Scenario& run, int index) {

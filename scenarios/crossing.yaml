@@ -1,5 +1,5 @@
 # A rare failure for quadplan stress: the vehicle crosses the box from one face to the other
-# (start and goal fixed) while 3 spheres cross its way in straight lines. opd-700 fails well
+# (start and goal fixed) while 2 spheres cross its way in straight lines. opd-700 fails well
 # under 1% of random episodes here; the failures are a sphere meeting the vehicle in mid-flight.
 #   build/bin/quadplan stress scenarios/crossing.yaml --method cem --episodes 1000 --threads 2
 name: crossing
@@ -9,7 +9,7 @@ world:
   bounds: {min: [-10, -10, -10], max: [10, 10, 10]}  # m
   physics_rate: 100                                  # Hz
   obstacles:
-    count: 3
+    count: 2
     radius: [0.5, 1.0]  # m
     clearance: 2.0      # m kept free around start and goal
     motion: linear      # bouncing off the walls

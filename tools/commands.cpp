@@ -115,11 +115,13 @@ int main_command(int argc, char** argv) {
 
   bool markdown = false;
   std::string schema_part = "fields";
-  CLI::App* schema = app.add_subcommand(
-      "schema", "print the declared scenario fields, planner and stress method parameters (scenarios/README.md)");
+  CLI::App* schema = app.add_subcommand("schema",
+                                        "print the declared scenario fields, planner and stress "
+                                        "method parameters (scenarios/README.md)");
   schema->add_flag("--markdown", markdown, "as markdown tables (the only format so far)");
-  schema->add_option("--part", schema_part,
-                     "fields (the scenario sections), planners or stress (the stress methods)")
+  schema
+      ->add_option("--part", schema_part,
+                   "fields (the scenario sections), planners or stress (the stress methods)")
       ->check(CLI::IsMember({"fields", "planners", "stress"}));
 
   ExtractArgs extract_args;

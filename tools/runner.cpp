@@ -104,8 +104,8 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
 namespace {
 
 EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
-  const EpisodeLayout layout = make_layout(scenario.world, scenario.vehicle,
-                                           scenario.seed_of_episode(index));
+  const EpisodeLayout layout =
+      make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index));
   return fly_episode(scenario, index, layout, env, planner);
 }
 

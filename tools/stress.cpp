@@ -73,7 +73,8 @@ FailureKinds parse_failure_kinds(const std::string& text) {
     *flag = true;
     any = true;
   }
-  if (!any) throw InputError("--failure: give at least one of collision, out_of_bounds, time_limit");
+  if (!any)
+    throw InputError("--failure: give at least one of collision, out_of_bounds, time_limit");
   return kinds;
 }
 
@@ -94,7 +95,8 @@ double robustness(const Scenario& scenario, const EpisodeResult& episode,
       const double speed = last.time > 0 ? episode.path_length / last.time : 0.0;
       margin = std::min(margin, (limit - last.time) * speed);
     } else if (episode.outcome == Outcome::kTimeLimit) {
-      margin = std::min(margin, scenario.task.goal_tolerance - (last.position - episode.goal).norm());
+      margin =
+          std::min(margin, scenario.task.goal_tolerance - (last.position - episode.goal).norm());
     }
   }
   // The outcome decides; the margins only grade. A failure may end a hair from its line (a
@@ -188,7 +190,8 @@ class Search final : public StressSearch {
   Search(const Scenario& scenario, const StressOptions& options)
       : scenario_(scenario), options_(options) {
     threads_ = std::max(1, std::min(options.threads, options.episodes));
-    for (int t = 0; t < threads_; ++t) planners_.push_back(make_planner(scenario.planner, scenario));
+    for (int t = 0; t < threads_; ++t)
+      planners_.push_back(make_planner(scenario.planner, scenario));
     check_resources(scenario, planners_[0]->clearance_source() == ClearanceSource::kMap);
     for (int t = 0; t < threads_; ++t) {
       envs_.push_back(std::make_unique<Environment>(scenario));

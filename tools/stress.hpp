@@ -102,8 +102,8 @@ class ProposalVariates final : public Variates {
   // The site's x from its standard normal z, with the weight and the record kept.
   double tilted(const DrawSite& site, double z);
 
-  int culprit_ = -1;            // the random sphere the culprit tilt draws this episode
-  double log_weight_ = 0.0;     // of the per-site tilts
+  int culprit_ = -1;                       // the random sphere the culprit tilt draws this episode
+  double log_weight_ = 0.0;                // of the per-site tilts
   std::vector<double> culprit_log_ratio_;  // per random sphere: log proposal / prior of its draws
   std::vector<SiteDraw> draws_;
 };
@@ -128,8 +128,8 @@ struct FailureEstimate {
   double estimate = 0.0;
   double ci_low = 0.0;  // 95% interval
   double ci_high = 1.0;
-  std::string estimator = "monte_carlo";  // or importance_sampling
-  int episodes = 0;                       // the estimate is over
+  std::string estimator = "monte_carlo";              // or importance_sampling
+  int episodes = 0;                                   // the estimate is over
   nlohmann::json details = nlohmann::json::object();  // the method's extras
 };
 
@@ -137,7 +137,7 @@ struct FailureEstimate {
 class StressSearch {
  public:
   virtual ~StressSearch() = default;
-  virtual int remaining() const = 0;  // episodes of the budget not flown yet
+  virtual int remaining() const = 0;       // episodes of the budget not flown yet
   virtual int random_spheres() const = 0;  // world.obstacles.count, the culprit tilt's slots
   // Flies the next `count` (at most remaining()) episodes from `proposal`, in parallel, with the
   // same result for any thread count; appends a row to the progress table.
@@ -180,16 +180,16 @@ struct StressOptions {
 };
 
 struct ProgressRow {
-  int episodes = 0;  // flown so far
-  int failures = 0;  // found so far
+  int episodes = 0;              // flown so far
+  int failures = 0;              // found so far
   double best_robustness = 0.0;  // m, the smallest so far
-  double level = 0.0;  // m, the method's elite threshold for this batch (NaN: none)
+  double level = 0.0;            // m, the method's elite threshold for this batch (NaN: none)
 };
 
 struct StressResult {
   FailureEstimate estimate;
   int episodes_simulated = 0;
-  int failures_found = 0;            // episodes of the failure kinds among those flown
+  int failures_found = 0;             // episodes of the failure kinds among those flown
   int episodes_to_first_failure = 0;  // the count flown up to the first failure; 0: none
   int layouts_refused = 0;
   std::vector<StressEpisode> kept;  // the `keep` most severe distinct failures, most severe first

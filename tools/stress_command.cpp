@@ -42,9 +42,9 @@ void choose_planner(Scenario& scenario, const std::string& label) {
       }
     }
     throw InputError("--planner " + printable(label) + ": " + scenario.file +
-                     (labels.empty() ? " has no compare: list"
-                                     : " compares no planner of that label (labels: " + labels +
-                                           ")"));
+                     (labels.empty()
+                          ? " has no compare: list"
+                          : " compares no planner of that label (labels: " + labels + ")"));
   }
   if (!scenario.planner && !scenario.compare.empty()) {
     throw InputError(scenario.error_at(
@@ -102,8 +102,7 @@ void plot_progress(const fs::path& dir, const std::string& title) {
          << "set y2label 'best robustness (m)'\nset y2tics\nset ytics nomirror\n"
          << "set key top left\nset grid\n"
          << "plot " << csv
-         << " using 1:2 skip 1 with linespoints lw 2 pt 7 title 'failures found', "
-         << csv
+         << " using 1:2 skip 1 with linespoints lw 2 pt 7 title 'failures found', " << csv
          << " using 1:3 skip 1 axes x1y2 with lines lw 2 dt 2 title 'best robustness'\n";
   plot_png(dir / "failures.png", script.str());
 }
@@ -125,8 +124,8 @@ std::string table(const std::string& method, const StressResult& r, double wall)
          "wall (s) |\n|---|---|---|---|---|---|---|\n"
       << "| " << method << " | " << r.episodes_simulated << " | " << r.failures_found << " | "
       << (r.episodes_to_first_failure > 0 ? std::to_string(r.episodes_to_first_failure) : "-")
-      << " | " << p << " | " << r.estimate.estimator << " | " << format_number(std::round(wall * 100) / 100)
-      << " |\n";
+      << " | " << p << " | " << r.estimate.estimator << " | "
+      << format_number(std::round(wall * 100) / 100) << " |\n";
   return out.str();
 }
 
@@ -134,7 +133,8 @@ std::string table(const std::string& method, const StressResult& r, double wall)
 
 CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
   CLI::App* cmd = app.add_subcommand(
-      "stress", "search for the episodes where the scenario's planner fails; save them as scenarios");
+      "stress",
+      "search for the episodes where the scenario's planner fails; save them as scenarios");
   cmd->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
   cmd->add_option("--method", args.method, "random or cem (see scenarios/README.md)");
   cmd->add_option("--episodes", args.episodes, "simulation budget: episodes flown, shrinking apart")
@@ -179,9 +179,9 @@ int command_stress(const StressArgs& args) {
     throw InputError("--render " + std::to_string(args.render) + ": only --keep " +
                      std::to_string(args.keep) + " failures are kept");
   }
-  OutputFolder out(args.out.empty() ? fs::path("out") / (scenario.name + "-stress")
-                                    : fs::path(args.out),
-                   args.force);
+  OutputFolder out(
+      args.out.empty() ? fs::path("out") / (scenario.name + "-stress") : fs::path(args.out),
+      args.force);
   const auto begin = std::chrono::steady_clock::now();
 
   Progress progress(!args.quiet);
@@ -199,10 +199,10 @@ int command_stress(const StressArgs& args) {
     f.file = "failures/" + number_name(static_cast<int>(k)) + ".yaml";
     f.scenario = layout_scenario(scenario, e.index, *e.layout,
                                  scenario.name + "-stress-" + number_name(static_cast<int>(k)));
-    write_file(dir / f.file, scenario_text(f.scenario, "# Failure " + std::to_string(k) +
-                                                          " of quadplan stress (episode " +
-                                                          std::to_string(e.index) + ": " +
-                                                          outcome_name(e.outcome) + ")\n"));
+    write_file(dir / f.file,
+               scenario_text(f.scenario,
+                             "# Failure " + std::to_string(k) + " of quadplan stress (episode " +
+                                 std::to_string(e.index) + ": " + outcome_name(e.outcome) + ")\n"));
   }
   std::atomic<int> next{0};
   std::exception_ptr failure;
@@ -226,8 +226,8 @@ int command_stress(const StressArgs& args) {
         SavedFailure& f = saved[k];
         f.replayed = replay(dir / f.file);
         if (args.shrink) {
-          f.shrunk = shrink_failure(f.scenario, f.episode->outcome, args.shrink_episodes,
-                                    *envs[t], *planners[t]);
+          f.shrunk = shrink_failure(f.scenario, f.episode->outcome, args.shrink_episodes, *envs[t],
+                                    *planners[t]);
         }
         shrink_progress.update(++done, static_cast<int>(saved.size()));
       }

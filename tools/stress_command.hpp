@@ -17,10 +17,10 @@ struct StressArgs {
   int threads = 1;
   std::string failure = "collision,out_of_bounds";
   bool shrink = false;
-  int shrink_episodes = 200;  // at most, per failure
-  int render = 0;             // the most severe failures drawn (PNG, MP4)
-  int keep = 20;              // the most severe distinct failures saved
-  std::string planner;        // a compare: label
+  int shrink_episodes = 200;        // at most, per failure
+  int render = 0;                   // the most severe failures drawn (PNG, MP4)
+  int keep = 20;                    // the most severe distinct failures saved
+  std::string planner;              // a compare: label
   std::vector<std::string> params;  // the method's, key=value
   std::string out;
   std::vector<std::string> sets;

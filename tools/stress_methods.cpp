@@ -54,8 +54,8 @@ FailureEstimate monte_carlo(int failures, int episodes) {
 }
 
 int count_failures(const std::vector<StressEpisode>& batch) {
-  return static_cast<int>(std::count_if(batch.begin(), batch.end(),
-                                        [](const StressEpisode& e) { return e.failed; }));
+  return static_cast<int>(
+      std::count_if(batch.begin(), batch.end(), [](const StressEpisode& e) { return e.failed; }));
 }
 
 // ---- random -------------------------------------------------------------------------------
@@ -110,8 +110,9 @@ struct CemParams {
              "culprit: one random sphere per episode (a uniform mixture over which) draws from "
              "one fitted Gaussian per quantity, other draws per site; sites: every draw site "
              "its own Gaussian");
-    v.choice("fit", fit, {"mean_sd", "mean"}, "what is fitted per Gaussian: mean and sd, or the "
-                                              "mean alone (sd 1)");
+    v.choice("fit", fit, {"mean_sd", "mean"},
+             "what is fitted per Gaussian: mean and sd, or the "
+             "mean alone (sd 1)");
     v.number("search_budget", search_budget, "", open(0, 1),
              "largest fraction of --episodes spent on iterations; the rest estimates P(failure)");
     v.number("min_sd", min_sd, "", closed(0.01, 1), "smallest fitted sd");
@@ -129,12 +130,12 @@ class CemMethod final : public StressMethod {
   FailureEstimate search(StressSearch& search) override {
     const int budget = search.remaining();
     if (budget < 2 * params_.batch) {
-      throw InputError("--episodes " + std::to_string(budget) + ": cem needs at least two batches (" +
-                       std::to_string(2 * params_.batch) + " episodes with --param batch=" +
-                       std::to_string(params_.batch) + ")");
+      throw InputError("--episodes " + std::to_string(budget) +
+                       ": cem needs at least two batches (" + std::to_string(2 * params_.batch) +
+                       " episodes with --param batch=" + std::to_string(params_.batch) + ")");
     }
-    const int search_limit = std::min(budget - params_.batch,
-                                      static_cast<int>(params_.search_budget * budget));
+    const int search_limit =
+        std::min(budget - params_.batch, static_cast<int>(params_.search_budget * budget));
     Proposal proposal;
     int iterations = 0, used = 0;
     std::optional<FailureEstimate> from_prior;  // the first batch is Monte Carlo
@@ -142,12 +143,13 @@ class CemMethod final : public StressMethod {
     while (used + params_.batch <= search_limit) {
       std::vector<StressEpisode> batch = search.fly(params_.batch, proposal);
       used += static_cast<int>(batch.size());
-      if (!from_prior) from_prior = monte_carlo(count_failures(batch), static_cast<int>(batch.size()));
+      if (!from_prior)
+        from_prior = monte_carlo(count_failures(batch), static_cast<int>(batch.size()));
       ++iterations;
       std::vector<double> r;
       for (const StressEpisode& e : batch) r.push_back(e.robustness);
-      const auto k = static_cast<std::size_t>(
-          std::max(1.0, std::ceil(params_.elite_fraction * r.size())) - 1);
+      const auto k =
+          static_cast<std::size_t>(std::max(1.0, std::ceil(params_.elite_fraction * r.size())) - 1);
       std::nth_element(r.begin(), r.begin() + k, r.end());
       level = std::max(r[k], 0.0);
       search.note_level(level);
@@ -254,7 +256,8 @@ class CemMethod final : public StressMethod {
       const double w = std::exp(e->log_weight - top);
       for (const SiteDraw& d : e->draws) {
         if (culprit && d.site.stream == kLayoutStream) {
-          if (d.site.slot == e->culprit) quantities[static_cast<std::size_t>(d.site.quantity)].add(w, d.x);
+          if (d.site.slot == e->culprit)
+            quantities[static_cast<std::size_t>(d.site.quantity)].add(w, d.x);
           continue;
         }
         Moments& m = sites[d.site.key()];
@@ -286,7 +289,8 @@ class CemMethod final : public StressMethod {
       const SiteGaussian& g = culprit.by_quantity[q];
       if (g.is_prior()) continue;
       const std::string name = DrawSite{kLayoutStream, 0, DrawQuantity(q)}.name();
-      tilts.push_back({{"quantity", name.substr(name.find(": ") + 2)}, {"mean", g.mean}, {"sd", g.sd}});
+      tilts.push_back(
+          {{"quantity", name.substr(name.find(": ") + 2)}, {"mean", g.mean}, {"sd", g.sd}});
     }
     return tilts;
   }
@@ -300,7 +304,8 @@ class CemMethod final : public StressMethod {
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t i = 0; i < order.size() && i < count; ++i) {
       const SiteGaussian& g = proposal.sites.at(order[i].second);
-      list.push_back({{"site", proposal.names.at(order[i].second)}, {"mean", g.mean}, {"sd", g.sd}});
+      list.push_back(
+          {{"site", proposal.names.at(order[i].second)}, {"mean", g.mean}, {"sd", g.sd}});
     }
     return list;
   }
@@ -313,11 +318,13 @@ class CemMethod final : public StressMethod {
 const std::vector<StressMethodKind>& stress_methods() {
   static const std::vector<StressMethodKind> rows = {
       declared_method<RandomParams, RandomMethod>(
-          "random", "episodes from the scenario's own distribution; Monte Carlo estimate with "
-                    "Wilson's 95% interval"),
+          "random",
+          "episodes from the scenario's own distribution; Monte Carlo estimate with "
+          "Wilson's 95% interval"),
       declared_method<CemParams, CemMethod>(
-          "cem", "cross-entropy method for rare events on the draws, then an importance-sampling "
-                 "estimate from the final proposal"),
+          "cem",
+          "cross-entropy method for rare events on the draws, then an importance-sampling "
+          "estimate from the final proposal"),
   };
   return rows;
 }

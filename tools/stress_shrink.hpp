@@ -9,8 +9,8 @@
 namespace quadplan {
 
 struct ShrinkResult {
-  Scenario scenario;   // the smallest scenario found that still fails the same way
-  int episodes = 0;    // flown while shrinking
+  Scenario scenario;  // the smallest scenario found that still fails the same way
+  int episodes = 0;   // flown while shrinking
   std::uint64_t trajectory_hash = 0;
   int obstacles = 0;
 };

@@ -6,9 +6,9 @@
 namespace quadplan {
 
 std::string DrawSite::name() const {
-  static constexpr const char* kNames[] = {
-      "friction x", "friction y", "friction z", "goal x", "goal y", "goal z", "radius",
-      "centre x", "centre y", "centre z", "speed"};
+  static constexpr const char* kNames[] = {"friction x", "friction y", "friction z", "goal x",
+                                           "goal y",     "goal z",     "radius",     "centre x",
+                                           "centre y",   "centre z",   "speed"};
   const int q = static_cast<int>(quantity);
   std::string what;
   if (q < static_cast<int>(std::size(kNames))) {
@@ -17,8 +17,8 @@ std::string DrawSite::name() const {
     what = "initial speed fraction";
   } else {
     const bool second = q >= static_cast<int>(DrawQuantity::kSecondDirection);
-    const int part = q - static_cast<int>(second ? DrawQuantity::kSecondDirection
-                                                 : DrawQuantity::kDirection);
+    const int part =
+        q - static_cast<int>(second ? DrawQuantity::kSecondDirection : DrawQuantity::kDirection);
     what = std::string(second ? "second direction" : "direction") + " " + "xyz"[part];
   }
   if (stream == kLayoutStream) return "random sphere " + std::to_string(slot) + ": " + what;

@@ -20,13 +20,19 @@ inline constexpr std::uint64_t kPlacedStreamBase = 1000;  // + the placed sphere
 
 // What one draw decides. A direction is three standard normals (normalised).
 enum class DrawQuantity : int {
-  kFrictionX, kFrictionY, kFrictionZ,
-  kGoalX, kGoalY, kGoalZ,
+  kFrictionX,
+  kFrictionY,
+  kFrictionZ,
+  kGoalX,
+  kGoalY,
+  kGoalZ,
   kRadius,
-  kCentreX, kCentreY, kCentreZ,
+  kCentreX,
+  kCentreY,
+  kCentreZ,
   kSpeed,
   kDirection,  // kDirection + 0..2: normals of the first direction (motion or orbit axis u)
-  kSecondDirection = kDirection + 3,  // + 0..2: an orbit's second axis
+  kSecondDirection = kDirection + 3,      // + 0..2: an orbit's second axis
   kSpeedFraction = kSecondDirection + 3,  // a random walk's initial speed, as a fraction of its cap
   kCount
 };

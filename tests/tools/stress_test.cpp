@@ -37,8 +37,9 @@ StressResult stress(const Scenario& s, const std::string& method, int episodes, 
 }
 
 TEST(Stress, RandomFliesTheEpisodesOfRun) {
-  Scenario s = load_scenario(kSource + "/scenarios/moving.yaml",
-                             {"episodes=6", "task.max_steps=40", "planner={kind: uniform, depth: 2}"});
+  Scenario s =
+      load_scenario(kSource + "/scenarios/moving.yaml",
+                    {"episodes=6", "task.max_steps=40", "planner={kind: uniform, depth: 2}"});
   StressOptions options;
   options.episodes = 6;
   options.keep = 6;
@@ -101,7 +102,8 @@ TEST(Stress, ImportanceSamplingCoversAKnownProbability) {
   EXPECT_GE(covered, 15) << "of 20";
   // Random sampling at the same budget finds about 0.0047 * 500 = 2.4 per repetition.
   int random_failures = 0;
-  for (int rep = 0; rep < 4; ++rep) random_failures += stress(cone(200 + rep), "random", 500, 2).failures_found;
+  for (int rep = 0; rep < 4; ++rep)
+    random_failures += stress(cone(200 + rep), "random", 500, 2).failures_found;
   EXPECT_GT(cem_failures / 20.0, 10.0 * std::max(1, random_failures) / 4.0)
       << "cem " << cem_failures << " in 20 runs, random " << random_failures << " in 4";
 }
@@ -170,7 +172,8 @@ TEST_F(StressCli, HandsBackFailuresThatReplayAndAPlot) {
   const fs::path out = dir_ / "stress";
   const auto r = quadplan("stress " + kSource +
                           "/tests/data/cone.yaml --method cem --episodes 300 --keep 3 --shrink "
-                          "--threads 2 --quiet --out " + out.string());
+                          "--threads 2 --quiet --out " +
+                          out.string());
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("| cem | 300 |"), std::string::npos) << r.out;
   std::ifstream in(out / "summary.json");
@@ -209,7 +212,8 @@ TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
   const struct {
     std::string args, message;
   } cases[] = {
-      {cone_file + " --method annealing", "--method annealing: unknown method (known: random, cem)"},
+      {cone_file + " --method annealing",
+       "--method annealing: unknown method (known: random, cem)"},
       {cone_file + " --episodes 0", "--episodes"},
       {moving, "pick one with --planner LABEL"},
       {moving + " --planner opd-9", "compares no planner of that label"},
