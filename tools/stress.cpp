@@ -132,8 +132,9 @@ double log_ratio(const SiteGaussian& g, double x) {
 ProposalVariates::ProposalVariates(std::uint64_t episode_seed, const Proposal& proposal)
     : seeded_(episode_seed), proposal_(proposal) {
   draws_.reserve(512);
+  Rng choice(episode_seed, kCulpritChoiceStream);
+  from_prior_ = proposal.defensive > 0 && choice.uniform() < proposal.defensive;
   if (proposal.culprit.active()) {
-    Rng choice(episode_seed, kCulpritChoiceStream);
     culprit_ = choice.below(proposal.culprit.slots);
     culprit_log_ratio_.assign(proposal.culprit.slots, 0.0);
   }
@@ -146,12 +147,14 @@ double ProposalVariates::tilted(const DrawSite& site, double z) {
       random_sphere ? proposal_.culprit.by_quantity[static_cast<std::size_t>(site.quantity)]
                     : proposal_.at(site.key());
   const SiteGaussian prior;
-  const SiteGaussian& g = random_sphere && site.slot != culprit_ ? prior : tilt;
+  const bool untilted = from_prior_ || (random_sphere && site.slot != culprit_);
+  const SiteGaussian& g = untilted ? prior : tilt;
   const double x = g.mean + g.sd * z;
+  // The tilt's density at x whether or not it drew x: the mixtures' densities need both.
   if (random_sphere) {
     culprit_log_ratio_[site.slot] += log_ratio(tilt, x);
-  } else if (!g.is_prior()) {
-    log_weight_ -= log_ratio(g, x);
+  } else if (!tilt.is_prior()) {
+    sites_log_ratio_ += log_ratio(tilt, x);
   }
   draws_.push_back({site, x});
   return x;
@@ -169,12 +172,21 @@ double ProposalVariates::normal(const DrawSite& site) {
 }
 
 double ProposalVariates::log_weight() const {
-  if (culprit_log_ratio_.empty()) return log_weight_;
-  // Minus the log of the mixture's mean ratio over the sphere chosen, by log-sum-exp.
-  const double top = *std::max_element(culprit_log_ratio_.begin(), culprit_log_ratio_.end());
-  double sum = 0.0;
-  for (const double r : culprit_log_ratio_) sum += std::exp(r - top);
-  return log_weight_ - (top + std::log(sum / static_cast<double>(culprit_log_ratio_.size())));
+  // log tilted / prior of the draws: the per-site part, times the culprit mixture's mean ratio
+  // over which sphere it chose (by log-sum-exp).
+  double log_ratio = sites_log_ratio_;
+  if (!culprit_log_ratio_.empty()) {
+    const double top = *std::max_element(culprit_log_ratio_.begin(), culprit_log_ratio_.end());
+    double sum = 0.0;
+    for (const double r : culprit_log_ratio_) sum += std::exp(r - top);
+    log_ratio += top + std::log(sum / static_cast<double>(culprit_log_ratio_.size()));
+  }
+  // prior / (a prior + (1 - a) tilted), in logs.
+  const double a = proposal_.defensive;
+  if (a <= 0) return -log_ratio;
+  const double b = std::log1p(-a) + log_ratio;
+  const double top = std::max(std::log(a), b);
+  return -(top + std::log(std::exp(std::log(a) - top) + std::exp(b - top)));
 }
 
 bool more_severe(const StressEpisode& a, const StressEpisode& b) {

@@ -69,6 +69,10 @@ struct Proposal {
   std::unordered_map<std::uint64_t, SiteGaussian> sites;
   std::unordered_map<std::uint64_t, std::string> names;  // of the listed sites, for reports
   CulpritTilt culprit;
+  // The defensive mixture (Hesterberg 1995): this fraction of episodes is drawn from the prior,
+  // which bounds every likelihood ratio by 1 / defensive (finite variance however narrow a
+  // Gaussian gets: a Gaussian narrower than sd 0.71 alone gives weights of infinite variance).
+  double defensive = 0.0;
 
   const SiteGaussian& at(std::uint64_t site) const;
 };
@@ -83,8 +87,8 @@ struct SiteDraw {
 // stream (Phi^-1 of a uniform, or a direction's Box-Muller normal) and, where the proposal tilts
 // the site, becomes x = mean + sd * z (common random numbers: under the prior the episode is
 // exactly `quadplan run`'s). log_weight() is the log likelihood
-// ratio prior / proposal of all draws made (for the culprit mixture, summed over which sphere
-// could have been chosen).
+// ratio prior / proposal of all draws made (the mixtures summed over: which sphere could have
+// been the culprit, and the prior's defensive share).
 class ProposalVariates final : public Variates {
  public:
   ProposalVariates(std::uint64_t episode_seed, const Proposal& proposal);
@@ -102,9 +106,10 @@ class ProposalVariates final : public Variates {
   // The site's x from its standard normal z, with the weight and the record kept.
   double tilted(const DrawSite& site, double z);
 
+  bool from_prior_ = false;                // a defensive episode: every draw untilted
   int culprit_ = -1;                       // the random sphere the culprit tilt draws this episode
-  double log_weight_ = 0.0;                // of the per-site tilts
-  std::vector<double> culprit_log_ratio_;  // per random sphere: log proposal / prior of its draws
+  double sites_log_ratio_ = 0.0;           // log tilt / prior of the per-site tilted draws
+  std::vector<double> culprit_log_ratio_;  // per random sphere: log tilt / prior of its draws
   std::vector<SiteDraw> draws_;
 };
 

@@ -100,7 +100,7 @@ void plot_progress(const fs::path& dir, const std::string& title) {
          << "set title " << gnuplot_quoted(title) << " noenhanced\n"
          << "set xlabel 'episodes flown'\nset ylabel 'failures found'\n"
          << "set y2label 'best robustness (m)'\nset y2tics\nset ytics nomirror\n"
-         << "set key top left\nset grid\n"
+         << "set key top left\nset grid\nset xrange [0:*]\nset yrange [0:*]\n"
          << "plot " << csv
          << " using 1:2 skip 1 with linespoints lw 2 pt 7 title 'failures found', " << csv
          << " using 1:3 skip 1 axes x1y2 with lines lw 2 dt 2 title 'best robustness'\n";

@@ -99,6 +99,7 @@ struct CemParams {
   double search_budget = 0.5;        // at most this fraction of the budget for iterations
   double min_sd = 0.2;               // floor of a fitted sd
   double significance = 3.0;         // standard errors a fitted mean (or sd) must differ by
+  double defensive = 0.1;            // fraction of episodes drawn from the prior
 
   void visit(FieldVisitor& v) {
     v.integer("batch", batch, "episodes", closed(10, 1e6), "episodes flown per iteration");
@@ -119,6 +120,9 @@ struct CemParams {
     v.number("significance", significance, "", closed(0, 10),
              "a Gaussian leaves the prior only where the elites' mean (or sd) differs from it by "
              "this many standard errors; 0: always");
+    v.number("defensive", defensive, "", closed(0, 0.9),
+             "fraction of each batch drawn from the prior (a defensive mixture: every likelihood "
+             "ratio at most 1 / defensive); 0: none");
   }
 };
 
@@ -137,6 +141,7 @@ class CemMethod final : public StressMethod {
     const int search_limit =
         std::min(budget - params_.batch, static_cast<int>(params_.search_budget * budget));
     Proposal proposal;
+    proposal.defensive = params_.defensive;
     int iterations = 0, used = 0;
     std::optional<FailureEstimate> from_prior;  // the first batch is Monte Carlo
     double level = std::numeric_limits<double>::infinity();

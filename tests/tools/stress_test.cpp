@@ -90,6 +90,54 @@ TEST(Stress, TheLikelihoodRatioOfATiltIsTheGaussians) {
   EXPECT_NEAR(variates.log_weight(), -0.5 * x * x + 0.5 * z * z + std::log(0.5), 1e-12);
 }
 
+// Whether a layout has a random sphere centred within 4 m of the start: an event of the draws
+// alone, so its probability under the prior can be estimated both ways without flying.
+bool sphere_near_start(const EpisodeLayout& layout, std::size_t placed) {
+  for (std::size_t i = placed; i < layout.obstacles.size(); ++i) {
+    if ((layout.obstacles[i].center - layout.start).norm() < 4.0) return true;
+  }
+  return false;
+}
+
+TEST(Stress, WeightedProposalLayoutsEstimateThePriorsProbabilities) {
+  // A proposal that tilts the goal per site and one random sphere per episode (the culprit
+  // mixture), with the defensive share: weighted by their likelihood ratios, its layouts must
+  // give the prior's probabilities (and weights of mean 1), or the importance-sampling estimates
+  // are wrong. (Without the defensive share these narrow Gaussians give weights of infinite
+  // variance, and 4000 samples can be off by any amount.)
+  const Scenario s = load_scenario(kSource + "/scenarios/paper-table1-moving.yaml");
+  Proposal q;
+  q.sites[DrawSite{kGoalStream, 0, DrawQuantity::kGoalX}.key()] = {0.8, 0.7};
+  q.culprit.slots = s.world.obstacles.count;
+  q.culprit.by_quantity[static_cast<std::size_t>(DrawQuantity::kCentreX)] = {0.0, 0.3};
+  q.culprit.by_quantity[static_cast<std::size_t>(DrawQuantity::kCentreY)] = {0.0, 0.3};
+  q.culprit.by_quantity[static_cast<std::size_t>(DrawQuantity::kCentreZ)] = {0.0, 0.3};
+  q.culprit.by_quantity[static_cast<std::size_t>(DrawQuantity::kRadius)] = {1.0, 0.5};
+  q.defensive = 0.1;
+  const std::size_t placed = s.world.obstacles.placed.size();
+  const int n = 4000;
+  double weights = 0.0, weighted_near = 0.0, weighted_far_goal = 0.0;
+  int prior_near = 0, prior_far_goal = 0, proposal_near = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t seed = s.seed_of_episode(i);
+    ProposalVariates variates(seed, q);
+    const EpisodeLayout tilted = make_layout(s.world, s.vehicle, seed, variates);
+    const EpisodeLayout prior = make_layout(s.world, s.vehicle, s.seed_of_episode(n + i));
+    const double w = std::exp(variates.log_weight());
+    weights += w;
+    weighted_near += w * sphere_near_start(tilted, placed);
+    weighted_far_goal += w * (tilted.goal.x() > 5.0);
+    proposal_near += sphere_near_start(tilted, placed);
+    prior_near += sphere_near_start(prior, placed);
+    prior_far_goal += prior.goal.x() > 5.0;
+  }
+  EXPECT_GT(proposal_near, 1.25 * prior_near);  // the tilt does bring a sphere near the start
+  // Weights are at most 10: standard errors at most 10 / sqrt(4000) = 0.16, ~0.02 measured.
+  EXPECT_NEAR(weights / n, 1.0, 0.08);
+  EXPECT_NEAR(weighted_near / n, static_cast<double>(prior_near) / n, 0.08);
+  EXPECT_NEAR(weighted_far_goal / n, static_cast<double>(prior_far_goal) / n, 0.08);
+}
+
 TEST(Stress, ImportanceSamplingCoversAKnownProbability) {
   // 20 seeded repetitions of 500 episodes each; a 95% interval should miss about once.
   int covered = 0, cem_failures = 0;
