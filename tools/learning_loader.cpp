@@ -12,8 +12,14 @@
 namespace quadplan {
 namespace {
 
+std::string& configured_path() {
+  static std::string path;
+  return path;
+}
+
 std::filesystem::path module_path() {
   if (const char* path = std::getenv("QUADPLAN_LEARNING_MODULE")) return path;
+  if (!configured_path().empty()) return configured_path();
   return std::filesystem::read_symlink("/proc/self/exe").parent_path() / "libquadplan_learning.so";
 }
 
@@ -61,6 +67,10 @@ const learning::ModuleApi& learning_module() {
   });
   if (api == nullptr) throw std::runtime_error(failure);
   return *api;
+}
+
+void set_learning_module_path(const std::string& path) {
+  configured_path() = path;
 }
 
 void install_learned_planners() {

@@ -2,6 +2,8 @@
 // learned planner or `quadplan train` needs it, so every other command starts without torch.
 #pragma once
 
+#include <string>
+
 #include "planners/learning/learning.hpp"
 
 namespace quadplan {
@@ -10,7 +12,11 @@ namespace quadplan {
 void install_learned_planners();
 
 // The module's functions; throws std::runtime_error naming the file when it cannot be loaded.
-// The file is looked for next to the running binary, or at $QUADPLAN_LEARNING_MODULE.
+// The file is looked for at $QUADPLAN_LEARNING_MODULE, else at the path set below, else next to
+// the running binary.
 const learning::ModuleApi& learning_module();
+// Where to find the module when the running binary is not quadplan's (the Python interpreter);
+// takes effect only before the module is first loaded.
+void set_learning_module_path(const std::string& path);
 
 }  // namespace quadplan
