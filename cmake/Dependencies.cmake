@@ -34,3 +34,37 @@ if(QUADPLAN_LEARNING)
   # our C++20 setting overrides.
   find_package(Torch REQUIRED)
 endif()
+
+# The Python module (python/): needs pybind11, Python 3's headers and, to run, numpy. Without
+# them it is left out with a message, never an error. Not under the sanitizers: an ASan-built
+# extension cannot load into an interpreter that was not built with ASan.
+set(QUADPLAN_PYTHON_BUILD OFF)
+if(QUADPLAN_PYTHON AND (QUADPLAN_SANITIZE OR QUADPLAN_FUZZ))
+  message(STATUS "quadplan: the Python module is not built with the sanitizers")
+elseif(QUADPLAN_PYTHON)
+  # The first python3 on PATH that imports numpy: a pyenv or venv interpreter ahead of Debian's
+  # may lack python3-numpy, which only Debian's own interpreter sees.
+  if(NOT Python3_EXECUTABLE)
+    string(REPLACE ":" ";" quadplan_path "$ENV{PATH}")
+    foreach(dir IN LISTS quadplan_path)
+      if(EXISTS "${dir}/python3")
+        execute_process(COMMAND "${dir}/python3" -c "import numpy"
+          RESULT_VARIABLE quadplan_no_numpy OUTPUT_QUIET ERROR_QUIET)
+        if(quadplan_no_numpy EQUAL 0)
+          set(Python3_EXECUTABLE "${dir}/python3")
+          break()
+        endif()
+      endif()
+    endforeach()
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(QUADPLAN_PYTHON_BUILD ON)
+    message(STATUS "quadplan: Python module for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "quadplan: no Python module (needs python3-dev, python3-numpy, pybind11-dev)")
+  endif()
+endif()

@@ -45,3 +45,15 @@ if(QUADPLAN_LEARNING)
   quadplan_test(planners_learning_test planners/learning/learning_test.cpp quadplan_learning)
   quadplan_test(tools_learning_cli_test tools/learning_cli_test.cpp quadplan_app)
 endif()
+
+# The Python module's unittest files, one ctest test each, run from the build tree as a user would
+# (PYTHONPATH=build/python).
+if(QUADPLAN_PYTHON_BUILD)
+  foreach(name env vector_env module render learning)
+    add_test(NAME python_${name}
+      COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;QUADPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};QUADPLAN_BINARY=$<TARGET_FILE:quadplan>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -1,0 +1,30 @@
+# The Python module: the package python/quadplan/ with its C++ core _core, laid out in
+# build/python/quadplan/ so that `PYTHONPATH=build/python python3 -c 'import quadplan'` works.
+set(QUADPLAN_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/quadplan)
+
+add_library(quadplan_python STATIC gym_env.cpp vector_env.cpp)
+target_include_directories(quadplan_python PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadplan_python PUBLIC quadplan_app)
+
+pybind11_add_module(quadplan_python_core MODULE module.cpp)
+set_target_properties(quadplan_python_core PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${QUADPLAN_PYTHON_DIR})
+target_link_libraries(quadplan_python_core PRIVATE quadplan_python)
+# Like the learning module: the project's static libraries stay private to this module.
+target_link_options(quadplan_python_core PRIVATE -Wl,--exclude-libs,ALL)
+if(QUADPLAN_LEARNING)
+  add_dependencies(quadplan_python_core quadplan_learning_module)
+  set(QUADPLAN_LEARNING_MODULE_FILE ${CMAKE_BINARY_DIR}/bin/libquadplan_learning.so)
+else()
+  set(QUADPLAN_LEARNING_MODULE_FILE "")
+endif()
+
+# The pure-Python part, copied (CMake copies it again when it changes), and where this build
+# keeps the shipped scenarios and the learning module.
+configure_file(quadplan/__init__.py ${QUADPLAN_PYTHON_DIR}/__init__.py COPYONLY)
+file(WRITE ${CMAKE_BINARY_DIR}/python/build_paths.tmp
+  "# Written by CMake: where this build's files are.\n"
+  "SCENARIOS = \"${PROJECT_SOURCE_DIR}/scenarios\"\n"
+  "LEARNING_MODULE = \"${QUADPLAN_LEARNING_MODULE_FILE}\"\n")
+configure_file(${CMAKE_BINARY_DIR}/python/build_paths.tmp ${QUADPLAN_PYTHON_DIR}/_build.py COPYONLY)

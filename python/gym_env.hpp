@@ -1,0 +1,89 @@
+// One environment as Python's reinforcement-learning libraries see it (the Gymnasium API): an
+// observation vector of fixed size, episodes drawn from a stream of seeds, and the episode kept
+// for drawing. No Python here: python/module.cpp binds it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "agents/environment.hpp"
+#include "agents/scenario.hpp"
+#include "render/scene.hpp"
+#include "render/scene_renderer.hpp"
+#include "tools/runner.hpp"
+
+namespace quadplan::python {
+
+enum class ObsType {
+  kFeatures,  // the learned planners' features: float32, 6 + sensor.rays
+  kState,     // position, velocity, goal, then centre, velocity, radius of each sphere: float64
+};
+
+struct GymEnvOptions {
+  ObsType obs_type = ObsType::kFeatures;
+  bool record = false;  // keep the episode's path and spheres, for render()
+};
+
+// Which episode seeds reset() without a seed takes: episode_seed(base, next), next += stride.
+struct SeedStream {
+  std::uint64_t base = 0;
+  std::int64_t next = 0;
+  std::int64_t stride = 1;
+};
+
+class GymEnv {
+ public:
+  // Throws InputError when the scenario's planner section or its budgets are bad.
+  GymEnv(const Scenario& scenario, const GymEnvOptions& options);
+  ~GymEnv();
+
+  // Flies the episode with this seed, as the runner does for the episode with that `seed` in
+  // episodes.jsonl; later seedless resets continue with episode_seed(seed, 1), (seed, 2), ...
+  // Throws InputError (naming the field) when its layout cannot be built.
+  void reset(std::uint64_t episode_seed);
+  // The stream's next episode; a new env's stream is the scenario's episodes in order.
+  void reset_next();
+  void set_stream(const SeedStream& stream) { stream_ = stream; }
+  // Throws InputError for an action outside [0, kActionCount) or a step after the episode ended.
+  const StepResult& step(int action);
+
+  bool started() const { return episodes_ > 0; }
+  bool done() const { return last_.terminated || last_.truncated; }
+  const StepResult& last_step() const { return last_; }
+  // The current observation as the chosen type's values, obs_size() of them; the storage stays
+  // where it is for the env's lifetime.
+  const void* obs_data() const;
+  int obs_size() const { return obs_size_; }
+  ObsType obs_type() const { return options_.obs_type; }
+  int spheres() const { return spheres_; }
+  std::uint64_t episode_seed() const { return seed_; }
+  std::int64_t episodes_started() const { return episodes_; }
+  const Observation& observation() const { return env_.observation(); }
+  Environment& environment() { return env_; }
+  const Scenario& scenario() const { return scenario_; }
+
+  // The scene as `quadplan render` draws an episode's decision: the spheres now, the path so far.
+  // Needs options.record.
+  render::Image render(const render::RenderParams& params);
+
+ private:
+  void started_episode(std::uint64_t seed);
+  void write_state();
+  void record_decision();
+
+  Scenario scenario_;
+  GymEnvOptions options_;
+  Environment env_;
+  int spheres_ = 0;
+  int obs_size_ = 0;
+  std::vector<double> state_;
+  SeedStream stream_;
+  std::uint64_t seed_ = 0;
+  std::int64_t episodes_ = 0;
+  StepResult last_;
+  EpisodeResult record_;  // the rows that render() draws
+  std::unique_ptr<render::SceneRenderer> renderer_;
+};
+
+}  // namespace quadplan::python

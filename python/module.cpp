@@ -1,0 +1,371 @@
+// The Python module quadplan._core: the C++ environment, vector environment, planners and runner.
+// python/quadplan/__init__.py builds the Gymnasium-facing classes on top of it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/quadrotor.hpp"
+#include "planners/registry.hpp"
+#include "python/gym_env.hpp"
+#include "python/vector_env.hpp"
+#include "tools/learning_loader.hpp"
+#include "tools/outputs.hpp"
+#include "tools/run_folder.hpp"
+#include "tools/runner.hpp"
+
+namespace py = pybind11;
+
+namespace quadplan::python {
+namespace {
+
+ObsType obs_type_of(const std::string& name) {
+  if (name == "features") return ObsType::kFeatures;
+  if (name == "state") return ObsType::kState;
+  throw InputError("obs_type: must be 'features' or 'state', got '" + name + "'");
+}
+
+// A read-only array over memory that `owner` keeps alive: no copy, overwritten by the next step.
+template <class T>
+py::array view(const T* data, std::vector<py::ssize_t> shape, py::handle owner) {
+  py::array_t<T> a(std::move(shape), {}, data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+template <class T>
+py::array copy_of(const std::vector<T>& values) {
+  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+py::array obs_view(const GymEnv& env, py::handle owner) {
+  if (env.obs_type() == ObsType::kFeatures) {
+    return view(static_cast<const float*>(env.obs_data()), {env.obs_size()}, owner);
+  }
+  return view(static_cast<const double*>(env.obs_data()), {env.obs_size()}, owner);
+}
+
+py::dict step_info(const GymEnv& env) {
+  const StepResult& s = env.last_step();
+  py::dict info;
+  info["outcome"] = outcome_name(s.outcome);
+  info["clearance"] = s.clearance;
+  info["min_clearance"] = s.min_clearance;
+  info["time"] = env.observation().time;
+  info["step"] = env.observation().step;
+  info["seed"] = env.episode_seed();
+  return info;
+}
+
+py::array image_array(render::Image image) {
+  auto* pixels = new std::vector<std::uint8_t>(std::move(image.rgb));
+  py::capsule free(pixels, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+  return py::array_t<std::uint8_t>({image.height, image.width, 3}, pixels->data(), free);
+}
+
+// A planner for Python: built from a section, reset with the episode's seed whenever the env it
+// is asked about starts a new episode, as the runner resets it.
+class PyPlanner {
+ public:
+  explicit PyPlanner(std::unique_ptr<Planner> planner) : planner_(std::move(planner)) {}
+
+  int decide(GymEnv& env) {
+    if (!env.started()) throw InputError("decide(): the env has not been reset");
+    if (planner_->clearance_source() == ClearanceSource::kMap &&
+        env.observation().planning->clearance_source != ClearanceSource::kMap) {
+      throw InputError(
+          "decide(): this planner plans on the distance map (clearance: map), which the env "
+          "keeps only when its scenario's planner has clearance: map (overrides={'planner': "
+          "...})");
+    }
+    if (&env != env_) {
+      planner_->check_scenario(env.scenario());
+      env_ = &env;
+      episode_ = -1;
+    }
+    if (env.episodes_started() != episode_) {
+      planner_->reset(env.episode_seed());
+      episode_ = env.episodes_started();
+    }
+    return planner_->decide(env.observation());
+  }
+  void reset(std::uint64_t seed) {
+    planner_->reset(seed);
+    episode_ = env_ != nullptr ? env_->episodes_started() : -1;
+  }
+
+ private:
+  std::unique_ptr<Planner> planner_;
+  const GymEnv* env_ = nullptr;
+  std::int64_t episode_ = -1;
+};
+
+// The section as given from Python (JSON text, which is YAML); errors name it as `planner.KEY`.
+std::unique_ptr<Planner> planner_of_text(const std::string& text) {
+  YAML::Node root(YAML::NodeType::Map);
+  root["planner"] = YAML::Load(text);
+  const ConfigNode section =
+      ConfigNode::root(root, "quadplan.Planner", {{"planner", "quadplan.Planner(" + text + ")"}})
+          .child("planner");
+  return make_planner(section);
+}
+
+std::vector<std::string> run_overrides(std::vector<std::string> overrides,
+                                       std::optional<int> episodes, std::optional<long long> seed) {
+  if (episodes) overrides.push_back("episodes=" + std::to_string(*episodes));
+  if (seed) overrides.push_back("seed=" + std::to_string(*seed));
+  return overrides;
+}
+
+nlohmann::json trajectory_json(const EpisodeResult& e) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const TrajectoryRow& r : e.trajectory) {
+    rows.push_back({r.time, r.position.x(), r.position.y(), r.position.z(), r.velocity.x(),
+                    r.velocity.y(), r.velocity.z(), r.action, r.reward, r.clearance});
+  }
+  return rows;
+}
+
+// The runner's episodes, timed as `quadplan run` times them, with the GIL released.
+std::pair<std::vector<EpisodeResult>, Summary> run_scenario(const Scenario& scenario, int threads) {
+  py::gil_scoped_release release;
+  RunOptions options;
+  options.threads = threads;
+  const auto begin = std::chrono::steady_clock::now();
+  std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  Summary summary = summarize(episodes, wall);
+  return {std::move(episodes), summary};
+}
+
+std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
+                     std::optional<int> episodes, std::optional<long long> seed, int threads,
+                     bool trajectories) {
+  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
+  const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
+  make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
+  const auto [results, summary] = run_scenario(scenario, threads);
+  nlohmann::json json = summary_json(scenario, summary, threads);
+  nlohmann::json lines = nlohmann::json::array();
+  for (const EpisodeResult& e : results) {
+    lines.push_back(episode_json(e));
+    if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
+  }
+  json["episode_results"] = std::move(lines);
+  return json_text(json);
+}
+
+std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
+                       std::optional<int> episodes, int threads) {
+  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
+  const Scenario point = load_scenario(path, run_overrides(overrides, episodes, std::nullopt));
+  if (point.compare.empty()) {
+    throw InputError(point.file + ": compare: required for bench: a list of planner sections");
+  }
+  for (const ConfigNode& section : point.compare) make_planner(section, point);
+  check_layouts(point);
+  nlohmann::json planners = nlohmann::json::array();
+  for (const ConfigNode& section : point.compare) {
+    Scenario scenario = point;
+    scenario.planner = section;
+    scenario.compare.clear();
+    const auto [results, summary] = run_scenario(scenario, threads);
+    nlohmann::json entry = {{"label", planner_label(section)},
+                            {"kind", planner_kind(scenario)},
+                            {"parameters", to_json(resolved_planner_section(section))}};
+    entry.update(summary_json(scenario, summary, threads));
+    planners.push_back(std::move(entry));
+  }
+  return json_text({{"scenario", point.name},
+                    {"scenario_file", point.file},
+                    {"seed", point.seed},
+                    {"episodes", point.episodes},
+                    {"threads", threads},
+                    {"planners", planners}});
+}
+
+// The same loop as a Python one over Env (reset when an episode ends), all in C++: the
+// environment's own rate, which the binding's overhead is measured against. Seconds taken.
+double native_seconds(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& obs_type, const std::vector<int>& actions,
+                      std::uint64_t seed) {
+  GymEnv env(load_scenario(path, overrides), GymEnvOptions{obs_type_of(obs_type)});
+  py::gil_scoped_release release;
+  const auto begin = std::chrono::steady_clock::now();
+  env.reset(seed);
+  for (const int action : actions) {
+    env.step(action);
+    if (env.done()) env.reset_next();
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+}  // namespace
+}  // namespace quadplan::python
+
+PYBIND11_MODULE(_core, m) {
+  using namespace quadplan;
+  using namespace quadplan::python;
+  m.doc() = "quadplan's C++ core; use the quadplan package, not this module";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  install_learned_planners();
+  m.def("set_learning_module_path", &set_learning_module_path);
+  m.attr("ACTION_COUNT") = kActionCount;
+  py::list actions, outcomes;
+  for (int a = 0; a < kActionCount; ++a) actions.append(action_name(a));
+  for (Outcome o : {Outcome::kRunning, Outcome::kReached, Outcome::kCollision,
+                    Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
+    outcomes.append(outcome_name(o));  // indexed by the Outcome's value
+  }
+  m.attr("ACTIONS") = py::tuple(actions);
+  m.attr("OUTCOMES") = py::tuple(outcomes);
+
+  py::class_<GymEnv>(m, "Env")
+      .def(py::init([](const std::string& path, const std::vector<std::string>& overrides,
+                       const std::string& obs_type, bool record) {
+             return std::make_unique<GymEnv>(load_scenario(path, overrides),
+                                             GymEnvOptions{obs_type_of(obs_type), record});
+           }),
+           py::arg("scenario_path"), py::arg("overrides"), py::arg("obs_type"), py::arg("record"))
+      .def(
+          "reset",
+          [](py::object self, std::optional<std::uint64_t> seed) {
+            GymEnv& env = self.cast<GymEnv&>();
+            {
+              py::gil_scoped_release release;
+              if (seed)
+                env.reset(*seed);
+              else
+                env.reset_next();
+            }
+            return py::make_tuple(obs_view(env, self), step_info(env));
+          },
+          py::arg("seed"))
+      .def("step",
+           [](py::object self, int action) {
+             GymEnv& env = self.cast<GymEnv&>();
+             StepResult s;
+             {
+               py::gil_scoped_release release;
+               s = env.step(action);
+             }
+             return py::make_tuple(obs_view(env, self), s.reward, s.terminated, s.truncated,
+                                   step_info(env));
+           })
+      .def(
+          "render",
+          [](GymEnv& env, int width, int height) {
+            render::RenderParams params;
+            params.width = width;
+            params.height = height;
+            render::Image image;
+            {
+              py::gil_scoped_release release;
+              image = env.render(params);
+            }
+            return image_array(std::move(image));
+          },
+          py::arg("width"), py::arg("height"))
+      .def_property_readonly("obs_size", &GymEnv::obs_size)
+      .def_property_readonly("spheres", &GymEnv::spheres)
+      .def_property_readonly("episode_seed", &GymEnv::episode_seed)
+      .def_property_readonly("name", [](const GymEnv& e) { return e.scenario().name; })
+      .def_property_readonly("decision_rate",
+                             [](const GymEnv& e) { return e.scenario().task.decision_rate; })
+      .def_property_readonly("max_steps",
+                             [](const GymEnv& e) { return e.scenario().task.max_steps; })
+      .def_property_readonly("rays", [](const GymEnv& e) { return e.scenario().sensor.rays; })
+      .def_property_readonly("bounds", [](const GymEnv& e) {
+        const Bounds& b = e.scenario().world.bounds;
+        return py::make_tuple(std::vector<double>(b.min.data(), b.min.data() + 3),
+                              std::vector<double>(b.max.data(), b.max.data() + 3));
+      });
+
+  py::class_<VectorEnv>(m, "VectorEnv")
+      .def(py::init([](const std::string& path, const std::vector<std::string>& overrides,
+                       int num_envs, int threads, const std::string& obs_type) {
+             return std::make_unique<VectorEnv>(load_scenario(path, overrides), num_envs, threads,
+                                                GymEnvOptions{obs_type_of(obs_type)});
+           }),
+           py::arg("scenario_path"), py::arg("overrides"), py::arg("num_envs"), py::arg("threads"),
+           py::arg("obs_type"))
+      .def("reset",
+           [](VectorEnv& v, const std::vector<std::uint64_t>& seeds) {
+             py::gil_scoped_release release;
+             v.reset(seeds);
+           })
+      .def("step",
+           [](VectorEnv& v, const py::array_t<long long, py::array::forcecast>& actions) {
+             if (actions.ndim() != 1) {
+               throw InputError("actions: expected a 1-d array of " + std::to_string(v.num_envs()) +
+                                " actions");
+             }
+             std::vector<int> a(actions.size());
+             for (py::ssize_t i = 0; i < actions.size(); ++i) {
+               const long long x = actions.at(i);
+               if (x < 0 || x >= kActionCount) {
+                 throw InputError("actions[" + std::to_string(i) + "] = " + std::to_string(x) +
+                                  ": must be in [0, " + std::to_string(kActionCount) + ")");
+               }
+               a[i] = static_cast<int>(x);
+             }
+             py::gil_scoped_release release;
+             v.step(a);
+           })
+      // Views over the VectorEnv's buffers (no copy; the next step overwrites them).
+      .def("obs",
+           [](py::object self, bool final_rows) {
+             VectorEnv& v = self.cast<VectorEnv&>();
+             const std::vector<py::ssize_t> shape{v.num_envs(), v.obs_size()};
+             if (v.obs_type() == ObsType::kFeatures) {
+               return view((final_rows ? v.final_features() : v.features()).data(), shape, self);
+             }
+             return view((final_rows ? v.final_state() : v.state()).data(), shape, self);
+           })
+      // Copies: small, and kept by learners across steps.
+      .def("rewards", [](VectorEnv& v) { return copy_of(v.rewards()); })
+      .def("terminated", [](VectorEnv& v) { return copy_of(v.terminated()).attr("astype")("?"); })
+      .def("truncated", [](VectorEnv& v) { return copy_of(v.truncated()).attr("astype")("?"); })
+      .def("outcomes", [](VectorEnv& v) { return copy_of(v.outcomes()); })
+      .def("clearances", [](VectorEnv& v) { return copy_of(v.clearances()); })
+      .def("times", [](VectorEnv& v) { return copy_of(v.times()); })
+      .def("seeds", [](VectorEnv& v) { return copy_of(v.seeds()); })
+      .def_property_readonly("num_envs", &VectorEnv::num_envs)
+      .def_property_readonly("threads", &VectorEnv::threads)
+      .def_property_readonly("obs_size", &VectorEnv::obs_size)
+      .def_property_readonly("spheres", [](const VectorEnv& v) { return v.env(0).spheres(); })
+      .def_property_readonly("rays",
+                             [](const VectorEnv& v) { return v.env(0).scenario().sensor.rays; })
+      .def_property_readonly("bounds", [](const VectorEnv& v) {
+        const Bounds& b = v.env(0).scenario().world.bounds;
+        return py::make_tuple(std::vector<double>(b.min.data(), b.min.data() + 3),
+                              std::vector<double>(b.max.data(), b.max.data() + 3));
+      });
+
+  py::class_<PyPlanner>(m, "Planner")
+      .def(py::init([](const std::string& section_json) {
+             return std::make_unique<PyPlanner>(planner_of_text(section_json));
+           }),
+           py::arg("section_json"))
+      .def_static(
+          "of_scenario",
+          [](const std::string& path, const std::vector<std::string>& overrides) {
+            const Scenario scenario = load_scenario(path, overrides);
+            return std::make_unique<PyPlanner>(make_planner(scenario.planner, scenario));
+          },
+          py::arg("scenario_path"), py::arg("overrides"))
+      .def("decide", &PyPlanner::decide, py::arg("env"))
+      .def("reset", &PyPlanner::reset, py::arg("seed"));
+
+  m.def("run", &run_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
+        py::arg("seed"), py::arg("threads"), py::arg("trajectories"));
+  m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),
+        py::arg("obs_type"), py::arg("actions"), py::arg("seed"));
+  m.def("bench", &bench_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
+        py::arg("threads"));
+}

@@ -1,0 +1,163 @@
+#include "python/vector_env.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "agents/quadrotor.hpp"
+
+namespace quadplan::python {
+
+WorkerPool::WorkerPool(int threads) {
+  for (int t = 1; t < std::max(1, threads); ++t) workers_.emplace_back([this, t] { loop(t); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  start_.notify_all();
+  for (std::thread& w : workers_) w.join();
+}
+
+void WorkerPool::loop(int t) {
+  std::uint64_t seen = 0;
+  for (;;) {
+    const std::function<void(int)>* job = nullptr;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      job = job_;
+    }
+    std::exception_ptr failure;
+    try {
+      (*job)(t);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (failure && !failure_) failure_ = failure;
+    if (--pending_ == 0) finished_.notify_one();
+  }
+}
+
+void WorkerPool::run(const std::function<void(int)>& job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job_ = &job;
+    pending_ = static_cast<int>(workers_.size());
+    failure_ = nullptr;
+    ++generation_;
+  }
+  start_.notify_all();
+  std::exception_ptr failure;
+  try {
+    job(0);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  finished_.wait(lock, [&] { return pending_ == 0; });
+  if (!failure) failure = failure_;
+  if (failure) std::rethrow_exception(failure);
+}
+
+VectorEnv::VectorEnv(const Scenario& scenario, int num_envs, int threads,
+                     const GymEnvOptions& options)
+    : pool_(std::clamp(threads, 1, std::max(1, num_envs))) {
+  if (num_envs < 1) throw InputError("num_envs: must be >= 1, got " + std::to_string(num_envs));
+  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
+  for (int i = 0; i < num_envs; ++i) {
+    envs_.push_back(std::make_unique<GymEnv>(scenario, options));
+    envs_.back()->set_stream({scenario.seed, scenario.first_episode + i, num_envs});
+  }
+  const std::size_t rows = num_envs, size = rows * obs_size();
+  if (obs_type() == ObsType::kFeatures) {
+    features_.assign(size, 0.0f);
+    final_features_.assign(size, 0.0f);
+  } else {
+    state_.assign(size, 0.0);
+    final_state_.assign(size, 0.0);
+  }
+  rewards_.assign(rows, 0.0);
+  clearances_.assign(rows, 0.0);
+  times_.assign(rows, 0.0);
+  terminated_.assign(rows, 0);
+  truncated_.assign(rows, 0);
+  outcomes_.assign(rows, 0);
+  seeds_.assign(rows, 0);
+}
+
+void VectorEnv::copy_obs(int i, bool final_row) {
+  const GymEnv& e = *envs_[i];
+  const std::size_t n = obs_size(), at = static_cast<std::size_t>(i) * n;
+  if (e.obs_type() == ObsType::kFeatures) {
+    float* to = (final_row ? final_features_ : features_).data() + at;
+    std::memcpy(to, e.obs_data(), n * sizeof(float));
+  } else {
+    double* to = (final_row ? final_state_ : state_).data() + at;
+    std::memcpy(to, e.obs_data(), n * sizeof(double));
+  }
+}
+
+void VectorEnv::reset(const std::vector<std::uint64_t>& seeds) {
+  if (!seeds.empty() && seeds.size() != envs_.size()) {
+    throw InputError("seed: expected one seed or " + std::to_string(envs_.size()) + ", got " +
+                     std::to_string(seeds.size()));
+  }
+  const int n = num_envs(), threads = pool_.threads();
+  pool_.run([&](int t) {
+    for (int i = t; i < n; i += threads) {
+      if (seeds.empty())
+        envs_[i]->reset_next();
+      else
+        envs_[i]->reset(seeds[i]);
+      copy_obs(i, false);
+      const StepResult& s = envs_[i]->last_step();
+      rewards_[i] = 0.0;
+      terminated_[i] = truncated_[i] = 0;
+      outcomes_[i] = static_cast<std::int8_t>(s.outcome);
+      clearances_[i] = s.clearance;
+      times_[i] = envs_[i]->observation().time;
+      seeds_[i] = envs_[i]->episode_seed();
+    }
+  });
+}
+
+void VectorEnv::step(const std::vector<int>& actions) {
+  if (actions.size() != envs_.size()) {
+    throw InputError("actions: expected " + std::to_string(envs_.size()) + ", got " +
+                     std::to_string(actions.size()));
+  }
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    if (actions[i] < 0 || actions[i] >= kActionCount) {
+      throw InputError("actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
+                       ": must be in [0, " + std::to_string(kActionCount) + ")");
+    }
+    if (!envs_[i]->started()) throw InputError("step() before reset()");
+  }
+  const int n = num_envs(), threads = pool_.threads();
+  pool_.run([&](int t) {
+    for (int i = t; i < n; i += threads) {
+      GymEnv& e = *envs_[i];
+      const StepResult s = e.step(actions[i]);
+      rewards_[i] = s.reward;
+      terminated_[i] = s.terminated;
+      truncated_[i] = s.truncated;
+      outcomes_[i] = static_cast<std::int8_t>(s.outcome);
+      clearances_[i] = s.clearance;
+      times_[i] = e.observation().time;
+      if (s.terminated || s.truncated) {
+        copy_obs(i, true);
+        e.reset_next();
+      }
+      copy_obs(i, false);
+      seeds_[i] = e.episode_seed();
+    }
+  });
+}
+
+}  // namespace quadplan::python

@@ -1,0 +1,90 @@
+// N environments stepped together on a few threads of their own, with Gymnasium's vector API:
+// arrays of N rows, an episode that ends is reset within the same step (its last observation
+// kept apart). Each env is a GymEnv, so env i flies exactly what a lone GymEnv given the same
+// seeds and actions flies.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "python/gym_env.hpp"
+
+namespace quadplan::python {
+
+// Runs one job on `threads` threads (the caller's among them) and waits for all of them; the
+// threads live as long as the pool, since starting them anew costs more than a step.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+  // job(t) for t = 0 .. threads() - 1; job(0) on the calling thread. Rethrows the first
+  // exception any of them threw, after all have finished.
+  void run(const std::function<void(int)>& job);
+
+ private:
+  void loop(int t);
+
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable start_, finished_;
+  const std::function<void(int)>* job_ = nullptr;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  std::exception_ptr failure_;
+};
+
+class VectorEnv {
+ public:
+  // Env i's seedless episodes are the scenario's episodes i, i + N, i + 2N, ...
+  VectorEnv(const Scenario& scenario, int num_envs, int threads, const GymEnvOptions& options);
+
+  // Resets every env: from the stream, or env i with seeds[i] (seeds empty or of size N).
+  void reset(const std::vector<std::uint64_t>& seeds);
+  // Steps env i with actions[i] (N of them, each checked first); an env whose episode ends is
+  // reset from its stream. Throws InputError for a bad action or a layout that cannot be built.
+  void step(const std::vector<int>& actions);
+
+  int num_envs() const { return static_cast<int>(envs_.size()); }
+  int obs_size() const { return envs_.front()->obs_size(); }
+  ObsType obs_type() const { return envs_.front()->obs_type(); }
+  int threads() const { return pool_.threads(); }
+  const GymEnv& env(int i) const { return *envs_[i]; }
+
+  // The step's results, row i for env i; storage fixed for the VectorEnv's lifetime.
+  std::vector<float>& features() { return features_; }              // N x obs_size (features)
+  std::vector<double>& state() { return state_; }                   // N x obs_size (state)
+  std::vector<float>& final_features() { return final_features_; }  // where an episode ended
+  std::vector<double>& final_state() { return final_state_; }
+  std::vector<double>& rewards() { return rewards_; }
+  std::vector<std::uint8_t>& terminated() { return terminated_; }
+  std::vector<std::uint8_t>& truncated() { return truncated_; }
+  std::vector<std::int8_t>& outcomes() { return outcomes_; }  // Outcome of the step, as int
+  std::vector<double>& clearances() { return clearances_; }   // m, at the step's end
+  std::vector<double>& times() { return times_; }             // s, episode time after the step
+  std::vector<std::uint64_t>& seeds() { return seeds_; }      // episode seed now flying
+
+ private:
+  void copy_obs(int i, bool final_row);
+
+  std::vector<std::unique_ptr<GymEnv>> envs_;
+  WorkerPool pool_;
+  std::vector<float> features_, final_features_;
+  std::vector<double> state_, final_state_;
+  std::vector<double> rewards_, clearances_, times_;
+  std::vector<std::uint8_t> terminated_, truncated_;
+  std::vector<std::int8_t> outcomes_;
+  std::vector<std::uint64_t> seeds_;
+};
+
+}  // namespace quadplan::python

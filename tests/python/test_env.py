@@ -1,0 +1,155 @@
+"""quadplan.Env (python/gym_env.cpp): the Gymnasium API, and the runner's episodes bit for bit."""
+
+import unittest
+
+import numpy as np
+
+import quadplan
+import support
+
+
+def fly(env, planner, seed):
+    """One episode with the planner; returns the runner's record of it, rebuilt from Python."""
+    obs, info = env.reset(seed=seed)
+    record = {"hash": support.TrajectoryHash(), "steps": 0, "return": 0.0, "positions": [],
+              "seed": info["seed"]}
+    diagonal = np.linalg.norm(np.subtract(*reversed(env._core.bounds)))
+    record["min_clearance"] = min(info["clearance"], diagonal)
+    n = env._core.spheres
+
+    def keep(state, time, action):
+        record["hash"].add_row(time, state[0:3], state[3:6], action)
+        record["hash"].add_centres(state[9:].reshape(n, 7)[:, 0:3])
+        record["positions"].append(state[0:6].copy())
+
+    state, time = obs.copy(), info["time"]
+    while True:
+        action = planner.decide(env)
+        obs, reward, terminated, truncated, info = env.step(action)
+        keep(state, time, action)
+        state, time = obs.copy(), info["time"]
+        record["steps"] += 1
+        record["return"] += reward
+        record["min_clearance"] = min(record["min_clearance"], info["min_clearance"], diagonal)
+        if terminated or truncated:
+            keep(state, time, -1)
+            record["outcome"] = info["outcome"]
+            return record
+
+
+class EnvApiTest(unittest.TestCase):
+    def test_spaces_dtypes_and_info(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        self.assertEqual(env.observation_space.shape, (6 + 26,))
+        self.assertEqual(env.observation_space.dtype, np.float32)
+        self.assertEqual(env.action_space.n, 7)
+        obs, info = env.reset(seed=5)
+        self.assertEqual(obs.shape, (32,))
+        self.assertEqual(obs.dtype, np.float32)
+        self.assertTrue(env.observation_space.contains(obs))
+        self.assertEqual(set(info), {"outcome", "clearance", "min_clearance", "time", "step",
+                                     "seed"})
+        self.assertEqual((info["outcome"], info["step"], info["time"], info["seed"]),
+                         ("running", 0, 0.0, 5))
+        obs, reward, terminated, truncated, info = env.step(np.int64(1))
+        self.assertIsInstance(reward, float)
+        self.assertTrue(0.0 <= reward <= 1.0)
+        self.assertIsInstance(terminated, bool)
+        self.assertIsInstance(truncated, bool)
+        self.assertAlmostEqual(info["time"], 0.2)
+        self.assertEqual(info["step"], 1)
+
+    def test_state_observation(self):
+        env = quadplan.Env(support.data("tiny.yaml"), obs_type="state")
+        obs, _ = env.reset(seed=1)
+        self.assertEqual(obs.shape, (9 + 7 * 3,))
+        self.assertEqual(obs.dtype, np.float64)
+        np.testing.assert_array_equal(obs[0:3], [-5, -5, 2])  # the start
+        np.testing.assert_array_equal(obs[6:9], [5, 5, 5])  # the goal
+        self.assertTrue(np.all(obs[9:].reshape(3, 7)[:, 6] >= 0.5))  # radii in [0.5, 1]
+
+    def test_observation_is_a_read_only_view(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        first, _ = env.reset(seed=2)
+        kept = first.copy()
+        self.assertFalse(first.flags.writeable)
+        second, *_ = env.step(1)
+        self.assertTrue(np.shares_memory(first, second))  # no copy: the same C++ buffer
+        self.assertFalse(np.array_equal(kept, second))
+        with self.assertRaises(ValueError):
+            first[0] = 1.0
+
+    def test_time_limit_truncates_then_step_is_refused(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset(seed=3)
+        for k in range(20):
+            _, _, terminated, truncated, info = env.step(0)  # hover: never reaches the goal
+        self.assertEqual((terminated, truncated, info["outcome"]), (False, True, "time_limit"))
+        with self.assertRaisesRegex(quadplan.InputError, r"after the episode ended \(time_limit"):
+            env.step(0)
+        with self.assertRaisesRegex(quadplan.InputError, r"action 7: must be in \[0, 7\)"):
+            env.reset()
+            env.step(7)
+
+    def test_same_seed_same_episode(self):
+        env = quadplan.Env(support.scenario("moving.yaml"), obs_type="state")
+        rng = np.random.default_rng(0)
+        actions = rng.integers(0, 7, 30)
+        runs = []
+        for _ in range(2):
+            obs, _ = env.reset(seed=123)
+            states = [obs.copy()]
+            for a in actions:
+                obs, _, terminated, truncated, _ = env.step(a)
+                states.append(obs.copy())
+                if terminated or truncated:
+                    break
+            runs.append(np.array(states))
+        np.testing.assert_array_equal(runs[0], runs[1])
+
+    def test_render_mode_none_renders_nothing(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset()
+        self.assertIsNone(env.render())
+        with self.assertRaises(ValueError):
+            quadplan.Env(support.data("tiny.yaml"), render_mode="human")
+
+
+class RunnerEpisodesTest(unittest.TestCase):
+    """A Python loop with the scenario's planner flies `quadplan run`'s episodes exactly."""
+
+    def check_scenario(self, path, *args, overrides=None):
+        lines, _ = support.run_folder(path, *args)
+        recorded = quadplan.run(path, overrides=overrides, episodes=len(lines), threads=2,
+                                trajectories=True)["episode_results"]
+        env = quadplan.Env(path, overrides=overrides, obs_type="state")
+        planner = quadplan.Planner.of_scenario(path, overrides=overrides)
+        for line, run in zip(lines, recorded):
+            with self.subTest(episode=line["index"]):
+                mine = fly(env, planner, line["seed"])
+                self.assertEqual(mine["seed"], line["seed"])
+                self.assertEqual(mine["outcome"], line["outcome"])
+                self.assertEqual(mine["steps"], line["steps"])
+                self.assertEqual(mine["return"], line["return"])  # exact: JSON keeps every bit
+                self.assertEqual(mine["min_clearance"], line["min_clearance"])
+                self.assertEqual(mine["hash"].hex(), line["trajectory_hash"])
+                np.testing.assert_array_equal(np.array(mine["positions"]),
+                                              run["trajectory"][:, 1:7])
+
+    def test_moving_obstacles_with_uniform(self):
+        self.check_scenario(support.scenario("moving.yaml"), "--episodes", "4")
+
+    def test_opd_with_episode_seeds_from_another_scenario_seed(self):
+        self.check_scenario(support.scenario("paper.yaml"), "--episodes", "3", "--seed", "11",
+                            "--set", "planner={kind: opd, budget: 300}",
+                            overrides={"planner": {"kind": "opd", "budget": 300}, "seed": 11})
+
+    def test_seedless_resets_fly_the_scenario_episodes_in_order(self):
+        lines, _ = support.run_folder(support.data("tiny.yaml"))
+        env = quadplan.Env(support.data("tiny.yaml"))
+        seeds = [env.reset()[1]["seed"] for _ in lines]
+        self.assertEqual(seeds, [line["seed"] for line in lines])
+
+
+if __name__ == "__main__":
+    unittest.main()

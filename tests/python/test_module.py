@@ -1,0 +1,148 @@
+"""quadplan.Planner, run, bench and errors (python/module.cpp)."""
+
+import json
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+import quadplan
+import support
+
+
+def scenario_file(text):
+    path = os.path.join(tempfile.mkdtemp(prefix="quadplan-py-"), "bad.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+class ErrorTest(unittest.TestCase):
+    """Bad input raises InputError carrying exactly the line the command prints."""
+
+    def assert_same_error(self, make, cli_args):
+        status, _, stderr = support.quadplan(*cli_args, check=False)
+        self.assertEqual(status, 2)
+        with self.assertRaises(quadplan.InputError) as caught:
+            make()
+        self.assertEqual(str(caught.exception), stderr.strip())
+        self.assertIsInstance(caught.exception, ValueError)
+
+    def test_bad_field_in_file(self):
+        path = scenario_file("name: bad\nworld:\n  physics_rate: -5\n")
+        self.assert_same_error(lambda: quadplan.Env(path), ["validate", path])
+        self.assert_same_error(lambda: quadplan.VectorEnv(path, 2), ["validate", path])
+        self.assert_same_error(lambda: quadplan.run(path), ["run", path, "--quiet"])
+
+    def test_typo_names_file_line_and_key(self):
+        path = scenario_file("name: typo\nvehicle:\n  frcition: 0.3\n")
+        self.assert_same_error(lambda: quadplan.Env(path), ["validate", path])
+
+    def test_bad_override(self):
+        path = support.scenario("default.yaml")
+        self.assert_same_error(lambda: quadplan.Env(path, overrides={"planner.depth": -1}),
+                               ["validate", path, "--set", "planner.depth=-1"])
+        self.assert_same_error(lambda: quadplan.Env(path, overrides=["planner.depth=-1"]),
+                               ["validate", path, "--set", "planner.depth=-1"])
+
+    def test_missing_file(self):
+        self.assert_same_error(lambda: quadplan.Env("no-such.yaml"), ["validate", "no-such.yaml"])
+
+    def test_bad_planner_section(self):
+        with self.assertRaisesRegex(quadplan.InputError, r"planner\.budget: must be"):
+            quadplan.Planner({"kind": "opd", "budget": -1})
+        with self.assertRaisesRegex(quadplan.InputError, r"planner\.buget: unknown key"):
+            quadplan.Planner({"kind": "opd", "buget": 10})
+        with self.assertRaisesRegex(quadplan.InputError, "obs_type"):
+            quadplan.Env(support.data("tiny.yaml"), obs_type="pixels")
+
+
+class PlannerTest(unittest.TestCase):
+    def test_dict_section_acts_like_the_scenario_section(self):
+        path = support.scenario("paper.yaml")
+        env = quadplan.Env(path)
+        mine = quadplan.Planner({"kind": "uniform", "depth": 3, "gamma": 0.9})
+        theirs = quadplan.Planner.of_scenario(path)
+        greedy = quadplan.Planner({"kind": "greedy"})
+        env.reset(seed=4)
+        differ = 0
+        for _ in range(30):
+            action = theirs.decide(env)
+            self.assertEqual(mine.decide(env), action)
+            differ += greedy.decide(env) != action
+            _, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                break
+        self.assertGreater(differ, 0)  # the comparison can tell planners apart
+
+    def test_map_planner_needs_an_env_with_the_map(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset(seed=1)
+        planner = quadplan.Planner({"kind": "uniform", "clearance": "map"})
+        with self.assertRaisesRegex(quadplan.InputError, "distance map"):
+            planner.decide(env)
+        env = quadplan.Env(support.data("tiny.yaml"),
+                           overrides={"planner": {"kind": "uniform", "clearance": "map"}})
+        env.reset(seed=1)
+        self.assertIn(planner.decide(env), range(7))
+
+    @unittest.skipUnless(quadplan._build.LEARNING_MODULE, "built without QUADPLAN_LEARNING")
+    def test_learned_planner(self):
+        path = support.scenario("paper.yaml")
+        model = os.path.join(support.SOURCE, "scenarios", "models", "dqn-mlp.pt")
+        section = {"kind": "dqn", "model": model}
+        env = quadplan.Env(path, overrides={"planner": section})
+        planner = quadplan.Planner(section)
+        lines, _ = support.run_folder(path, "--episodes", "1", "--set",
+                                      "planner=" + json.dumps(section))
+        _, info = env.reset(seed=lines[0]["seed"])
+        steps, total = 0, 0.0
+        while True:
+            _, reward, terminated, truncated, info = env.step(planner.decide(env))
+            steps, total = steps + 1, total + reward
+            if terminated or truncated:
+                break
+        self.assertEqual((info["outcome"], steps, total),
+                         (lines[0]["outcome"], lines[0]["steps"], lines[0]["return"]))
+
+
+class RunBenchTest(unittest.TestCase):
+    def test_run_returns_the_summary(self):
+        path = support.scenario("default.yaml")
+        lines, summary = support.run_folder(path, "--episodes", "4")
+        mine = quadplan.run(path, episodes=4, threads=2)
+        for key in ("episodes", "successes", "collisions", "timeouts", "out_of_bounds",
+                    "success_fraction", "mean_steps", "mean_return", "mean_path_length_m",
+                    "scenario", "planner", "seed"):
+            self.assertEqual(mine[key], summary[key], key)
+        self.assertEqual([e["trajectory_hash"] for e in mine["episode_results"]],
+                         [e["trajectory_hash"] for e in lines])
+        with_rows = quadplan.run(path, episodes=1, trajectories=True)["episode_results"][0]
+        self.assertEqual(with_rows["trajectory"].shape,
+                         (with_rows["steps"] + 1, len(quadplan.TRAJECTORY_COLUMNS)))
+        self.assertEqual(quadplan.run(path, episodes=2, seed=9)["seed"], 9)
+
+    def test_bench_runs_every_compared_planner(self):
+        result = quadplan.bench(support.data("tiny-bench.yaml"), threads=2)
+        self.assertEqual([p["label"] for p in result["planners"]],
+                         ["hover", "greedy", "uniform2"])
+        hover = result["planners"][0]
+        self.assertEqual((hover["episodes"], hover["successes"]), (3, 0))
+        self.assertEqual(result["planners"][2]["parameters"]["depth"], 2)
+        with self.assertRaisesRegex(quadplan.InputError, "compare"):
+            quadplan.bench(support.data("tiny.yaml"))
+
+    def test_make_and_registration(self):
+        env = quadplan.make("quadplan/Paper-v0")
+        self.assertEqual(env.name, "paper")
+        if quadplan.gymnasium is not None:
+            self.assertIn("quadplan/Paper-v0", quadplan.gymnasium.registry)
+        else:
+            self.assertEqual(type(env.observation_space).__name__, "Box")
+        with self.assertRaises(ValueError):
+            quadplan.make("quadplan/Nope-v0")
+
+
+if __name__ == "__main__":
+    unittest.main()

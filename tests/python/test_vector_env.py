@@ -1,0 +1,114 @@
+"""quadplan.VectorEnv (python/vector_env.cpp): N envs on C++ threads equal N single Envs."""
+
+import unittest
+
+import numpy as np
+
+import quadplan
+import support
+
+SCENARIO = support.scenario("moving.yaml")
+
+
+class SingleEnvs:
+    """N Envs with the VectorEnv's rules written out in Python: same-step autoreset."""
+
+    def __init__(self, n, obs_type):
+        self.envs = [quadplan.Env(SCENARIO, obs_type=obs_type) for _ in range(n)]
+
+    def reset(self, seed):
+        return np.array([e.reset(seed=seed + i)[0] for i, e in enumerate(self.envs)])
+
+    def step(self, actions):
+        rows, final = [], {}
+        rewards, terminated, truncated, outcomes = [], [], [], []
+        for i, (env, action) in enumerate(zip(self.envs, actions)):
+            obs, reward, term, trunc, info = env.step(action)
+            if term or trunc:
+                final[i] = obs.copy()
+                obs, _ = env.reset()
+            rows.append(obs.copy())
+            rewards.append(reward)
+            terminated.append(term)
+            truncated.append(trunc)
+            outcomes.append(info["outcome"])
+        return np.array(rows), rewards, terminated, truncated, outcomes, final
+
+
+class VectorEnvTest(unittest.TestCase):
+    def test_shapes_and_dtypes(self):
+        venv = quadplan.VectorEnv(SCENARIO, num_envs=4, threads=2)
+        self.assertEqual(venv.observation_space.shape, (4, 32))
+        self.assertEqual(venv.single_observation_space.shape, (32,))
+        self.assertEqual(venv.single_action_space.n, 7)
+        obs, info = venv.reset(seed=1)
+        self.assertEqual((obs.shape, obs.dtype), ((4, 32), np.float32))
+        self.assertEqual(list(info["seed"]), [1, 2, 3, 4])
+        obs, rewards, terminated, truncated, info = venv.step(np.zeros(4, np.int64))
+        self.assertEqual((rewards.shape, rewards.dtype), ((4,), np.float64))
+        self.assertEqual((terminated.dtype, truncated.dtype), (np.bool_, np.bool_))
+        self.assertEqual(list(info["outcome"]), ["running"] * 4)
+        state = quadplan.VectorEnv(SCENARIO, num_envs=2, obs_type="state")
+        self.assertEqual(state.reset()[0].dtype, np.float64)
+        with self.assertRaisesRegex(quadplan.InputError, r"actions\[1\] = 9"):
+            venv.step([0, 9, 0, 0])
+        with self.assertRaisesRegex(quadplan.InputError, "expected 4, got 2"):
+            venv.step([0, 0])
+
+    def check_equals_single_envs(self, obs_type):
+        n, steps = 5, 150  # long enough for every env to end an episode and go on
+        venv = quadplan.VectorEnv(SCENARIO, num_envs=n, threads=2, obs_type=obs_type)
+        singles = SingleEnvs(n, obs_type)
+        np.testing.assert_array_equal(venv.reset(seed=40)[0], singles.reset(40))
+        rng = np.random.default_rng(7)
+        ended = 0
+        for k in range(steps):
+            # Mostly +x, so that episodes end (out of the box, collisions) and restart.
+            actions = rng.choice(7, n, p=[0.1, 0.4, 0.1, 0.1, 0.1, 0.1, 0.1])
+            obs, rewards, terminated, truncated, info = venv.step(actions)
+            s_obs, s_rewards, s_term, s_trunc, s_outcomes, s_final = singles.step(actions)
+            np.testing.assert_array_equal(obs, s_obs, err_msg=f"step {k}")
+            np.testing.assert_array_equal(rewards, s_rewards)
+            np.testing.assert_array_equal(terminated, s_term)
+            np.testing.assert_array_equal(truncated, s_trunc)
+            self.assertEqual(list(info["outcome"]), s_outcomes)
+            self.assertEqual("final_obs" in info, bool(s_final))
+            for i, row in s_final.items():
+                self.assertTrue(info["_final_obs"][i])
+                np.testing.assert_array_equal(info["final_obs"][i], row)
+            ended += len(s_final)
+        self.assertGreater(ended, n)
+
+    def test_equals_single_envs_features(self):
+        self.check_equals_single_envs("features")
+
+    def test_equals_single_envs_state(self):
+        self.check_equals_single_envs("state")
+
+    def test_thread_count_does_not_change_results(self):
+        results = []
+        for threads in (1, 3):
+            venv = quadplan.VectorEnv(SCENARIO, num_envs=6, threads=threads)
+            obs, _ = venv.reset()
+            rng = np.random.default_rng(3)
+            rows = [obs.copy()]
+            for _ in range(60):
+                rows.append(venv.step(rng.integers(0, 7, 6))[0].copy())
+            results.append(np.array(rows))
+        np.testing.assert_array_equal(results[0], results[1])
+
+    def test_seedless_envs_share_out_the_scenario_episodes(self):
+        run = quadplan.run(SCENARIO, episodes=6)
+        venv = quadplan.VectorEnv(SCENARIO, num_envs=3, threads=2)
+        _, info = venv.reset()
+        self.assertEqual(list(info["seed"]), [e["seed"] for e in run["episode_results"][:3]])
+        # Env i's next episode is the scenario's episode i + 3: end env 0's at once.
+        while True:
+            _, _, terminated, truncated, info = venv.step([6, 0, 0])  # -z: out of the box
+            if terminated[0] or truncated[0]:
+                break
+        self.assertEqual(info["seed"][0], run["episode_results"][3]["seed"])
+
+
+if __name__ == "__main__":
+    unittest.main()
