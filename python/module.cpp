@@ -189,17 +189,24 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
                     {"planners", planners}});
 }
 
-// The same loop as a Python one over Env (reset when an episode ends), all in C++: the
-// environment's own rate, which the binding's overhead is measured against. Seconds taken.
+// The loop a Python benchmark runs over Env (num_envs 1) or VectorEnv, here all in C++ on one
+// thread: env i reset with seed + i, stepped with actions[k * num_envs + i], reset from its
+// stream when an episode ends. The environment's own rate, which the binding's is measured
+// against. Seconds taken.
 double native_seconds(const std::string& path, const std::vector<std::string>& overrides,
-                      const std::string& obs_type, const std::vector<int>& actions,
+                      const std::string& obs_type, const std::vector<int>& actions, int num_envs,
                       std::uint64_t seed) {
-  GymEnv env(load_scenario(path, overrides), GymEnvOptions{obs_type_of(obs_type)});
+  const Scenario scenario = load_scenario(path, overrides);
+  std::vector<std::unique_ptr<GymEnv>> envs;
+  for (int i = 0; i < num_envs; ++i) {
+    envs.push_back(std::make_unique<GymEnv>(scenario, GymEnvOptions{obs_type_of(obs_type)}));
+  }
   py::gil_scoped_release release;
   const auto begin = std::chrono::steady_clock::now();
-  env.reset(seed);
-  for (const int action : actions) {
-    env.step(action);
+  for (int i = 0; i < num_envs; ++i) envs[i]->reset(seed + i);
+  for (std::size_t k = 0; k < actions.size(); ++k) {
+    GymEnv& env = *envs[k % num_envs];
+    env.step(actions[k]);
     if (env.done()) env.reset_next();
   }
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -365,7 +372,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("run", &run_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
         py::arg("seed"), py::arg("threads"), py::arg("trajectories"));
   m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),
-        py::arg("obs_type"), py::arg("actions"), py::arg("seed"));
+        py::arg("obs_type"), py::arg("actions"), py::arg("num_envs"), py::arg("seed"));
   m.def("bench", &bench_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
         py::arg("threads"));
 }

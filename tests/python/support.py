@@ -14,6 +14,13 @@ import numpy as np
 SOURCE = os.environ.get("QUADPLAN_SOURCE_DIR",
                         os.path.join(os.path.dirname(__file__), "..", ".."))
 BINARY = os.environ.get("QUADPLAN_BINARY", os.path.join(SOURCE, "build", "bin", "quadplan"))
+# Every file a test writes goes under this folder, removed when the interpreter exits.
+_SCRATCH = tempfile.TemporaryDirectory(prefix="quadplan-py-")
+
+
+def scratch():
+    """A new empty folder, removed at exit."""
+    return tempfile.mkdtemp(dir=_SCRATCH.name)
 
 
 def data(name):
@@ -34,7 +41,7 @@ def quadplan(*args, check=True):
 
 def run_folder(scenario_path, *args):
     """`quadplan run` into a fresh folder; returns (episodes.jsonl's lines, summary.json)."""
-    out = os.path.join(tempfile.mkdtemp(prefix="quadplan-py-"), "run")
+    out = os.path.join(scratch(), "run")
     quadplan("run", scenario_path, "--quiet", "--out", out, *args)
     with open(os.path.join(out, "episodes.jsonl")) as f:
         episodes = [json.loads(line) for line in f]

@@ -2,7 +2,6 @@
 
 import json
 import os
-import tempfile
 import unittest
 
 import numpy as np
@@ -12,7 +11,7 @@ import support
 
 
 def scenario_file(text):
-    path = os.path.join(tempfile.mkdtemp(prefix="quadplan-py-"), "bad.yaml")
+    path = os.path.join(support.scratch(), "bad.yaml")
     with open(path, "w") as f:
         f.write(text)
     return path

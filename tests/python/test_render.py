@@ -1,7 +1,6 @@
 """Env.render(): the same pixels as `quadplan render`'s still of the same episode."""
 
 import os
-import tempfile
 import unittest
 
 import numpy as np
@@ -13,7 +12,7 @@ import support
 class RenderTest(unittest.TestCase):
     def test_matches_quadplan_render_still(self):
         path, episode = support.data("tiny.yaml"), 1
-        out = os.path.join(tempfile.mkdtemp(prefix="quadplan-py-"), "render")
+        out = os.path.join(support.scratch(), "render")
         greedy = {"planner": {"kind": "greedy"}}  # tiny.yaml's own planner only hovers
         support.quadplan("render", path, "--episode", str(episode), "--quiet", "--out", out,
                          "--set", "planner={kind: greedy}")
