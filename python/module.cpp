@@ -192,7 +192,7 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
 // The loop a Python benchmark runs over Env (num_envs 1) or VectorEnv, here all in C++ on one
 // thread: env i reset with seed + i, stepped with actions[k * num_envs + i], reset from its
 // stream when an episode ends. The environment's own rate, which the binding's is measured
-// against. Seconds taken.
+// against. Wall-clock seconds taken.
 double native_seconds(const std::string& path, const std::vector<std::string>& overrides,
                       const std::string& obs_type, const std::vector<int>& actions, int num_envs,
                       std::uint64_t seed) {

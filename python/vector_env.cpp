@@ -1,6 +1,7 @@
 #include "python/vector_env.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <string>
 
@@ -108,9 +109,9 @@ void VectorEnv::reset(const std::vector<std::uint64_t>& seeds) {
     throw InputError("seed: expected one seed or " + std::to_string(envs_.size()) + ", got " +
                      std::to_string(seeds.size()));
   }
-  const int n = num_envs(), threads = pool_.threads();
-  pool_.run([&](int t) {
-    for (int i = t; i < n; i += threads) {
+  std::atomic<int> next{0};
+  pool_.run([&](int) {
+    for (int i = next++; i < num_envs(); i = next++) {
       if (seeds.empty())
         envs_[i]->reset_next();
       else
@@ -139,9 +140,11 @@ void VectorEnv::step(const std::vector<int>& actions) {
     }
     if (!envs_[i]->started()) throw InputError("step() before reset()");
   }
-  const int n = num_envs(), threads = pool_.threads();
-  pool_.run([&](int t) {
-    for (int i = t; i < n; i += threads) {
+  // Envs are handed out one at a time, not in fixed shares: a thread the machine runs late then
+  // takes fewer, instead of holding the others up. Each env's results do not depend on which.
+  std::atomic<int> next{0};
+  pool_.run([&](int) {
+    for (int i = next++; i < num_envs(); i = next++) {
       GymEnv& e = *envs_[i];
       const StepResult s = e.step(actions[i]);
       rewards_[i] = s.reward;
