@@ -49,7 +49,7 @@ endif()
 # The Python module's unittest files, one ctest test each, run from the build tree as a user would
 # (PYTHONPATH=build/python).
 if(QUADPLAN_PYTHON_BUILD)
-  foreach(name env vector_env module render learning)
+  foreach(name env vector_env module render learning gymnasium)
     add_test(NAME python_${name}
       COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -255,6 +255,10 @@ class VectorEnv(_VectorBase):
         self._core = None
 
 
+if gymnasium is not None and hasattr(gymnasium.vector, "AutoresetMode"):  # gymnasium >= 1.1
+    VectorEnv.metadata = {"autoreset_mode": gymnasium.vector.AutoresetMode.SAME_STEP}
+
+
 class Planner:
     """Any C++ planner, from a section as in a scenario's `planner:` ({"kind": "opd", ...}).
 
