@@ -120,6 +120,12 @@ void GymEnv::record_decision() {
 render::Image GymEnv::render(const render::RenderParams& params) {
   if (!options_.record) throw InputError("render(): the env was made without render_mode");
   if (!started()) throw InputError("render() before reset()");
+  // As `quadplan render --width/--height`: 4096 at 2x supersampling is already 0.5 GB.
+  for (const int size : {params.width, params.height}) {
+    if (size < 16 || size > 4096) {
+      throw InputError("render_size: each must be in [16, 4096] px, got " + std::to_string(size));
+    }
+  }
   if (!renderer_) renderer_ = std::make_unique<render::SceneRenderer>(params);
   // The camera at the video's end, as for the still `quadplan render` writes (the last frame).
   const Observation& o = env_.observation();

@@ -3,6 +3,7 @@
 // for drawing. No Python here: python/module.cpp binds it.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -64,8 +65,12 @@ class GymEnv {
   const Scenario& scenario() const { return scenario_; }
 
   // The scene as `quadplan render` draws an episode's decision: the spheres now, the path so far.
-  // Needs options.record.
+  // Throws InputError without options.record, before reset() or for a size outside [16, 4096].
   render::Image render(const render::RenderParams& params);
+
+  // Set while a call from Python uses the env: with the GIL released, two Python threads could
+  // otherwise step it at once (module.cpp refuses the second).
+  std::atomic<bool> busy{false};
 
  private:
   void started_episode(std::uint64_t seed);

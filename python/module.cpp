@@ -23,6 +23,23 @@ namespace py = pybind11;
 namespace quadplan::python {
 namespace {
 
+// Holds an env for the length of one call, refusing a second thread meanwhile: the envs are not
+// thread-safe, and their calls run with the GIL released.
+class Exclusive {
+ public:
+  explicit Exclusive(std::atomic<bool>& busy) : busy_(busy) {
+    if (busy_.exchange(true)) {
+      throw InputError("the env is in use by another thread; give each thread its own env");
+    }
+  }
+  ~Exclusive() { busy_ = false; }
+  Exclusive(const Exclusive&) = delete;
+  Exclusive& operator=(const Exclusive&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
+};
+
 ObsType obs_type_of(const std::string& name) {
   if (name == "features") return ObsType::kFeatures;
   if (name == "state") return ObsType::kState;
@@ -74,6 +91,7 @@ class PyPlanner {
   explicit PyPlanner(std::unique_ptr<Planner> planner) : planner_(std::move(planner)) {}
 
   int decide(GymEnv& env) {
+    const Exclusive hold(env.busy);
     if (!env.started()) throw InputError("decide(): the env has not been reset");
     if (planner_->clearance_source() == ClearanceSource::kMap &&
         env.observation().planning->clearance_source != ClearanceSource::kMap) {
@@ -243,6 +261,7 @@ PYBIND11_MODULE(_core, m) {
           "reset",
           [](py::object self, std::optional<std::uint64_t> seed) {
             GymEnv& env = self.cast<GymEnv&>();
+            const Exclusive hold(env.busy);
             {
               py::gil_scoped_release release;
               if (seed)
@@ -256,6 +275,7 @@ PYBIND11_MODULE(_core, m) {
       .def("step",
            [](py::object self, int action) {
              GymEnv& env = self.cast<GymEnv&>();
+             const Exclusive hold(env.busy);
              StepResult s;
              {
                py::gil_scoped_release release;
@@ -267,6 +287,7 @@ PYBIND11_MODULE(_core, m) {
       .def(
           "render",
           [](GymEnv& env, int width, int height) {
+            const Exclusive hold(env.busy);
             render::RenderParams params;
             params.width = width;
             params.height = height;
@@ -303,6 +324,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("obs_type"))
       .def("reset",
            [](VectorEnv& v, const std::vector<std::uint64_t>& seeds) {
+             const Exclusive hold(v.busy);
              py::gil_scoped_release release;
              v.reset(seeds);
            })
@@ -312,6 +334,7 @@ PYBIND11_MODULE(_core, m) {
                throw InputError("actions: expected a 1-d array of " + std::to_string(v.num_envs()) +
                                 " actions");
              }
+             const Exclusive hold(v.busy);
              std::vector<int> a(actions.size());
              for (py::ssize_t i = 0; i < actions.size(); ++i) {
                const long long x = actions.at(i);

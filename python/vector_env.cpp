@@ -66,11 +66,22 @@ void WorkerPool::run(const std::function<void(int)>& job) {
   if (failure) std::rethrow_exception(failure);
 }
 
+namespace {
+
+int checked(const char* name, int value, int most) {
+  if (value < 1 || value > most) {
+    throw InputError(std::string(name) + ": must be in [1, " + std::to_string(most) + "], got " +
+                     std::to_string(value));
+  }
+  return value;
+}
+
+}  // namespace
+
 VectorEnv::VectorEnv(const Scenario& scenario, int num_envs, int threads,
                      const GymEnvOptions& options)
-    : pool_(std::clamp(threads, 1, std::max(1, num_envs))) {
-  if (num_envs < 1) throw InputError("num_envs: must be >= 1, got " + std::to_string(num_envs));
-  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
+    : pool_(std::min(checked("threads", threads, kMaxThreads),
+                     checked("num_envs", num_envs, kMaxEnvs))) {
   for (int i = 0; i < num_envs; ++i) {
     envs_.push_back(std::make_unique<GymEnv>(scenario, options));
     envs_.back()->set_stream({scenario.seed, scenario.first_episode + i, num_envs});

@@ -4,6 +4,7 @@
 // seeds and actions flies.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -44,9 +45,15 @@ class WorkerPool {
   std::exception_ptr failure_;
 };
 
+// Each env holds a whole world (Bullet, FCL, OctoMap): a few MB, so thousands would exhaust
+// memory; threads as for `quadplan run --threads`.
+inline constexpr int kMaxEnvs = 1024;
+inline constexpr int kMaxThreads = 256;
+
 class VectorEnv {
  public:
   // Env i's seedless episodes are the scenario's episodes i, i + N, i + 2N, ...
+  // Throws InputError for num_envs outside [1, kMaxEnvs] or threads outside [1, kMaxThreads].
   VectorEnv(const Scenario& scenario, int num_envs, int threads, const GymEnvOptions& options);
 
   // Resets every env: from the stream, or env i with seeds[i] (seeds empty or of size N).
@@ -60,6 +67,7 @@ class VectorEnv {
   ObsType obs_type() const { return envs_.front()->obs_type(); }
   int threads() const { return pool_.threads(); }
   const GymEnv& env(int i) const { return *envs_[i]; }
+  std::atomic<bool> busy{false};  // as GymEnv::busy
 
   // The step's results, row i for env i; storage fixed for the VectorEnv's lifetime.
   std::vector<float>& features() { return features_; }              // N x obs_size (features)

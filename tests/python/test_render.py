@@ -38,6 +38,11 @@ class RenderTest(unittest.TestCase):
                            render_size=(64, 48))
         env.reset(seed=1)
         self.assertEqual(env.render().shape, (48, 64, 3))
+        for size in ((8, 48), (64, 5000)):
+            env = quadplan.Env(support.data("tiny.yaml"), render_mode="rgb_array", render_size=size)
+            env.reset(seed=1)
+            with self.assertRaisesRegex(quadplan.InputError, r"render_size: .* \[16, 4096\]"):
+                env.render()
 
 
 if __name__ == "__main__":

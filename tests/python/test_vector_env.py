@@ -54,6 +54,9 @@ class VectorEnvTest(unittest.TestCase):
             venv.step([0, 9, 0, 0])
         with self.assertRaisesRegex(quadplan.InputError, "expected 4, got 2"):
             venv.step([0, 0])
+        for bad in ({"num_envs": 0}, {"num_envs": 5000}, {"num_envs": 2, "threads": 0}):
+            with self.assertRaisesRegex(quadplan.InputError, r"must be in \[1, "):
+                quadplan.VectorEnv(SCENARIO, **bad)
 
     def check_equals_single_envs(self, obs_type):
         n, steps = 5, 150  # long enough for every env to end an episode and go on
