@@ -13,6 +13,7 @@
 #include "planners/registry.hpp"
 #include "python/gym_env.hpp"
 #include "python/vector_env.hpp"
+#include "tools/bench_command.hpp"
 #include "tools/learning_loader.hpp"
 #include "tools/outputs.hpp"
 #include "tools/run_folder.hpp"
@@ -182,11 +183,7 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
                        std::optional<int> episodes, int threads) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
   const Scenario point = load_scenario(path, run_overrides(overrides, episodes, std::nullopt));
-  if (point.compare.empty()) {
-    throw InputError(point.file + ": compare: required for bench: a list of planner sections");
-  }
-  for (const ConfigNode& section : point.compare) make_planner(section, point);
-  check_layouts(point);
+  check_bench_scenario(point);
   nlohmann::json planners = nlohmann::json::array();
   for (const ConfigNode& section : point.compare) {
     Scenario scenario = point;

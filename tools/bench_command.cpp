@@ -81,25 +81,6 @@ std::vector<std::string> base_overrides(const BenchArgs& args) {
   return overrides;
 }
 
-// Rejects what bench cannot run: no compare list, a bad planner field, an impossible layout.
-void check_point(const Scenario& scenario) {
-  if (scenario.compare.empty()) {
-    throw InputError(scenario.error_at(
-        "compare",
-        "missing; quadplan bench compares the planners listed there, e.g. compare: [{label: "
-        "still, kind: hover}, {label: deep, kind: uniform, depth: 4}]"));
-  }
-  for (const ConfigNode& section : scenario.compare) {
-    make_planner(section, scenario);
-    // Each label names a folder next to these files.
-    const std::string label = planner_label(section);
-    if (label == "table.md" || label == "bench.json") {
-      section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
-    }
-  }
-  check_layouts(scenario);
-}
-
 // The scenario at one swept value, which goes in as the last override. Messages about it then
 // say "--set key.path=value", which the user did not type: they say --sweep instead.
 Scenario load_swept(const BenchArgs& args, const std::string& swept) {
@@ -107,7 +88,7 @@ Scenario load_swept(const BenchArgs& args, const std::string& swept) {
   overrides.push_back(swept);
   try {
     Scenario scenario = load_scenario(args.scenario, overrides);
-    check_point(scenario);
+    check_bench_scenario(scenario);
     return scenario;
   } catch (const InputError& e) {
     const std::string as_set = "--set " + swept, message = e.what();
@@ -121,7 +102,7 @@ std::vector<BenchPoint> load_points(const BenchArgs& args, const std::optional<S
   std::vector<BenchPoint> points;
   if (!sweep) {
     points.push_back({"", "", load_scenario(args.scenario, base_overrides(args)), {}});
-    check_point(points.back().scenario);
+    check_bench_scenario(points.back().scenario);
     return points;
   }
   for (const std::string& value : sweep->values) {
@@ -271,6 +252,24 @@ nlohmann::json bench_json(const std::vector<BenchPoint>& points, const std::opti
 }
 
 }  // namespace
+
+void check_bench_scenario(const Scenario& scenario) {
+  if (scenario.compare.empty()) {
+    throw InputError(scenario.error_at(
+        "compare",
+        "missing; quadplan bench compares the planners listed there, e.g. compare: [{label: "
+        "still, kind: hover}, {label: deep, kind: uniform, depth: 4}]"));
+  }
+  for (const ConfigNode& section : scenario.compare) {
+    make_planner(section, scenario);
+    // Each label names a folder next to these files.
+    const std::string label = planner_label(section);
+    if (label == "table.md" || label == "bench.json") {
+      section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
+    }
+  }
+  check_layouts(scenario);
+}
 
 Sweep parse_sweep(const std::string& text) {
   const auto bad = [&](const std::string& message) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "agents/scenario.hpp"
+
 namespace quadplan {
 
 struct BenchArgs {
@@ -24,6 +26,10 @@ CLI::App* add_bench_command(CLI::App& app, BenchArgs& args);
 
 // Runs the bench. Throws InputError for bad input, before anything runs or is written.
 int command_bench(const BenchArgs& args);
+
+// Rejects what bench cannot run: no compare list, a bad planner field (or a label that would
+// name one of the bench's own files), an impossible layout. Throws InputError.
+void check_bench_scenario(const Scenario& scenario);
 
 // Splits "key.path=v1,v2,..." into the key and its values; commas inside brackets, braces or
 // quotes belong to the value ("a=[1,2],[3,4]" has two values). Throws InputError.

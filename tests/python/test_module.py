@@ -45,6 +45,10 @@ class ErrorTest(unittest.TestCase):
         self.assert_same_error(lambda: quadplan.Env(path, overrides=["planner.depth=-1"]),
                                ["validate", path, "--set", "planner.depth=-1"])
 
+    def test_bench_without_compare(self):
+        path = support.data("tiny.yaml")
+        self.assert_same_error(lambda: quadplan.bench(path), ["bench", path, "--quiet"])
+
     def test_missing_file(self):
         self.assert_same_error(lambda: quadplan.Env("no-such.yaml"), ["validate", "no-such.yaml"])
 
@@ -129,8 +133,6 @@ class RunBenchTest(unittest.TestCase):
         hover = result["planners"][0]
         self.assertEqual((hover["episodes"], hover["successes"]), (3, 0))
         self.assertEqual(result["planners"][2]["parameters"]["depth"], 2)
-        with self.assertRaisesRegex(quadplan.InputError, "compare"):
-            quadplan.bench(support.data("tiny.yaml"))
 
     def test_make_and_registration(self):
         env = quadplan.make("quadplan/Paper-v0")
