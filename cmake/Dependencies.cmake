@@ -59,11 +59,17 @@ elseif(QUADPLAN_PYTHON)
   endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
   if(Python3_FOUND)
+    # The module imports numpy: without it every test would fail at the import.
+    execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy"
+      RESULT_VARIABLE quadplan_no_numpy OUTPUT_QUIET ERROR_QUIET)
     find_package(pybind11 2.6 CONFIG QUIET)
   endif()
-  if(Python3_FOUND AND pybind11_FOUND)
+  if(Python3_FOUND AND pybind11_FOUND AND quadplan_no_numpy EQUAL 0)
     set(QUADPLAN_PYTHON_BUILD ON)
     message(STATUS "quadplan: Python module for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+  elseif(Python3_FOUND AND pybind11_FOUND)
+    message(STATUS "quadplan: no Python module: ${Python3_EXECUTABLE} cannot import numpy "
+                   "(python3-numpy; or -DPython3_EXECUTABLE=... an interpreter that can)")
   else()
     message(STATUS "quadplan: no Python module (needs python3-dev, python3-numpy, pybind11-dev)")
   endif()
