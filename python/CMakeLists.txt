@@ -6,7 +6,9 @@ add_library(quadplan_python STATIC gym_env.cpp vector_env.cpp)
 target_include_directories(quadplan_python PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadplan_python PUBLIC quadplan_app)
 
-pybind11_add_module(quadplan_python_core MODULE module.cpp)
+# NO_EXTRAS: no link-time optimisation (the static libraries under it are not built for it, so it
+# only slowed the link) and no stripping.
+pybind11_add_module(quadplan_python_core MODULE NO_EXTRAS module.cpp)
 set_target_properties(quadplan_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${QUADPLAN_PYTHON_DIR})
