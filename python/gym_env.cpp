@@ -18,10 +18,12 @@ bool plans_on_map(const Scenario& scenario) {
   return resolved["clearance"] && resolved["clearance"].Scalar() == "map";
 }
 
+std::atomic<std::uint64_t> envs_made{0};
+
 }  // namespace
 
 GymEnv::GymEnv(const Scenario& scenario, const GymEnvOptions& options)
-    : scenario_(scenario), options_(options), env_(scenario_) {
+    : id_(++envs_made), scenario_(scenario), options_(options), env_(scenario_) {
   const bool map = plans_on_map(scenario_);
   check_resources(scenario_, map);
   env_.set_clearance_source(map ? ClearanceSource::kMap : ClearanceSource::kSpheres);

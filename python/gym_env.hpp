@@ -60,6 +60,8 @@ class GymEnv {
   int spheres() const { return spheres_; }
   std::uint64_t episode_seed() const { return seed_; }
   std::int64_t episodes_started() const { return episodes_; }
+  // Unique among the process's envs, even after one is destroyed (an address can be reused).
+  std::uint64_t id() const { return id_; }
   const Observation& observation() const { return env_.observation(); }
   Environment& environment() { return env_; }
   const Scenario& scenario() const { return scenario_; }
@@ -77,6 +79,7 @@ class GymEnv {
   void write_state();
   void record_decision();
 
+  const std::uint64_t id_;
   Scenario scenario_;
   GymEnvOptions options_;
   Environment env_;

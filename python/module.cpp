@@ -101,26 +101,29 @@ class PyPlanner {
           "keeps only when its scenario's planner has clearance: map (overrides={'planner': "
           "...})");
     }
-    if (&env != env_) {
+    if (env.id() != env_) {
       planner_->check_scenario(env.scenario());
-      env_ = &env;
+      env_ = env.id();
       episode_ = -1;
     }
     if (env.episodes_started() != episode_) {
-      planner_->reset(env.episode_seed());
+      if (!reset_by_hand_) planner_->reset(env.episode_seed());
       episode_ = env.episodes_started();
     }
+    reset_by_hand_ = false;
     return planner_->decide(env.observation());
   }
+  // Replaces the reset the next decide() would make.
   void reset(std::uint64_t seed) {
     planner_->reset(seed);
-    episode_ = env_ != nullptr ? env_->episodes_started() : -1;
+    reset_by_hand_ = true;
   }
 
  private:
   std::unique_ptr<Planner> planner_;
-  const GymEnv* env_ = nullptr;
+  std::uint64_t env_ = 0;  // GymEnv::id() of the env it last decided for
   std::int64_t episode_ = -1;
+  bool reset_by_hand_ = false;
 };
 
 // The section as given from Python (JSON text, which is YAML); errors name it as `planner.KEY`.

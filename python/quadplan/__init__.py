@@ -284,6 +284,7 @@ class Planner:
         return self._core.decide(getattr(env, "unwrapped", env)._core)
 
     def reset(self, seed):
+        """Resets it with this seed instead of the episode's (mcts draws its rollouts from it)."""
         self._core.reset(int(seed))
 
 

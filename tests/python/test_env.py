@@ -144,6 +144,14 @@ class RunnerEpisodesTest(unittest.TestCase):
                             "--set", "planner={kind: opd, budget: 300}",
                             overrides={"planner": {"kind": "opd", "budget": 300}, "seed": 11})
 
+    def test_mcts_reset_with_each_episode_seed(self):
+        # mcts draws its rollouts from the planner seed: a planner not reset as the runner resets
+        # it flies other episodes.
+        mcts = {"kind": "mcts", "budget": 200, "rollout": "random"}
+        self.check_scenario(support.scenario("paper.yaml"), "--episodes", "3", "--set",
+                            "planner={kind: mcts, budget: 200, rollout: random}",
+                            overrides={"planner": mcts})
+
     def test_seedless_resets_fly_the_scenario_episodes_in_order(self):
         lines, _ = support.run_folder(support.data("tiny.yaml"))
         env = quadplan.Env(support.data("tiny.yaml"))
