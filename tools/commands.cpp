@@ -21,6 +21,7 @@
 #include "tools/runner.hpp"
 #include "tools/schema_command.hpp"
 #include "tools/signal_cleanup.hpp"
+#include "tools/stress_command.hpp"
 #include "tools/train_command.hpp"
 
 namespace quadplan {
@@ -115,16 +116,20 @@ int main_command(int argc, char** argv) {
   bool markdown = false;
   std::string schema_part = "fields";
   CLI::App* schema = app.add_subcommand(
-      "schema", "print the declared scenario fields and planner parameters (scenarios/README.md)");
+      "schema", "print the declared scenario fields, planner and stress method parameters (scenarios/README.md)");
   schema->add_flag("--markdown", markdown, "as markdown tables (the only format so far)");
-  schema->add_option("--part", schema_part, "fields (the scenario sections) or planners")
-      ->check(CLI::IsMember({"fields", "planners"}));
+  schema->add_option("--part", schema_part,
+                     "fields (the scenario sections), planners or stress (the stress methods)")
+      ->check(CLI::IsMember({"fields", "planners", "stress"}));
 
   ExtractArgs extract_args;
   CLI::App* extract = add_extract_command(app, extract_args);
 
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
+
+  StressArgs stress_args;
+  CLI::App* stress = add_stress_command(app, stress_args);
 
   RenderArgs render_args;
   CLI::App* render = add_render_command(app, render_args);
@@ -153,6 +158,7 @@ int main_command(int argc, char** argv) {
     }
     if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
+    if (stress->parsed()) return command_stress(stress_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);
   } catch (const InputError& e) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -39,13 +40,20 @@ void record(EpisodeResult& r, const Observation& o, const World& world) {
   for (const Obstacle& ob : world.obstacles()) r.obstacle_centers.push_back(ob.center);
 }
 
-EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+bool finite(const Eigen::Vector3d& v) {
+  return v.allFinite();
+}
+
+}  // namespace
+
+EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayout& layout,
+                          Environment& env, Planner& planner) {
   using Clock = std::chrono::steady_clock;
   EpisodeResult r;
   r.index = index;
   r.seed = scenario.seed_of_episode(index);
   planner.reset(r.seed);
-  const Observation* obs = &env.reset(r.seed);
+  const Observation* obs = &env.reset(layout);
   r.start = obs->vehicle.position;
   r.goal = obs->goal;
   for (const Obstacle& ob : env.world().obstacles()) r.obstacle_radii.push_back(ob.radius);
@@ -93,8 +101,12 @@ EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Pla
   return r;
 }
 
-bool finite(const Eigen::Vector3d& v) {
-  return v.allFinite();
+namespace {
+
+EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+  const EpisodeLayout layout = make_layout(scenario.world, scenario.vehicle,
+                                           scenario.seed_of_episode(index));
+  return fly_episode(scenario, index, layout, env, planner);
 }
 
 }  // namespace
@@ -227,6 +239,12 @@ Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s
   s.p50_decision_time_s = percentile(times, 0.5);
   s.p99_decision_time_s = percentile(times, 0.99);
   return s;
+}
+
+std::string hash_hex(std::uint64_t hash) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
+  return buffer;
 }
 
 std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes) {
