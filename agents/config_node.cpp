@@ -497,4 +497,23 @@ void ConfigNode::finish(const std::string& context) const {
   }
 }
 
+ConfigNode key_value_section(const std::vector<std::string>& texts, const std::string& option) {
+  YAML::Node map(YAML::NodeType::Map);
+  std::map<std::string, std::string> where;
+  for (const std::string& text : texts) {
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError(option + " " + printable(text) + ": expected key=value");
+    }
+    const std::string key = text.substr(0, eq);
+    try {
+      map[key] = YAML::Load(text.substr(eq + 1));
+    } catch (const YAML::Exception&) {
+      throw InputError(option + " " + printable(text) + ": the value is not valid YAML");
+    }
+    where[key] = option + " " + text;
+  }
+  return ConfigNode::root(map, option, where);
+}
+
 }  // namespace quadplan

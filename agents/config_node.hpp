@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "world/world_config.hpp"
 
@@ -116,5 +117,10 @@ class ConfigNode {
   int line_ = 0;         // 1-based line of the key (or of the node); 0 when it has none
   int parent_line_ = 1;  // the nearest enclosing line, for nodes that --set created
 };
+
+// "key=value" texts given with `option` (--param) as one map section, each value read as YAML;
+// messages about a value name its `option key=value`. Throws InputError for a text without `=`
+// or a value that is not YAML.
+ConfigNode key_value_section(const std::vector<std::string>& texts, const std::string& option);
 
 }  // namespace quadplan

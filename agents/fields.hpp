@@ -320,4 +320,33 @@ void FieldVisitor::variant_of(const char* name, std::variant<T...>& value,
       doc);
 }
 
+// The three uses of a parameter struct with `void visit(FieldVisitor&)` (a planner's, a stress
+// method's): read from a section over its defaults, and, where fields depend on each other,
+// checked by its `void check(const ConfigNode& section) const`; written with every value (the
+// resolved record); listed for the reference tables. The caller finishes the section.
+template <class Params>
+Params read_params(const ConfigNode& section) {
+  Params params;
+  ReadFields reader(section);
+  params.visit(reader);
+  if constexpr (requires { params.check(section); }) params.check(section);
+  return params;
+}
+
+template <class Params>
+YAML::Node written_params(Params params) {
+  YAML::Node map(YAML::NodeType::Map);
+  WriteFields writer(map);
+  params.visit(writer);
+  return map;
+}
+
+template <class Params>
+std::vector<FieldDoc> documented_params() {
+  Params params;
+  DocFields docs;
+  params.visit(docs);
+  return docs.rows;
+}
+
 }  // namespace quadplan

@@ -40,8 +40,10 @@ ModelFile read_model_file(const ConfigNode& section) {
   return {path.lexically_normal().string(), field};
 }
 
+// read_params with the model file first (`model` is not a declared field: it is resolved
+// against the scenario file's folder).
 template <class Params>
-Params read_params(const ConfigNode& section) {
+Params read_learned(const ConfigNode& section) {
   Params params;
   params.model = read_model_file(section);
   ReadFields reader(section);
@@ -61,14 +63,14 @@ PlannerKind learned_row(const char* kind, const char* doc, const char* model_doc
   row.kind = kind;
   row.doc = doc;
   row.make = [](const ConfigNode& section) {
-    read_params<Params>(section);  // checked before the module (and libtorch) loads
+    read_learned<Params>(section);  // checked before the module (and libtorch) loads
     if (learned_factory() == nullptr) {
       section.fail("learned planners need the learning module (quadplan built with libtorch)");
     }
-    return learned_factory()(section);  // which reads it again through read_params
+    return learned_factory()(section);  // which reads it again through read_learned
   };
   row.resolve = [](const ConfigNode& section) {
-    Params params = read_params<Params>(section);
+    Params params = read_learned<Params>(section);
     YAML::Node map(YAML::NodeType::Map);
     map["model"] = params.model.absolute_path();
     WriteFields writer(map);
@@ -90,11 +92,11 @@ PlannerKind learned_row(const char* kind, const char* doc, const char* model_doc
 }  // namespace
 
 NetworkParams read_network_params(const ConfigNode& section) {
-  return read_params<NetworkParams>(section);
+  return read_learned<NetworkParams>(section);
 }
 
 HybridParams read_hybrid_params(const ConfigNode& section) {
-  return read_params<HybridParams>(section);
+  return read_learned<HybridParams>(section);
 }
 
 void set_learned_planner_factory(PlannerFactory factory) {

@@ -76,30 +76,14 @@ void visit_opd_limits(FieldVisitor& v, OpdLimits& limits);
 template <class Params>
 PlannerKind declared_planner(std::string kind, std::string doc,
                              std::unique_ptr<Planner> (*build)(const Params&)) {
-  const auto read = [](const ConfigNode& section) {
-    Params params;
-    ReadFields reader(section);
-    params.visit(reader);
-    if constexpr (requires { params.check(section); }) params.check(section);
-    return params;
-  };
   PlannerKind row;
   row.kind = std::move(kind);
   row.doc = std::move(doc);
-  row.make = [read, build](const ConfigNode& section) { return build(read(section)); };
-  row.resolve = [read](const ConfigNode& section) {
-    Params params = read(section);
-    YAML::Node map(YAML::NodeType::Map);
-    WriteFields writer(map);
-    params.visit(writer);
-    return map;
+  row.make = [build](const ConfigNode& section) { return build(read_params<Params>(section)); };
+  row.resolve = [](const ConfigNode& section) {
+    return written_params(read_params<Params>(section));
   };
-  row.parameters = [] {
-    Params params;
-    DocFields docs;
-    params.visit(docs);
-    return docs.rows;
-  };
+  row.parameters = documented_params<Params>;
   return row;
 }
 

@@ -48,14 +48,18 @@ std::string field_reference() {
   return text;
 }
 
+// One kind's heading, its doc as a sentence and its parameter table.
+std::string kind_reference(const std::string& name, std::string doc,
+                           const std::vector<FieldDoc>& fields) {
+  doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
+  return "### `" + name + "`\n\n" + doc + ".\n\n" +
+         (fields.empty() ? "No parameters.\n\n" : table(fields) + "\n");
+}
+
 std::string planner_reference() {
   std::string text;
   for (const PlannerKind& row : planner_registry()) {
-    std::string doc = row.doc;
-    doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
-    text += "### `" + row.kind + "`\n\n" + doc + ".\n\n";
-    const std::vector<FieldDoc> fields = row.parameters();
-    text += fields.empty() ? "No parameters.\n\n" : table(fields) + "\n";
+    text += kind_reference(row.kind, row.doc, row.parameters());
   }
   return text;
 }
@@ -63,11 +67,7 @@ std::string planner_reference() {
 std::string stress_reference() {
   std::string text;
   for (const StressMethodKind& row : stress_methods()) {
-    std::string doc = row.doc;
-    doc[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(doc[0])));
-    text += "### `" + row.name + "`\n\n" + doc + ".\n\n";
-    const std::vector<FieldDoc> fields = row.parameters();
-    text += fields.empty() ? "No parameters.\n\n" : table(fields) + "\n";
+    text += kind_reference(row.name, row.doc, row.parameters());
   }
   return text;
 }

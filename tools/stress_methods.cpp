@@ -16,9 +16,7 @@ constexpr double kZ95 = 1.959963984540054;
 template <class Params, class Method>
 StressMethodKind declared_method(std::string name, std::string doc) {
   const auto read = [](const ConfigNode& section) {
-    Params params;
-    ReadFields reader(section);
-    params.visit(reader);
+    Params params = read_params<Params>(section);
     section.finish("method " + std::string(Method::kName));
     return params;
   };
@@ -28,19 +26,8 @@ StressMethodKind declared_method(std::string name, std::string doc) {
   row.make = [read](const ConfigNode& section) -> std::unique_ptr<StressMethod> {
     return std::make_unique<Method>(read(section));
   };
-  row.resolve = [read](const ConfigNode& section) {
-    Params params = read(section);
-    YAML::Node map(YAML::NodeType::Map);
-    WriteFields writer(map);
-    params.visit(writer);
-    return map;
-  };
-  row.parameters = [] {
-    Params params;
-    DocFields docs;
-    params.visit(docs);
-    return docs.rows;
-  };
+  row.resolve = [read](const ConfigNode& section) { return written_params(read(section)); };
+  row.parameters = documented_params<Params>;
   return row;
 }
 
@@ -344,23 +331,7 @@ const StressMethodKind& stress_method(const std::string& name) {
 }
 
 ConfigNode method_params(const std::vector<std::string>& params) {
-  YAML::Node map(YAML::NodeType::Map);
-  std::map<std::string, std::string> where;
-  for (const std::string& text : params) {
-    const std::size_t eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--param " + printable(text) + ": expected key=value");
-    }
-    const std::string key = text.substr(0, eq);
-    if (map[key]) throw InputError("--param " + printable(key) + ": given twice");
-    try {
-      map[key] = YAML::Load(text.substr(eq + 1));
-    } catch (const YAML::Exception& e) {
-      throw InputError("--param " + printable(text) + ": not a value: " + e.msg);
-    }
-    where[key] = "--param " + text;
-  }
-  return ConfigNode::root(map, "--param", where);
+  return key_value_section(params, "--param");
 }
 
 }  // namespace quadplan

@@ -252,31 +252,6 @@ void prepare_output(const TrainSetup& setup) {
   write_output(setup, "scenario.yaml", resolved_yaml(setup.scenario) + "\n");
 }
 
-namespace {
-
-ConfigNode read_params(const std::vector<std::string>& params) {
-  YAML::Node map(YAML::NodeType::Map);
-  std::map<std::string, std::string> where;
-  for (const std::string& text : params) {
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--param " + text + ": expected key=value");
-    }
-    const std::string key = text.substr(0, eq);
-    YAML::Node value;
-    try {
-      value = YAML::Load(text.substr(eq + 1));
-    } catch (const YAML::Exception&) {
-      throw InputError("--param " + text + ": the value is not valid YAML");
-    }
-    map[key] = value;
-    where[key] = "--param " + text;
-  }
-  return ConfigNode::root(map, "--param", where);
-}
-
-}  // namespace
-
 int train(const TrainOptions& options) {
   if (options.algo != "dqn" && options.algo != "ppo") {
     throw InputError("--algo " + options.algo + ": expected dqn or ppo");
@@ -291,7 +266,7 @@ int train(const TrainOptions& options) {
                    options.out.empty()
                        ? fs::path("out") / ("train-" + options.algo + "-" + options.net)
                        : fs::path(options.out),
-                   read_params(options.params)};
+                   key_value_section(options.params, "--param")};
   if (options.resume) {
     if (!fs::is_regular_file(setup.out / "checkpoint.pt")) {
       throw InputError("--resume: " + (setup.out / "checkpoint.pt").string() + " does not exist");

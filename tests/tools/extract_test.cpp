@@ -11,6 +11,7 @@
 namespace {
 namespace fs = std::filesystem;
 using quadplan::testing::quadplan;
+using quadplan::testing::text_of;
 
 const std::string kSource = QUADPLAN_SOURCE_DIR;
 const std::string kMotions = kSource + "/tests/data/motions.yaml";
@@ -20,11 +21,6 @@ std::vector<nlohmann::json> episodes_of(const fs::path& run) {
   std::vector<nlohmann::json> found;
   for (std::string line; std::getline(lines, line);) found.push_back(nlohmann::json::parse(line));
   return found;
-}
-
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 using Extract = quadplan::testing::TempDirTest;

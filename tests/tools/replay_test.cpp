@@ -11,6 +11,7 @@
 namespace {
 namespace fs = std::filesystem;
 using quadplan::testing::quadplan;
+using quadplan::testing::text_of;
 
 const std::string kSource = QUADPLAN_SOURCE_DIR;
 
@@ -21,11 +22,6 @@ std::vector<std::string> hashes(const fs::path& run) {
     found.push_back(nlohmann::json::parse(line)["trajectory_hash"]);
   }
   return found;
-}
-
-std::string text_of(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 using Replay = quadplan::testing::TempDirTest;
