@@ -23,6 +23,8 @@
 #include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
+#include "tools/run_writer.hpp"
+#include "tools/signal_cleanup.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -121,33 +123,63 @@ struct BenchProgress {
   int total = 0;
 };
 
-PlannerResult run_planner(const Scenario& point, const ConfigNode& section, const fs::path& folder,
-                          int threads, BenchProgress& progress) {
+// What every planner run of the bench shares.
+struct BenchRun {
+  int threads = 1;
+  RunWriterOptions writing;
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;
+};
+
+nlohmann::json planner_entry(const Scenario& scenario, const ConfigNode& section,
+                             const Summary& summary, const RunWriterOptions& writing) {
+  nlohmann::json entry = {{"label", planner_label(section)},
+                          {"kind", planner_kind(scenario)},
+                          {"parameters", to_json(resolved_planner_section(section))}};
+  nlohmann::json file = run_summary_file(scenario, summary, writing);
+  file.erase("record");
+  entry.update(file);
+  return entry;
+}
+
+// Runs one planner into folder/<label>. Returns nothing when a signal stopped it.
+std::optional<PlannerResult> run_planner(const Scenario& point, const ConfigNode& section,
+                                         const fs::path& folder, const BenchRun& run,
+                                         BenchProgress& progress) {
   // The point's scenario with this planner: `scenario.yaml` then reruns it with `quadplan run`.
   Scenario scenario = point;
   scenario.planner = section;
   scenario.compare.clear();
-
-  RunOptions options;
-  options.threads = threads;
-  options.on_episode_done = [&](int done, int) {
-    progress.bar.update(progress.done_before + done, progress.total);
-  };
-  const auto begin = std::chrono::steady_clock::now();
-  const std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  progress.done_before += scenario.episodes;
-
   PlannerResult result;
   result.label = planner_label(section);
   result.kind = planner_kind(scenario);
-  result.summary = summarize(episodes, wall);
-  write_run_contents(folder / result.label, scenario, episodes, result.summary, threads);
-  result.entry = {{"label", result.label},
-                  {"kind", result.kind},
-                  {"parameters", to_json(resolved_planner_section(section))}};
-  result.entry.update(summary_json(scenario, result.summary, threads));
+  const fs::path dir = folder / result.label;
+  const auto [first, end] = shard_episodes(scenario.episodes, run.writing.shard);
+
+  std::error_code ec;
+  if (run.resume && fs::exists(dir / run_folder::kSummaryFile, ec) &&
+      !fs::exists(dir / kResumeFile, ec)) {
+    // Finished before the stop: its summary comes from its files.
+    result.summary = read_run_summary(dir, scenario);
+  } else {
+    RunWriter writer(dir, scenario, run.writing, run.resume);
+    RunOptions options;
+    options.threads = run.threads;
+    options.first_episode = writer.next_episode();
+    options.end_episode = end;
+    options.stop = run.stop;
+    const int before = writer.resumed_episodes();
+    options.on_episode_done = [&](int done, int) {
+      progress.bar.update(progress.done_before + before + done, progress.total);
+    };
+    const auto begin = std::chrono::steady_clock::now();
+    stream_episodes(scenario, options, [&](EpisodeResult&& e) { writer.write(e); });
+    if (run.stop != nullptr && *run.stop) return std::nullopt;
+    result.summary = writer.finish(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+  }
+  progress.done_before += end - first;
+  result.entry = planner_entry(scenario, section, result.summary, run.writing);
   return result;
 }
 
@@ -236,6 +268,14 @@ nlohmann::json bench_json(const std::vector<BenchPoint>& points, const std::opti
       {"scenario", first.name},     {"scenario_file", first.file}, {"seed", first.seed},
       {"episodes", first.episodes}, {"threads", args.threads},     {"record", run_record()},
   };
+  if (!args.shard.empty()) {
+    const Shard shard = parse_shard(args.shard);
+    const auto [from, end] = shard_episodes(first.episodes, shard);
+    json["shard"] = {{"index", shard.index},
+                     {"count", shard.count},
+                     {"first_episode", from},
+                     {"end_episode", end}};
+  }
   if (!sweep) {
     json["planners"] = planners_json(points.front());
     return json;
@@ -249,6 +289,20 @@ nlohmann::json bench_json(const std::vector<BenchPoint>& points, const std::opti
   }
   json["sweep"] = {{"key", sweep->key}, {"values", values}, {"results", results}};
   return json;
+}
+
+// table.md (and one per swept value) and bench.json into `dir`; returns the top table.
+std::string write_bench_reports(const fs::path& dir, const std::vector<BenchPoint>& points,
+                                const std::optional<Sweep>& sweep, const nlohmann::json& json) {
+  if (sweep) {
+    for (const BenchPoint& point : points) {
+      write_file(dir / point.folder / "table.md", point_markdown(point));
+    }
+  }
+  const std::string table = sweep ? sweep_markdown(points, *sweep) : point_markdown(points.front());
+  write_file(dir / "table.md", table);
+  write_file(dir / "bench.json", json_text(json, 2) + "\n");
+  return table;
 }
 
 }  // namespace
@@ -310,7 +364,47 @@ CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
                     "repeat the comparison for each value: key.path=v1,v2,...");
   bench->add_flag("--force", args.force, "replace a non-empty output folder");
   bench->add_flag("--quiet", args.quiet, "no progress bar");
+  add_scale_options(*bench, args.shard, args.trajectories, args.resume);
   return bench;
+}
+
+std::string write_merged_bench_reports(const fs::path& dir, const nlohmann::json& shard_bench) {
+  nlohmann::json json = shard_bench;
+  json.erase("shard");
+  json["record"] = run_record();
+  // One point per swept value (one without a sweep), its planners in the bench's order.
+  std::vector<BenchPoint> points;
+  std::vector<nlohmann::json*> entries;  // the planners lists to refill, one per point
+  if (json.contains("sweep")) {
+    for (nlohmann::json& r : json["sweep"]["results"]) {
+      points.push_back({r.value("value", nlohmann::json()).dump(), r["folder"], {}, {}});
+      entries.push_back(&r["planners"]);
+    }
+  } else {
+    points.push_back({"", "", {}, {}});
+    entries.push_back(&json["planners"]);
+  }
+  std::optional<Sweep> sweep;
+  if (json.contains("sweep")) sweep = Sweep{json["sweep"].value("key", ""), {}};
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    BenchPoint& point = points[k];
+    for (nlohmann::json& entry : *entries[k]) {
+      const fs::path run = dir / point.folder / entry["label"].get<std::string>();
+      Scenario scenario = load_run_scenario(run);
+      scenario.file = json.value("scenario_file", scenario.file);
+      PlannerResult result;
+      result.label = entry["label"];
+      result.kind = entry.value("kind", "");
+      result.summary = read_run_summary(run, scenario);
+      nlohmann::json file = summary_json(scenario, result.summary, json.value("threads", 1));
+      entry.erase("shard");
+      entry.update(file);
+      result.entry = entry;
+      point.results.push_back(std::move(result));
+      point.scenario = scenario;
+    }
+  }
+  return write_bench_reports(dir, points, sweep, json);
 }
 
 int command_bench(const BenchArgs& args) {
@@ -318,27 +412,48 @@ int command_bench(const BenchArgs& args) {
   if (!args.sweep.empty()) sweep = parse_sweep(args.sweep);
   std::vector<BenchPoint> points = load_points(args, sweep);
   const Scenario& first = points.front().scenario;
-  OutputFolder out(
-      args.out.empty() ? fs::path("out") / (first.name + "-bench") : fs::path(args.out),
-      args.force);
+  BenchRun run;
+  run.threads = args.threads;
+  run.writing.threads = args.threads;
+  run.writing.trajectories = parse_kept_trajectories(args.trajectories);
+  if (!args.shard.empty()) run.writing.shard = parse_shard(args.shard);
+  std::string default_out = first.name + "-bench";
+  if (!run.writing.shard.whole()) {
+    default_out += "-shard-" + std::to_string(run.writing.shard.index) + "-of-" +
+                   std::to_string(run.writing.shard.count);
+  }
+  // Signals now stop the bench and keep what it wrote, for --resume.
+  StopOnSignal stop;
+  run.stop = &stop.flag();
+  OutputFolder out(args.out.empty() ? fs::path("out") / default_out : fs::path(args.out),
+                   args.force, args.resume);
+  run.resume = out.resumed();
 
   BenchProgress progress{Progress(!args.quiet)};
   for (const BenchPoint& point : points) {
-    progress.total += point.scenario.episodes * static_cast<int>(point.scenario.compare.size());
+    const auto [from, end] = shard_episodes(point.scenario.episodes, run.writing.shard);
+    progress.total += (end - from) * static_cast<int>(point.scenario.compare.size());
   }
   std::string table;
   const fs::path temp = out.staging();
   for (BenchPoint& point : points) {
     const fs::path folder = temp / point.folder;
-    fs::create_directory(folder);
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) fs::create_directory(folder);
     for (const ConfigNode& section : point.scenario.compare) {
-      point.results.push_back(run_planner(point.scenario, section, folder, args.threads, progress));
+      std::optional<PlannerResult> result =
+          run_planner(point.scenario, section, folder, run, progress);
+      if (!result) {
+        out.keep();
+        std::cerr << "quadplan: stopped; what the bench wrote is kept in "
+                  << display_path(out.staging()) << "\ncontinue with: " << resume_command()
+                  << "\n";
+        return 128 + stop.signal();
+      }
+      point.results.push_back(std::move(*result));
     }
-    if (sweep) write_file(folder / "table.md", point_markdown(point));
   }
-  table = sweep ? sweep_markdown(points, *sweep) : point_markdown(points.front());
-  write_file(temp / "table.md", table);
-  write_file(temp / "bench.json", json_text(bench_json(points, sweep, args), 2) + "\n");
+  table = write_bench_reports(temp, points, sweep, bench_json(points, sweep, args));
   out.commit();
   std::cout << table;
   std::cout << "results in " << display_path(out.path()) << "/\n";

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,9 @@ struct BenchArgs {
   std::string sweep;  // "key.path=v1,v2,..."; empty: no sweep
   bool force = false;
   bool quiet = false;
+  std::string shard;                 // "K/N"; empty: every episode
+  std::string trajectories = "all";  // which episodes keep their trajectory files
+  bool resume = false;
 };
 
 // Registers the `bench` subcommand, filling `args` when parsed.
@@ -38,5 +43,11 @@ struct Sweep {
   std::vector<std::string> values;  // YAML text, trimmed, as given
 };
 Sweep parse_sweep(const std::string& text);
+
+// For `quadplan merge`: the bench's table.md files and bench.json in `dir`, whose run folders are
+// merged already, from a shard's bench.json (its layout: points, labels) and those folders.
+// Returns the top table.
+std::string write_merged_bench_reports(const std::filesystem::path& dir,
+                                       const nlohmann::json& shard_bench);
 
 }  // namespace quadplan

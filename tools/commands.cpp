@@ -11,6 +11,7 @@
 #include "tools/bench_command.hpp"
 #include "tools/extract_command.hpp"
 #include "tools/learning_loader.hpp"
+#include "tools/merge_command.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
@@ -18,6 +19,7 @@
 #include "tools/result_table.hpp"
 #include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
+#include "tools/run_writer.hpp"
 #include "tools/runner.hpp"
 #include "tools/schema_command.hpp"
 #include "tools/signal_cleanup.hpp"
@@ -38,6 +40,9 @@ struct RunArgs {
   bool force = false;
   bool quiet = false;
   int render = 0;  // draw the first N episodes into render/ (PNG and MP4)
+  std::string shard;                // "K/N"; empty: the whole run
+  std::string trajectories = "all";  // which episodes keep their trajectory files
+  bool resume = false;
 };
 
 // --episodes and --seed are overrides like --set, so they get the file's checks.
@@ -51,26 +56,62 @@ std::vector<std::string> overrides_of(const RunArgs& args) {
 int command_run(const RunArgs& args) {
   const Scenario scenario = load_scenario(args.scenario, overrides_of(args));
   make_planner(scenario.planner, scenario);  // reject a bad planner section before anything runs
-  if (args.render > scenario.episodes) {
+  RunWriterOptions writing;
+  writing.threads = args.threads;
+  writing.trajectories = parse_kept_trajectories(args.trajectories);
+  if (!args.shard.empty()) writing.shard = parse_shard(args.shard);
+  const auto [first, end] = shard_episodes(scenario.episodes, writing.shard);
+  if (args.render > end - first) {
     throw InputError("--render " + std::to_string(args.render) + ": the run has only " +
-                     std::to_string(scenario.episodes) + " episodes");
+                     std::to_string(end - first) + " episodes");
   }
+  std::string default_out = scenario.name;
+  if (!writing.shard.whole()) {
+    default_out += "-shard-" + std::to_string(writing.shard.index) + "-of-" +
+                   std::to_string(writing.shard.count);
+  }
+  // Signals now stop the run and keep what it wrote, for --resume.
+  StopOnSignal stop;
   // Claimed before the episodes run, so a second writer is refused at once.
-  OutputFolder out(args.out.empty() ? fs::path("out") / scenario.name : fs::path(args.out),
-                   args.force);
+  OutputFolder out(args.out.empty() ? fs::path("out") / default_out : fs::path(args.out),
+                   args.force, args.resume);
+  RunWriter writer(out.staging(), scenario, writing, out.resumed());
+  if (writer.resumed_episodes() > 0 && !args.quiet) {
+    std::cerr << "quadplan: resuming " << display_path(out.staging()) << ": "
+              << writer.resumed_episodes() << " of " << end - first
+              << " episodes were written before\n";
+  }
 
   Progress progress(!args.quiet);
   RunOptions options;
   options.threads = args.threads;
-  options.on_episode_done = [&](int done, int total) { progress.update(done, total); };
+  options.first_episode = writer.next_episode();
+  options.end_episode = end;
+  options.stop = &stop.flag();
+  const int before = writer.resumed_episodes();
+  options.on_episode_done = [&](int done, int) { progress.update(before + done, end - first); };
+  std::vector<EpisodeResult> rendered;  // the first --render episodes, for the videos
   const auto begin = std::chrono::steady_clock::now();
-  const std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
+  stream_episodes(scenario, options, [&](EpisodeResult&& e) {
+    writer.write(e);
+    if (e.index < first + args.render) rendered.push_back(std::move(e));
+  });
+  if (stop.requested()) {
+    out.keep();
+    std::cerr << "quadplan: stopped after " << writer.next_episode() - first << " of "
+              << end - first << " episodes; they are kept in " << display_path(out.staging())
+              << "\ncontinue with: " << resume_command() << "\n";
+    return 128 + stop.signal();
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  const Summary summary = summarize(episodes, wall);
+  const Summary summary = writer.finish(wall);
+  // Episodes written by an earlier process are flown again for their videos (the same flight).
+  for (int k = 0; k < std::min(args.render, before); ++k) {
+    rendered.insert(rendered.begin() + k, run_episode(scenario, first + k));
+  }
   // The videos go inside the run folder before it is moved into place: all or nothing.
-  write_run_contents(out.staging(), scenario, episodes, summary, args.threads);
-  render_run(out.staging() / "render", scenario, episodes, args.render, !args.quiet);
+  render_run(out.staging() / "render", scenario, rendered, args.render, !args.quiet);
   out.commit();
   std::cout << summary_table(scenario, summary);
   std::cout << "results in " << display_path(out.path()) << "/\n";
@@ -108,6 +149,7 @@ int main_command(int argc, char** argv) {
   run->add_flag("--quiet", args.quiet, "no progress bar");
   run->add_option("--render", args.render, "draw the first N episodes (PNG, MP4) into render/")
       ->check(CLI::NonNegativeNumber);
+  add_scale_options(*run, args.shard, args.trajectories, args.resume);
 
   CLI::App* validate = app.add_subcommand("validate", "check a scenario and print it resolved");
   validate->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
@@ -129,6 +171,9 @@ int main_command(int argc, char** argv) {
 
   BenchArgs bench_args;
   CLI::App* bench = add_bench_command(app, bench_args);
+
+  MergeArgs merge_args;
+  CLI::App* merge = add_merge_command(app, merge_args);
 
   StressArgs stress_args;
   CLI::App* stress = add_stress_command(app, stress_args);
@@ -161,6 +206,7 @@ int main_command(int argc, char** argv) {
     if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
     if (stress->parsed()) return command_stress(stress_args);
+    if (merge->parsed()) return command_merge(merge_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);
   } catch (const InputError& e) {

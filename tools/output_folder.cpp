@@ -167,7 +167,7 @@ void check_output_target(const fs::path& given, bool force) {
   check_written_by_quadplan(dir);
 }
 
-OutputFolder::OutputFolder(const fs::path& given, bool force)
+OutputFolder::OutputFolder(const fs::path& given, bool force, bool resume)
     : dir_(normalized_output_path(given)), force_(force) {
   check_output_target(dir_, force);
   const fs::path parent = dir_.parent_path();
@@ -217,7 +217,22 @@ OutputFolder::OutputFolder(const fs::path& given, bool force)
     throw InputError(display_path(staging_) + ": exists and was not made by quadplan (no " +
                      kOwnerFile + "); move it away");
   }
-  // Left by a quadplan that was killed: ours to empty and reuse.
+  // Left by a quadplan that was stopped or killed: ours to continue, or to empty and reuse.
+  if (resume) {
+    lock_fd_ = fd;
+    resumed_ = true;
+    keep_ = true;  // a refused or failed resume loses nothing of what is there
+    fs::remove(staging_ / kOwnerFile, ec);
+    write_owner(staging_);
+    return;
+  }
+  if (fs::exists(fs::symlink_status(staging_ / kResumeFile, ec))) {
+    ::close(fd);
+    throw InputError(display_path(staging_) +
+                     ": holds the episodes of an interrupted run: continue it with the same "
+                     "command and --resume, or remove " +
+                     display_path(staging_) + " to start over");
+  }
   lock_fd_ = fd;
   remove_on_signal(staging_);
   for (const auto& entry : fs::directory_iterator(staging_)) fs::remove_all(entry.path());

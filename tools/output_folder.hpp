@@ -14,6 +14,9 @@ namespace quadplan {
 // The file in every folder quadplan wrote; --force replaces only folders that hold one and
 // nothing it does not list.
 inline constexpr const char* kOutputMarker = ".quadplan-output";
+// In a temporary folder that holds the start of a run (tools/run_writer.hpp): --resume continues
+// it, and a command without --resume refuses to empty it.
+inline constexpr const char* kResumeFile = ".quadplan-run";
 
 // `given` made absolute and normal ("a/b/", "a/./b" and "a/c/../b" are all a/b).
 std::filesystem::path normalized_output_path(const std::filesystem::path& given);
@@ -33,7 +36,9 @@ class OutputFolder {
   // Checks `given` (check_output_target) and claims its temporary sibling. Throws InputError for
   // a bad target, std::runtime_error (exit 1) when another process is writing it ("DIR is being
   // written by PID N") or a folder cannot be created (with the reason).
-  OutputFolder(const std::filesystem::path& given, bool force);
+  // With `resume`, a temporary folder left by a stopped or killed command is kept as it is
+  // (resumed() then says so); without, one that holds a run's start is refused (InputError).
+  OutputFolder(const std::filesystem::path& given, bool force, bool resume = false);
   // Removes the temporary folder unless commit() ran.
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
@@ -41,6 +46,10 @@ class OutputFolder {
 
   const std::filesystem::path& path() const { return dir_; }         // where results end up
   const std::filesystem::path& staging() const { return staging_; }  // where to write them
+  bool resumed() const { return resumed_; }  // staging() holds what a stopped command wrote
+
+  // Leaves the temporary folder in place at destruction, for --resume.
+  void keep() { keep_ = true; }
 
   // Marks the temporary folder and moves it onto path(), replacing what is there (checked again
   // now: an empty folder, or one quadplan wrote when `force`).
@@ -56,7 +65,8 @@ class OutputFolder {
   bool force_ = false;
   int lock_fd_ = -1;  // holds the flock on staging_
   bool committed_ = false;
-  bool keep_ = false;  // commit() found dir_ taken: the results stay in staging_
+  bool keep_ = false;  // commit() found dir_ taken, or keep(): the results stay in staging_
+  bool resumed_ = false;
 };
 
 // An exclusive claim on a folder that is written in place (train's, which a later run resumes),

@@ -15,20 +15,21 @@ namespace fs = std::filesystem;
 namespace run_folder {
 namespace {
 
-std::string episode_stem(int index) {
-  char name[32];
-  std::snprintf(name, sizeof name, "episode-%04d", index);
-  return name;
+fs::path episode_stem(int index) {
+  char group[16], name[32];
+  std::snprintf(group, sizeof group, "%04d", index / 1000);
+  std::snprintf(name, sizeof name, "episode-%07d", index);
+  return fs::path(group) / name;
 }
 
 }  // namespace
 
 fs::path trajectory_file(int index) {
-  return fs::path(kTrajectoriesFolder) / (episode_stem(index) + ".csv");
+  return fs::path(kTrajectoriesFolder) / (episode_stem(index).string() + ".csv");
 }
 
 fs::path obstacles_file(int index) {
-  return fs::path(kTrajectoriesFolder) / (episode_stem(index) + "-obstacles.csv");
+  return fs::path(kTrajectoriesFolder) / (episode_stem(index).string() + "-obstacles.csv");
 }
 
 }  // namespace run_folder
@@ -114,26 +115,8 @@ nlohmann::json episode_json(const EpisodeResult& e) {
       {key::kStart, {e.start.x(), e.start.y(), e.start.z()}},
       {key::kGoal, {e.goal.x(), e.goal.y(), e.goal.z()}},
       {key::kTrajectoryHash, hash_hex(e.trajectory_hash)},
+      {key::kDecisionTimes, e.decision_times_s},
   };
-}
-
-void write_run_contents(const fs::path& folder, const Scenario& scenario,
-                        const std::vector<EpisodeResult>& episodes, const Summary& summary,
-                        int threads) {
-  // Not create_directories: a temporary folder removed on a signal must stay removed.
-  fs::create_directory(folder);
-  fs::create_directory(folder / kTrajectoriesFolder);
-  nlohmann::json summary_file = summary_json(scenario, summary, threads);
-  summary_file["record"] = run_record();
-  write_file(folder / kSummaryFile, json_text(summary_file, 2) + "\n");
-  std::string lines;
-  for (const EpisodeResult& e : episodes) lines += json_text(episode_json(e)) + "\n";
-  write_file(folder / kEpisodesFile, lines);
-  for (const EpisodeResult& e : episodes) {
-    write_file(folder / trajectory_file(e.index), trajectory_csv(e));
-    write_file(folder / obstacles_file(e.index), obstacles_csv(e));
-  }
-  write_file(folder / kScenarioFile, resolved_yaml(with_resolved_planners(scenario)));
 }
 
 }  // namespace quadplan

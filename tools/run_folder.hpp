@@ -6,11 +6,13 @@
 //   scenario.yaml                           the scenario as run, every default filled in
 //   summary.json                            the run's counts and times, and its record
 //   episodes.jsonl                          one JSON object per episode, in index order
-//   trajectories/episode-NNNN.csv           one row per decision, the last the final state
-//   trajectories/episode-NNNN-obstacles.csv every obstacle at every decision
+//   trajectories/GGGG/episode-NNNNNNN.csv   one row per decision, the last the final state
+//   trajectories/GGGG/episode-NNNNNNN-obstacles.csv  every obstacle at every decision
+//                                           (GGGG = NNNNNNN / 1000; --trajectories chooses which)
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,8 +28,9 @@ inline constexpr char kSummaryFile[] = "summary.json";
 inline constexpr char kEpisodesFile[] = "episodes.jsonl";
 inline constexpr char kTrajectoriesFolder[] = "trajectories";
 
-// Relative to the run folder: trajectories/episode-0007.csv and
-// trajectories/episode-0007-obstacles.csv for episode 7.
+// Relative to the run folder, a subfolder per thousand episodes (so no folder holds millions):
+// trajectories/0012/episode-0012345.csv and trajectories/0012/episode-0012345-obstacles.csv for
+// episode 12345.
 std::filesystem::path trajectory_file(int index);
 std::filesystem::path obstacles_file(int index);
 
@@ -50,6 +53,7 @@ inline constexpr char kMaxDecisionTime[] = "max_decision_time_s";
 inline constexpr char kStart[] = "start";                     // [x, y, z]
 inline constexpr char kGoal[] = "goal";                       // [x, y, z]
 inline constexpr char kTrajectoryHash[] = "trajectory_hash";  // 16 hex digits
+inline constexpr char kDecisionTimes[] = "decision_times_s";  // one per step, 4 digits
 }  // namespace episode_key
 
 }  // namespace run_folder
@@ -65,9 +69,10 @@ std::string obstacles_csv(const EpisodeResult& episode);
 // One run's files into `folder`, which is created (its parent must exist). Throws
 // std::runtime_error naming the file and the reason when one cannot be written.
 void write_run_contents(const std::filesystem::path& folder, const Scenario& scenario,
-                        const std::vector<EpisodeResult>& episodes, const Summary& summary,
+                        const std::vector<EpisodeResult>& episodes, double wall_time_s,
                         int threads);
 
+// The whole run's files, written at once: RunWriter (tools/run_writer.hpp) streams them.
 // --- Reading ---------------------------------------------------------------------------------
 // Every file is input: what is read stays bounded by what the folder's scenario.yaml says it
 // holds (episodes, task.max_steps, obstacles). Anything missing, malformed or too large throws
@@ -81,5 +86,19 @@ Scenario load_run_scenario(const std::filesystem::path& dir);
 // decision_times_s stays empty (episodes.jsonl keeps only their mean and maximum).
 std::vector<EpisodeResult> load_run_episodes(const std::filesystem::path& dir,
                                              const std::vector<int>& indices = {});
+
+// One line of episodes.jsonl as read by for_each_episode_line.
+struct EpisodeLine {
+  std::string text;       // as in the file, without the newline
+  EpisodeResult episode;  // what the line says: no trajectory, decision times included
+  int line = 0;
+  std::uintmax_t end_offset = 0;  // bytes from the file's start to the end of this line
+};
+// Reads `jsonl` one line at a time, bounded by `scenario` as load_run_episodes is, calling
+// `visit` for each episode line: memory does not grow with the file. With `drop_cut_line`, a
+// last line without its newline (a kill while it was written) is skipped rather than read.
+void for_each_episode_line(const std::filesystem::path& jsonl, const Scenario& scenario,
+                           const std::function<void(const EpisodeLine&)>& visit,
+                           bool drop_cut_line = false);
 
 }  // namespace quadplan

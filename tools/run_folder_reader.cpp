@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -25,7 +26,10 @@ namespace {
 }
 
 constexpr std::size_t kMaxCsvLine = 1024;    // characters; a recorded row takes about 150
-constexpr std::size_t kMaxJsonLine = 16384;  // characters; a recorded episode takes about 400
+// Characters of an episodes.jsonl line: about 400, and up to 24 per decision time.
+std::size_t max_json_line(const Scenario& s) {
+  return 4096 + 24 * static_cast<std::size_t>(std::max(0, s.task.max_steps));
+}
 constexpr std::uintmax_t kMaxScenarioBytes = 16u << 20;
 
 // What a file may hold: at most `lines` non-empty lines of at most `length` characters each;
@@ -215,11 +219,10 @@ int action_index(const std::string& name) {
   return -1;
 }
 
-EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohmann::json& j,
-                           int line) {
+// What one episodes.jsonl line says (no trajectory: that is in the episode's files).
+EpisodeResult read_episode_line(const fs::path& jsonl, const Scenario& s, const nlohmann::json& j,
+                                int line) {
   namespace key = episode_key;
-  const fs::path jsonl = dir / kEpisodesFile;
-  const std::string where = jsonl.filename().string() + ":" + std::to_string(line);
   EpisodeResult e;
   e.index = static_cast<int>(integer_field(
       j, key::kIndex, jsonl, line, 0, s.episodes - 1,
@@ -240,6 +243,27 @@ EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohman
   e.path_length = number_field(j, key::kPathLength, jsonl, line);
   e.min_clearance = number_field(j, key::kMinClearance, jsonl, line);
   e.trajectory_hash = hash_field(j, key::kTrajectoryHash, jsonl, line);
+  const nlohmann::json& times = field(j, key::kDecisionTimes, jsonl, line);
+  if (!times.is_array() || times.size() != static_cast<std::size_t>(e.steps)) {
+    bad(jsonl, line,
+        std::string(key::kDecisionTimes) + ": expected " + std::to_string(e.steps) +
+            " numbers (one per step)");
+  }
+  for (const nlohmann::json& t : times) {
+    if (!t.is_number() || !std::isfinite(t.get<double>()) || t.get<double>() < 0) {
+      bad(jsonl, line, std::string(key::kDecisionTimes) + ": expected numbers >= 0, got " +
+                           t.dump());
+    }
+    e.decision_times_s.push_back(t.get<double>());
+  }
+  return e;
+}
+
+EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohmann::json& j,
+                           int line) {
+  const fs::path jsonl = dir / kEpisodesFile;
+  const std::string where = jsonl.filename().string() + ":" + std::to_string(line);
+  EpisodeResult e = read_episode_line(jsonl, s, j, line);
 
   // steps <= task.max_steps, so the row counts (and the files' sizes) are bounded.
   const std::uintmax_t decisions = static_cast<std::uintmax_t>(e.steps) + 1;
@@ -323,7 +347,7 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
   const fs::path jsonl = dir / kEpisodesFile;
   const std::vector<std::string> lines = lines_of(
       jsonl,
-      {static_cast<std::uintmax_t>(scenario.episodes), kMaxJsonLine,
+      {static_cast<std::uintmax_t>(scenario.episodes), max_json_line(scenario),
        std::to_string(scenario.episodes) + " lines, one per episode (episodes in scenario.yaml)"});
   std::vector<nlohmann::json> listed;
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -364,6 +388,50 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
     episodes.push_back(read_episode(dir, scenario, *it, (*it)["_line"].get<int>()));
   }
   return episodes;
+}
+
+void for_each_episode_line(const fs::path& jsonl, const Scenario& scenario,
+                           const std::function<void(const EpisodeLine&)>& visit,
+                           bool drop_cut_line) {
+  std::ifstream in(jsonl, std::ios::binary);
+  if (!in) bad(jsonl, 0, "missing (is this a quadplan run folder?)");
+  const std::size_t limit = max_json_line(scenario);
+  EpisodeLine entry;
+  std::string text;
+  std::uintmax_t offset = 0;
+  int listed = 0;
+  for (int line = 1;; ++line) {
+    text.clear();
+    bool ended = false;
+    std::streambuf* buffer = in.rdbuf();
+    for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
+      if (c == '\n') {
+        ended = true;
+        break;
+      }
+      if (text.size() >= limit) {
+        bad(jsonl, line, "line longer than " + std::to_string(limit) + " characters");
+      }
+      text.push_back(static_cast<char>(c));
+    }
+    if (!ended && text.empty()) return;
+    // A kill while the line was written leaves it without its newline: not an episode yet.
+    if (!ended && drop_cut_line) return;
+    offset += text.size() + (ended ? 1 : 0);
+    if (text.empty()) continue;
+    if (++listed > scenario.episodes) {
+      bad(jsonl, line,
+          "more lines than expected: it should hold at most " + std::to_string(scenario.episodes) +
+              " (episodes in scenario.yaml)");
+    }
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) bad(jsonl, line, "not a JSON object");
+    entry.text = text;
+    entry.episode = read_episode_line(jsonl, scenario, j, line);
+    entry.line = line;
+    entry.end_offset = offset;
+    visit(entry);
+  }
 }
 
 }  // namespace quadplan

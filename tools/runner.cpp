@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -69,7 +70,8 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
   for (;;) {
     const auto begin = Clock::now();
     const int action = planner.decide(*obs);
-    r.decision_times_s.push_back(std::chrono::duration<double>(Clock::now() - begin).count());
+    r.decision_times_s.push_back(
+        recorded_time(std::chrono::duration<double>(Clock::now() - begin).count()));
     const Eigen::Vector3d before = obs->vehicle.position;
     const StepResult step = env.step(action);
     obs = &env.observation();
@@ -145,42 +147,49 @@ void check_finite(const EpisodeResult& r) {
   }
 }
 
-namespace {
 
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::ceil(q * values.size())) - (q > 0 ? 1 : 0);
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[k];
-}
-
-}  // namespace
-
-std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options) {
+int stream_episodes(const Scenario& scenario, const RunOptions& options,
+                    const std::function<void(EpisodeResult&&)>& sink) {
   check_layouts(scenario);
-  const int threads = std::max(1, std::min(options.threads, scenario.episodes));
+  const int first = options.first_episode;
+  const int end = options.end_episode < 0 ? scenario.episodes : options.end_episode;
+  if (first < 0 || end > scenario.episodes || first > end) {
+    throw std::logic_error("stream_episodes: episodes [" + std::to_string(first) + ", " +
+                           std::to_string(end) + ") outside the scenario's");
+  }
+  const int count = end - first;
+  const int threads = std::max(1, std::min(options.threads, count));
   // Planners are built here, on one thread: reading the section is not thread-safe.
   std::vector<std::unique_ptr<Planner>> planners;
   for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
   check_resources(scenario, planners[0]->clearance_source() == ClearanceSource::kMap);
 
-  std::vector<EpisodeResult> results(scenario.episodes);
-  std::atomic<int> next{0}, done{0};
+  // Finished episodes wait here until every one before them is handed over.
+  std::map<int, EpisodeResult> waiting;
+  int next_out = first;
+  std::mutex out_mutex;
+  std::atomic<int> next{first}, done{0};
   std::exception_ptr failure;
-  std::mutex failure_mutex;
   auto work = [&](int t) {
     try {
       Environment env(scenario);
       env.set_clearance_source(planners[t]->clearance_source());
-      for (int i = next++; i < scenario.episodes; i = next++) {
-        results[i] = run_one(scenario, i, env, *planners[t]);
+      for (int i = next++; i < end; i = next++) {
+        if (options.stop != nullptr && *options.stop) break;
+        EpisodeResult result = run_one(scenario, i, env, *planners[t]);
         const int finished = ++done;
-        if (options.on_episode_done) options.on_episode_done(finished, scenario.episodes);
+        if (options.on_episode_done) options.on_episode_done(finished, count);
+        std::lock_guard<std::mutex> lock(out_mutex);
+        waiting.emplace(i, std::move(result));
+        for (auto it = waiting.begin(); it != waiting.end() && it->first == next_out;
+             it = waiting.erase(it), ++next_out) {
+          sink(std::move(it->second));
+        }
       }
     } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
+      std::lock_guard<std::mutex> lock(out_mutex);
       if (!failure) failure = std::current_exception();
-      next = scenario.episodes;  // stop the other workers
+      next = end;  // stop the other workers
     }
   };
   std::vector<std::thread> workers;
@@ -188,6 +197,13 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
   work(0);
   for (auto& w : workers) w.join();
   if (failure) std::rethrow_exception(failure);
+  return next_out - first;
+}
+
+std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options) {
+  std::vector<EpisodeResult> results;
+  stream_episodes(scenario, options,
+                  [&](EpisodeResult&& e) { results.push_back(std::move(e)); });
   return results;
 }
 
@@ -211,23 +227,63 @@ std::pair<double, double> wilson_interval(int successes, int trials) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s) {
-  Summary s;
-  s.episodes = static_cast<int>(episodes.size());
-  s.wall_time_s = wall_time_s;
-  std::vector<double> times;
-  double time_sum = 0.0;
-  for (const EpisodeResult& e : episodes) {
-    s.successes += e.outcome == Outcome::kReached;
-    s.collisions += e.outcome == Outcome::kCollision;
-    s.timeouts += e.outcome == Outcome::kTimeLimit;
-    s.out_of_bounds += e.outcome == Outcome::kOutOfBounds;
-    s.mean_steps += e.steps;
-    s.mean_return += e.episode_return;
-    s.mean_path_length += e.path_length;
-    for (double t : e.decision_times_s) time_sum += t;
-    times.insert(times.end(), e.decision_times_s.begin(), e.decision_times_s.end());
+namespace {
+
+// The sketch's buckets: 1% wide from 1 ns; a time past the last (~10^4 s) counts in it.
+constexpr double kSketchMin = 1e-9;          // s
+constexpr double kSketchGamma = 1.01;        // each bucket's upper over lower edge
+constexpr int kSketchBuckets = 3010;         // gamma^3010 = 1.0e13: up to 10^4 s
+const double kLogGamma = std::log(kSketchGamma);
+
+}  // namespace
+
+void DecisionTimeSketch::add(double seconds) {
+  if (buckets_.empty()) buckets_.assign(kSketchBuckets, 0);
+  const double steps = seconds > kSketchMin ? std::ceil(std::log(seconds / kSketchMin) / kLogGamma) : 0;
+  ++buckets_[static_cast<std::size_t>(std::min<double>(steps, kSketchBuckets - 1))];
+  ++count_;
+  sum_ += seconds;
+}
+
+void DecisionTimeSketch::merge(const DecisionTimeSketch& other) {
+  if (other.buckets_.empty()) return;
+  if (buckets_.empty()) buckets_.assign(kSketchBuckets, 0);
+  for (int b = 0; b < kSketchBuckets; ++b) buckets_[b] += other.buckets_[b];
+  count_ += other.count_;
+  sum_ += other.sum_;
+}
+
+double DecisionTimeSketch::quantile(double q) const {
+  if (count_ == 0) return 0.0;
+  // The rank a sorted list of the times gives: ceil(q n), counted from 1.
+  const long long rank = std::max<long long>(1, static_cast<long long>(std::ceil(q * count_)));
+  long long seen = 0;
+  for (int b = 0; b < kSketchBuckets; ++b) {
+    seen += buckets_[b];
+    if (seen < rank) continue;
+    if (b == 0) return kSketchMin;
+    // The bucket's value nearest, in ratio, to both its edges.
+    return kSketchMin * std::pow(kSketchGamma, b) * 2 / (1 + kSketchGamma);
   }
+  return kSketchMin * std::pow(kSketchGamma, kSketchBuckets - 1);
+}
+
+void SummaryBuilder::add(const EpisodeResult& e) {
+  Summary& s = sums_;
+  ++s.episodes;
+  s.successes += e.outcome == Outcome::kReached;
+  s.collisions += e.outcome == Outcome::kCollision;
+  s.timeouts += e.outcome == Outcome::kTimeLimit;
+  s.out_of_bounds += e.outcome == Outcome::kOutOfBounds;
+  s.mean_steps += e.steps;
+  s.mean_return += e.episode_return;
+  s.mean_path_length += e.path_length;
+  for (const double t : e.decision_times_s) times_.add(t);
+}
+
+Summary SummaryBuilder::summary(double wall_time_s) const {
+  Summary s = sums_;
+  s.wall_time_s = wall_time_s;
   if (s.episodes > 0) {
     s.success_fraction = static_cast<double>(s.successes) / s.episodes;
     s.mean_steps /= s.episodes;
@@ -235,10 +291,22 @@ Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s
     s.mean_path_length /= s.episodes;
   }
   std::tie(s.success_ci95_low, s.success_ci95_high) = wilson_interval(s.successes, s.episodes);
-  if (!times.empty()) s.mean_decision_time_s = time_sum / times.size();
-  s.p50_decision_time_s = percentile(times, 0.5);
-  s.p99_decision_time_s = percentile(times, 0.99);
+  if (times_.count() > 0) s.mean_decision_time_s = times_.sum() / times_.count();
+  s.p50_decision_time_s = times_.quantile(0.5);
+  s.p99_decision_time_s = times_.quantile(0.99);
   return s;
+}
+
+Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s) {
+  SummaryBuilder builder;
+  for (const EpisodeResult& e : episodes) builder.add(e);
+  return builder.summary(wall_time_s);
+}
+
+double recorded_time(double seconds) {
+  if (!(seconds > 0) || !std::isfinite(seconds)) return seconds;
+  const double scale = std::pow(10.0, 3 - std::floor(std::log10(seconds)));
+  return std::round(seconds * scale) / scale;
 }
 
 std::string hash_hex(std::uint64_t hash) {

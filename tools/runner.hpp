@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -63,12 +64,23 @@ struct Summary {
 
 struct RunOptions {
   int threads = 1;
+  int first_episode = 0;  // the episodes run: [first_episode, end_episode)
+  int end_episode = -1;   // -1: the scenario's episodes
+  // When set (a signal asked to stop), no new episode starts; those in flight finish.
+  const std::atomic<bool>* stop = nullptr;
   // Called from worker threads after each finished episode, with the count done so far.
   std::function<void(int done, int total)> on_episode_done;
 };
 
-// Runs all episodes of the scenario with its planner. Throws InputError for a bad planner
-// section or an impossible layout, before any episode runs.
+// Runs the episodes of the scenario with its planner and hands each to `sink` in index order, one
+// call at a time, as soon as it and every episode before it have finished: what is held in
+// memory does not grow with the number of episodes. Returns how many were handed over (fewer
+// than asked only when stopped). Throws InputError for a bad planner section or an impossible
+// layout, before any episode runs. Under mpirun the episodes are spread over the ranks
+// (tools/mpi_runner.hpp) with the same result.
+int stream_episodes(const Scenario& scenario, const RunOptions& options,
+                    const std::function<void(EpisodeResult&&)>& sink);
+// stream_episodes into a vector.
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
 // Flies `layout` as episode `index` of the scenario (its seed drives the planner) in `env`, which
 // `planner` drives: what run_episodes does for each episode once its layout is drawn.
@@ -80,6 +92,40 @@ EpisodeResult run_episode(const Scenario& scenario, int index);
 // finite") if anything the run would write is NaN or infinite. run_one calls it per episode.
 void check_finite(const EpisodeResult& episode);
 Summary summarize(const std::vector<EpisodeResult>& episodes, double wall_time_s);
+
+// Decision times pooled over any number of episodes in fixed memory, and mergeable: counts in
+// logarithmic buckets 1% wide, so a quantile is within 0.5% of the exact one (the DDSketch idea,
+// Masson et al. 2019). The run's p50 and p99 come from it.
+class DecisionTimeSketch {
+ public:
+  void add(double seconds);
+  void merge(const DecisionTimeSketch& other);
+  long long count() const { return count_; }
+  double sum() const { return sum_; }
+  // The q-quantile (the value of rank ceil(q n) among n, as a sorted list gives), to 0.5%.
+  double quantile(double q) const;
+
+ private:
+  std::vector<long long> buckets_;  // bucket b holds times in (gamma^(b-1), gamma^b] * kMin
+  long long count_ = 0;
+  double sum_ = 0.0;
+};
+
+// A run's summary built one episode at a time (in any order): what summarize, the streamed run
+// folder, resume and merge share.
+class SummaryBuilder {
+ public:
+  void add(const EpisodeResult& episode);  // reads outcome, steps, return, path, decision times
+  Summary summary(double wall_time_s) const;
+
+ private:
+  Summary sums_;  // counts, and sums where the summary holds means
+  DecisionTimeSketch times_;
+};
+
+// Decision times as recorded: 4 significant digits (the clock's noise is larger), so the
+// episodes file holds what the summary was computed from.
+double recorded_time(double seconds);
 
 // FNV-1a over positions rounded to micrometres: a golden value for determinism tests.
 std::uint64_t combined_hash(const std::vector<EpisodeResult>& episodes);

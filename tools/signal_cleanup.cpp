@@ -18,6 +18,9 @@ namespace {
 struct Registry {
   std::mutex mutex;
   std::vector<fs::path> paths;
+  std::atomic<int> stoppers{0};  // StopOnSignal objects alive
+  std::atomic<bool> stop{false};
+  std::atomic<int> stop_signal{0};
 };
 
 // Never destroyed: the waiting thread may use it while static destructors run at exit.
@@ -36,7 +39,22 @@ sigset_t cleanup_signals() {
 void wait_and_clean() {
   const sigset_t set = cleanup_signals();
   int sig = 0;
-  if (sigwait(&set, &sig) != 0) return;
+  for (;;) {
+    if (sigwait(&set, &sig) != 0) return;
+    if (registry().stoppers == 0) break;
+    if (!registry().stop) {
+      registry().stop_signal = sig;
+      registry().stop = true;
+      std::fprintf(stderr,
+                   "\nquadplan: %s: finishing the episodes in flight, then stopping (again to "
+                   "stop at once; the run can be resumed either way)\n",
+                   ::strsignal(sig));
+      continue;
+    }
+    std::fprintf(stderr, "\nquadplan: %s: stopped at once; the temporary folder is kept\n",
+                 ::strsignal(sig));
+    ::_exit(128 + sig);
+  }
   {
     std::lock_guard<std::mutex> lock(registry().mutex);
     for (const fs::path& path : registry().paths) {
@@ -69,6 +87,22 @@ void install_signal_cleanup() {
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
     std::thread(wait_and_clean).detach();
   });
+}
+
+StopOnSignal::StopOnSignal() {
+  ++registry().stoppers;
+}
+
+StopOnSignal::~StopOnSignal() {
+  --registry().stoppers;
+}
+
+const std::atomic<bool>& StopOnSignal::flag() const {
+  return registry().stop;
+}
+
+int StopOnSignal::signal() const {
+  return registry().stop_signal;
 }
 
 void remove_on_signal(const fs::path& path) {

@@ -3,6 +3,7 @@
 // then lets the signal end the process as it would have.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 
 namespace quadplan {
@@ -14,6 +15,21 @@ void install_signal_cleanup();
 // While registered, `path` (a file or a folder, with all it holds) is removed on those signals.
 void remove_on_signal(const std::filesystem::path& path);
 void forget_on_signal(const std::filesystem::path& path);
+
+// While one exists, those signals remove nothing and do not end the process: they set the
+// flag, so a command stops handing out work, finishes what is in flight and keeps its temporary
+// folder for --resume. A second signal then ends the process at once, still removing nothing.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+  const std::atomic<bool>& flag() const;
+  bool requested() const { return flag(); }
+  int signal() const;  // the signal that asked, 0 when none
+};
 
 // remove_on_signal for a scope.
 class RemovedOnSignal {

@@ -49,8 +49,8 @@ inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scra
 // --from` reads them (tools/run_folder.hpp), then turned into the scenes it would draw (every
 // decision frame of every episode, and the overlay), without drawing them. Files the input has no
 // section for are missing from the folder. The sections are named by the files' paths in the
-// folder: scenario.yaml, episodes.jsonl, trajectories/episode-0000.csv and
-// trajectories/episode-0000-obstacles.csv.
+// folder: scenario.yaml, episodes.jsonl, trajectories/0000/episode-0000000.csv and
+// trajectories/0000/episode-0000000-obstacles.csv.
 inline const std::vector<std::string> kRunFolderFiles = {
     run_folder::kScenarioFile, run_folder::kEpisodesFile,
     run_folder::trajectory_file(0).generic_string(),

@@ -18,6 +18,7 @@
 #include "agents/config_node.hpp"
 #include "tools/bench_command.hpp"
 
+#include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
 namespace {
@@ -109,8 +110,8 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
     EXPECT_EQ(entry["parameters"]["label"], kLabels[i]);
     const fs::path folder = out / kLabels[i];
     for (const char* file :
-         {"summary.json", "episodes.jsonl", "scenario.yaml", "trajectories/episode-0002.csv",
-          "trajectories/episode-0002-obstacles.csv"}) {
+         {"summary.json", "episodes.jsonl", "scenario.yaml", run_folder::trajectory_file(2).string(),
+          run_folder::obstacles_file(2).string()}) {
       EXPECT_TRUE(fs::exists(folder / file)) << file;
     }
     // Each entry is the run's summary.json plus label, kind and parameters (the run record is
@@ -132,8 +133,8 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "seed"), seeds);
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "goal"), goals);
     // The same obstacle layout at the start of every episode.
-    const std::string obstacles = read(folder / "trajectories/episode-0001-obstacles.csv");
-    const std::string hover = read(out / "hover/trajectories/episode-0001-obstacles.csv");
+    const std::string obstacles = read(folder / run_folder::obstacles_file(1).string());
+    const std::string hover = read(out / "hover" / run_folder::obstacles_file(1));
     EXPECT_EQ(obstacles.substr(0, obstacles.find("\n1,")), hover.substr(0, hover.find("\n1,")));
     // The run's scenario.yaml is that planner alone, ready for `quadplan run`.
     const Result validate = quadplan("validate " + (folder / "scenario.yaml").string());
@@ -164,10 +165,10 @@ TEST_F(Bench, SweepRepeatsTheComparisonPerValue) {
     }
   }
   // The swept value reached the runs: no obstacles at 0, three at 3.
-  EXPECT_EQ(read(out / folders[0] / "greedy/trajectories/episode-0000-obstacles.csv"),
+  EXPECT_EQ(read(out / folders[0] / "greedy" / run_folder::obstacles_file(0)),
             "step,time,obstacle,x,y,z,radius\n");
   EXPECT_NE(
-      read(out / folders[1] / "greedy/trajectories/episode-0000-obstacles.csv").find("\n0,0,2,"),
+      read(out / folders[1] / "greedy" / run_folder::obstacles_file(0)).find("\n0,0,2,"),
       std::string::npos);
 
   const std::string table = read(out / "table.md");

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
 namespace {
@@ -60,9 +61,9 @@ TEST_F(Cli, RunWritesEveryOutput) {
     }
   }
   EXPECT_EQ(index, 2);
-  EXPECT_TRUE(fs::exists(out / "trajectories" / "episode-0000.csv"));
-  EXPECT_TRUE(fs::exists(out / "trajectories" / "episode-0001-obstacles.csv"));
-  std::ifstream csv(out / "trajectories" / "episode-0000.csv");
+  EXPECT_TRUE(fs::exists(out / run_folder::trajectory_file(0)));
+  EXPECT_TRUE(fs::exists(out / run_folder::obstacles_file(1)));
+  std::ifstream csv(out / run_folder::trajectory_file(0));
   std::getline(csv, line);
   EXPECT_EQ(line, "step,time,x,y,z,vx,vy,vz,action,reward,clearance");
 }
@@ -84,7 +85,7 @@ TEST_F(Cli, RefusesANonEmptyOutputFolderUnlessForced) {
   r = quadplan("run " + tiny() + " --out " + out.string() + " --force --episodes 1");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
-  EXPECT_FALSE(fs::exists(out / "trajectories" / "episode-0001.csv"));
+  EXPECT_FALSE(fs::exists(out / run_folder::trajectory_file(1)));
 }
 
 TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {
@@ -175,8 +176,8 @@ TEST_F(Cli, RunsAtTheLimitsWriteFiniteNumbers) {
     const std::string summary((std::istreambuf_iterator<char>(summary_file)),
                               std::istreambuf_iterator<char>());
     EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
-    for (const char* name : {"episode-0000.csv", "episode-0000-obstacles.csv"}) {
-      std::ifstream csv(out / "trajectories" / name);
+    for (const fs::path& name : {run_folder::trajectory_file(0), run_folder::obstacles_file(0)}) {
+      std::ifstream csv(out / name);
       std::string line;
       std::getline(csv, line);  // the header
       while (std::getline(csv, line)) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
 namespace {
@@ -122,7 +123,7 @@ TEST_F(OutputFolderTest, ForceReplacesOnlyAFolderExactlyAsQuadplanWroteIt) {
   EXPECT_NE(r.out.find("use --force"), std::string::npos) << r.out;
   r = in_sandbox("run " + kTiny + " --quiet --out run --force --episodes 1");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_FALSE(fs::exists(sandbox_ / "run" / "trajectories" / "episode-0001.csv"));
+  EXPECT_FALSE(fs::exists(sandbox_ / "run" / run_folder::trajectory_file(1)));
 
   // A file the user added, even deep inside, makes it theirs.
   write("sandbox/run/trajectories/my-notes.txt", "mine");

@@ -128,7 +128,7 @@ TEST_F(RenderCliTest, PhysicsReplayOfAFlyingPlannerMeetsEveryRecordedDecision) {
     EXPECT_EQ(r.status, 0) << r.out;
   }
   // An edited action no longer reaches the next recorded position: refused, not drawn wrong.
-  const fs::path csv = run / "trajectories" / "episode-0000.csv";
+  const fs::path csv = run / run_folder::trajectory_file(0);
   std::string text = bytes_of(csv);
   const auto at = text.find(",+x,");
   ASSERT_NE(at, std::string::npos);
@@ -175,8 +175,8 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + no_yaml.string(), {"scenario.yaml", "missing"});
 
   const fs::path no_csv = broken("no-csv");
-  fs::remove(no_csv / "trajectories" / "episode-0000-obstacles.csv");
-  expect_refused("--from " + no_csv.string(), {"episode-0000-obstacles.csv", "missing"});
+  fs::remove(no_csv / run_folder::obstacles_file(0));
+  expect_refused("--from " + no_csv.string(), {"episode-0000000-obstacles.csv", "missing"});
 
   const fs::path bad_json = broken("bad-json");
   replace_line(bad_json / "episodes.jsonl", 1, "{\"index\": 0, oops");
@@ -189,18 +189,18 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + bad_goal.string(), {"episodes.jsonl:1", "goal", "[x, y, z]"});
 
   const fs::path bad_number = broken("bad-number");
-  replace_line(bad_number / "trajectories" / "episode-0000.csv", 3,
+  replace_line(bad_number / run_folder::trajectory_file(0), 3,
                "1,0.2,abc,0,0,0,0,0,hover,0,0");
-  expect_refused("--from " + bad_number.string(), {"episode-0000.csv:3", "x", "abc"});
+  expect_refused("--from " + bad_number.string(), {"episode-0000000.csv:3", "x", "abc"});
 
   const fs::path short_csv = broken("short-csv");
-  replace_line(short_csv / "trajectories" / "episode-0000.csv", 2, "0,0,1,2");
-  expect_refused("--from " + short_csv.string(), {"episode-0000.csv:2", "11 fields"});
+  replace_line(short_csv / run_folder::trajectory_file(0), 2, "0,0,1,2");
+  expect_refused("--from " + short_csv.string(), {"episode-0000000.csv:2", "11 fields"});
 
   const fs::path bad_action = broken("bad-action");
-  replace_line(bad_action / "trajectories" / "episode-0000.csv", 2,
+  replace_line(bad_action / run_folder::trajectory_file(0), 2,
                "0,0,-5,-5,2,0,0,0,sideways,0,0");
-  expect_refused("--from " + bad_action.string(), {"episode-0000.csv:2", "action", "sideways"});
+  expect_refused("--from " + bad_action.string(), {"episode-0000000.csv:2", "action", "sideways"});
 }
 
 TEST_F(RenderCliTest, EpisodeBelowZeroIsAShortMessage) {
@@ -272,36 +272,36 @@ TEST_F(HostileRunTest, FilesLargerThanTheScenarioAllowsAreNotRead) {
   // A 339 MB trajectory took 6.1 GB before "expected 29 rows": now its size refuses it (sparse,
   // so the test writes nothing).
   const fs::path big = copy("big");
-  fs::resize_file(big / "trajectories" / "episode-0000.csv", 339'000'000);
-  expect_refused("--from " + big.string(), {"episode-0000.csv: too large: 339000000 bytes",
+  fs::resize_file(big / run_folder::trajectory_file(0), 339'000'000);
+  expect_refused("--from " + big.string(), {"episode-0000000.csv: too large: 339000000 bytes",
                                             "21 rows (steps + 1 in episodes.jsonl:1)"});
 
   // Within the size, more rows than steps + 1: reading stops at the first one too many.
   const fs::path rows = copy("rows");
   {
-    std::ofstream csv(rows / "trajectories" / "episode-0000.csv", std::ios::app);
+    std::ofstream csv(rows / run_folder::trajectory_file(0), std::ios::app);
     for (int i = 0; i < 100; ++i) csv << "21,4.2,0,0,2,0,0,0,,,\n";
   }
   expect_refused("--from " + rows.string(),
-                 {"episode-0000.csv:23: more lines than expected", "21 rows"});
+                 {"episode-0000000.csv:23: more lines than expected", "21 rows"});
 
   const fs::path obstacles = copy("obstacles");
   {
-    std::ofstream csv(obstacles / "trajectories" / "episode-0000-obstacles.csv", std::ios::app);
+    std::ofstream csv(obstacles / run_folder::obstacles_file(0), std::ios::app);
     csv << "0,0,3,1,1,1,1\n";
   }
   expect_refused("--from " + obstacles.string(),
-                 {"episode-0000-obstacles.csv:65: more lines than expected",
+                 {"episode-0000000-obstacles.csv:65: more lines than expected",
                   "63 rows (a row for each of the 3 obstacles of scenario.yaml at each of the 21 "
                   "decisions)"});
 
   const fs::path long_line = copy("long-line");
   {
-    std::ofstream csv(long_line / "trajectories" / "episode-0000.csv", std::ios::app);
+    std::ofstream csv(long_line / run_folder::trajectory_file(0), std::ios::app);
     csv << std::string(5000, '7') << "\n";
   }
   expect_refused("--from " + long_line.string(),
-                 {"episode-0000.csv:23: line longer than 1024 characters"});
+                 {"episode-0000000.csv:23: line longer than 1024 characters"});
 
   const fs::path lines = copy("lines");
   {
@@ -324,7 +324,7 @@ TEST_F(RenderCliTest, RunWithRenderPutsTheFirstEpisodesVideosInTheRunFolder) {
   EXPECT_NE(p.find("width=640"), std::string::npos) << p;
   // The results are the same as without --render.
   EXPECT_TRUE(fs::exists(dir_ / "run" / "episodes.jsonl"));
-  EXPECT_TRUE(fs::exists(dir_ / "run" / "trajectories" / "episode-0001.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "run" / run_folder::trajectory_file(1)));
   const auto too_many = quadplan("run " + kTiny + " --render 3 --out " + out("three"));
   EXPECT_EQ(too_many.status, 2) << too_many.out;
   EXPECT_NE(too_many.out.find("--render 3"), std::string::npos) << too_many.out;

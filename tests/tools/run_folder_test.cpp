@@ -60,7 +60,7 @@ class RunFolderTest : public testing::TempDirTest {
     scenario_ = load_scenario(kDefault, {"episodes=4"});
     episodes_ = run_episodes(scenario_, RunOptions{});
     summary_ = summarize(episodes_, 1.0);
-    write_run_contents(run_, scenario_, episodes_, summary_, 1);
+    write_run_contents(run_, scenario_, episodes_, summary_.wall_time_s, 1);
   }
   // Expects the reader to refuse the folder with a message containing `part`.
   void expect_refused(const std::string& part) {
@@ -79,9 +79,12 @@ class RunFolderTest : public testing::TempDirTest {
 };
 
 TEST(RunFolderNames, TrajectoryFilesAreNamedByTheZeroPaddedIndex) {
-  EXPECT_EQ(run_folder::trajectory_file(7), fs::path("trajectories/episode-0007.csv"));
-  EXPECT_EQ(run_folder::obstacles_file(7), fs::path("trajectories/episode-0007-obstacles.csv"));
-  EXPECT_EQ(run_folder::trajectory_file(12345), fs::path("trajectories/episode-12345.csv"));
+  EXPECT_EQ(run_folder::trajectory_file(7), fs::path("trajectories/0000/episode-0000007.csv"));
+  EXPECT_EQ(run_folder::obstacles_file(7),
+            fs::path("trajectories/0000/episode-0000007-obstacles.csv"));
+  EXPECT_EQ(run_folder::trajectory_file(12345), fs::path("trajectories/0012/episode-0012345.csv"));
+  EXPECT_EQ(run_folder::trajectory_file(123456789),
+            fs::path("trajectories/123456/episode-123456789.csv"));
 }
 
 TEST_F(RunFolderTest, WritesTheDeclaredFiles) {
@@ -161,7 +164,7 @@ TEST_F(RunFolderTest, ReadingBackGivesEveryFieldWritten) {
 TEST_F(RunFolderTest, WritingWhatWasReadGivesTheSameFiles) {
   const std::vector<EpisodeResult> read = load_run_episodes(run_);
   const fs::path again = dir_ / "again";
-  write_run_contents(again, load_run_scenario(run_), read, summary_, 1);
+  write_run_contents(again, load_run_scenario(run_), read, summary_.wall_time_s, 1);
   EXPECT_EQ(bytes_of(again / run_folder::kScenarioFile),
             bytes_of(run_ / run_folder::kScenarioFile));
   for (const EpisodeResult& e : read) {
@@ -229,7 +232,7 @@ TEST_F(RunFolderTest, RefusesAMalformedReward) {
   const auto reward = row.rfind(',', clearance - 1);
   row.replace(reward + 1, clearance - reward - 1, "lots");
   write_lines(csv, lines);
-  expect_refused("episode-0000.csv:3: reward: expected a number, got 'lots'");
+  expect_refused("episode-0000000.csv:3: reward: expected a number, got 'lots'");
 }
 
 }  // namespace
