@@ -428,6 +428,10 @@ int command_bench(const BenchArgs& args) {
   OutputFolder out(args.out.empty() ? fs::path("out") / default_out : fs::path(args.out),
                    args.force, args.resume);
   run.resume = out.resumed();
+  // Marks the temporary folder as a bench's start: only --resume continues it.
+  if (!fs::exists(out.staging() / kResumeFile)) {
+    write_file(out.staging() / kResumeFile, "{\"format\": \"quadplan-bench\"}\n");
+  }
 
   BenchProgress progress{Progress(!args.quiet)};
   for (const BenchPoint& point : points) {
@@ -454,6 +458,7 @@ int command_bench(const BenchArgs& args) {
     }
   }
   table = write_bench_reports(temp, points, sweep, bench_json(points, sweep, args));
+  fs::remove(temp / kResumeFile);
   out.commit();
   std::cout << table;
   std::cout << "results in " << display_path(out.path()) << "/\n";

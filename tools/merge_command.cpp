@@ -258,6 +258,8 @@ int command_merge(const MergeArgs& args) {
     std::vector<RunShard> parts;
     for (const fs::path& shard : shards) parts.push_back(read_run_shard(shard, shard / folder));
     scenarios.push_back(load_run_scenario(shards.front() / folder));
+    // The file the shards were run from, not the copy in the shard folder.
+    scenarios.back().file = parts.front().summary.value("scenario_file", scenarios.back().file);
     covers.push_back(checked_cover(std::move(parts), scenarios.back()));
   }
 

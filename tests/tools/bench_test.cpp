@@ -109,9 +109,9 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
     EXPECT_EQ(entry["label"], kLabels[i]);
     EXPECT_EQ(entry["parameters"]["label"], kLabels[i]);
     const fs::path folder = out / kLabels[i];
-    for (const char* file :
-         {"summary.json", "episodes.jsonl", "scenario.yaml", run_folder::trajectory_file(2).string(),
-          run_folder::obstacles_file(2).string()}) {
+    for (const fs::path& file :
+         {fs::path("summary.json"), fs::path("episodes.jsonl"), fs::path("scenario.yaml"),
+          quadplan::run_folder::trajectory_file(2), quadplan::run_folder::obstacles_file(2)}) {
       EXPECT_TRUE(fs::exists(folder / file)) << file;
     }
     // Each entry is the run's summary.json plus label, kind and parameters (the run record is
@@ -133,8 +133,8 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "seed"), seeds);
     EXPECT_EQ(episode_field(folder / "episodes.jsonl", "goal"), goals);
     // The same obstacle layout at the start of every episode.
-    const std::string obstacles = read(folder / run_folder::obstacles_file(1).string());
-    const std::string hover = read(out / "hover" / run_folder::obstacles_file(1));
+    const std::string obstacles = read(folder / quadplan::run_folder::obstacles_file(1).string());
+    const std::string hover = read(out / "hover" / quadplan::run_folder::obstacles_file(1));
     EXPECT_EQ(obstacles.substr(0, obstacles.find("\n1,")), hover.substr(0, hover.find("\n1,")));
     // The run's scenario.yaml is that planner alone, ready for `quadplan run`.
     const Result validate = quadplan("validate " + (folder / "scenario.yaml").string());
@@ -165,10 +165,10 @@ TEST_F(Bench, SweepRepeatsTheComparisonPerValue) {
     }
   }
   // The swept value reached the runs: no obstacles at 0, three at 3.
-  EXPECT_EQ(read(out / folders[0] / "greedy" / run_folder::obstacles_file(0)),
+  EXPECT_EQ(read(out / folders[0] / "greedy" / quadplan::run_folder::obstacles_file(0)),
             "step,time,obstacle,x,y,z,radius\n");
   EXPECT_NE(
-      read(out / folders[1] / "greedy" / run_folder::obstacles_file(0)).find("\n0,0,2,"),
+      read(out / folders[1] / "greedy" / quadplan::run_folder::obstacles_file(0)).find("\n0,0,2,"),
       std::string::npos);
 
   const std::string table = read(out / "table.md");

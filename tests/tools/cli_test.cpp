@@ -61,9 +61,9 @@ TEST_F(Cli, RunWritesEveryOutput) {
     }
   }
   EXPECT_EQ(index, 2);
-  EXPECT_TRUE(fs::exists(out / run_folder::trajectory_file(0)));
-  EXPECT_TRUE(fs::exists(out / run_folder::obstacles_file(1)));
-  std::ifstream csv(out / run_folder::trajectory_file(0));
+  EXPECT_TRUE(fs::exists(out / quadplan::run_folder::trajectory_file(0)));
+  EXPECT_TRUE(fs::exists(out / quadplan::run_folder::obstacles_file(1)));
+  std::ifstream csv(out / quadplan::run_folder::trajectory_file(0));
   std::getline(csv, line);
   EXPECT_EQ(line, "step,time,x,y,z,vx,vy,vz,action,reward,clearance");
 }
@@ -85,7 +85,7 @@ TEST_F(Cli, RefusesANonEmptyOutputFolderUnlessForced) {
   r = quadplan("run " + tiny() + " --out " + out.string() + " --force --episodes 1");
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
-  EXPECT_FALSE(fs::exists(out / run_folder::trajectory_file(1)));
+  EXPECT_FALSE(fs::exists(out / quadplan::run_folder::trajectory_file(1)));
 }
 
 TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {
@@ -176,7 +176,7 @@ TEST_F(Cli, RunsAtTheLimitsWriteFiniteNumbers) {
     const std::string summary((std::istreambuf_iterator<char>(summary_file)),
                               std::istreambuf_iterator<char>());
     EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
-    for (const fs::path& name : {run_folder::trajectory_file(0), run_folder::obstacles_file(0)}) {
+    for (const fs::path& name : {quadplan::run_folder::trajectory_file(0), quadplan::run_folder::obstacles_file(0)}) {
       std::ifstream csv(out / name);
       std::string line;
       std::getline(csv, line);  // the header

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include "tools/output_folder.hpp"
 #include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
@@ -123,7 +124,7 @@ TEST_F(OutputFolderTest, ForceReplacesOnlyAFolderExactlyAsQuadplanWroteIt) {
   EXPECT_NE(r.out.find("use --force"), std::string::npos) << r.out;
   r = in_sandbox("run " + kTiny + " --quiet --out run --force --episodes 1");
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_FALSE(fs::exists(sandbox_ / "run" / run_folder::trajectory_file(1)));
+  EXPECT_FALSE(fs::exists(sandbox_ / "run" / quadplan::run_folder::trajectory_file(1)));
 
   // A file the user added, even deep inside, makes it theirs.
   write("sandbox/run/trajectories/my-notes.txt", "mine");
@@ -182,8 +183,11 @@ bool wait_gone(int pid) {
   return wait_for([&] { return !fs::exists("/proc/" + std::to_string(pid)); });
 }
 
-TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalLeavesNothing) {
-  for (const std::string signal : {"TERM", "INT", "HUP"}) {
+// run and bench keep what a signal stopped, for --resume (tests/tools/resume_test.cpp): the
+// folder is then refused to a command without --resume.
+TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalKeepsTheRunForResume) {
+  for (const auto& [signal, status] :
+       std::vector<std::pair<std::string, int>>{{"TERM", 143}, {"INT", 130}, {"HUP", 129}}) {
     SCOPED_TRACE(signal);
     const Background first = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
     ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "run.partial"); }));
@@ -194,13 +198,22 @@ TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalLeavesNothing) {
         << second.out;
     run_command("kill -" + signal + " " + std::to_string(first.pid));
     ASSERT_TRUE(wait_gone(first.pid));
-    EXPECT_FALSE(fs::exists(sandbox_ / "run.partial"));
+    EXPECT_EQ(quadplan::testing::text_of(first.log).find("continue with:") != std::string::npos, true)
+        << quadplan::testing::text_of(first.log);
+    EXPECT_NE(quadplan::testing::text_of(first.log).find("--resume"), std::string::npos);
+    EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));
     EXPECT_FALSE(fs::exists(sandbox_ / "run"));
+    const CommandResult again = in_sandbox("run " + kTiny + " --quiet --out run");
+    EXPECT_EQ(again.status, 2) << again.out;
+    EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
+    EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));
+    fs::remove_all(sandbox_ / "run.partial");
     expect_sentinels();
+    (void)status;
   }
 }
 
-TEST_F(OutputFolderTest, BenchAndRenderInterruptedLeaveNothing) {
+TEST_F(OutputFolderTest, BenchInterruptedIsKeptAndRenderLeavesNothing) {
   const std::string bench =
       "bench " + std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml --quiet";
   // Each is interrupted once it is writing: bench in its episodes, render while ffmpeg encodes.
@@ -226,8 +239,11 @@ TEST_F(OutputFolderTest, BenchAndRenderInterruptedLeaveNothing) {
     // ffmpeg, if it was writing, has ended too (the [.] keeps pgrep from matching its shell).
     const std::string pattern = sandbox_.string() + "/b[.]partial";
     EXPECT_TRUE(wait_for([&] { return run_command("pgrep -f '" + pattern + "'").status != 0; }));
-    EXPECT_FALSE(fs::exists(sandbox_ / "b.partial"));
+    const bool resumable = args.rfind("bench", 0) == 0;
+    EXPECT_EQ(fs::exists(sandbox_ / "b.partial" / quadplan::kResumeFile), resumable);
+    EXPECT_EQ(fs::exists(sandbox_ / "b.partial"), resumable);
     EXPECT_FALSE(fs::exists(sandbox_ / "b"));
+    fs::remove_all(sandbox_ / "b.partial");
     expect_sentinels();
   }
 }
@@ -238,10 +254,22 @@ TEST_F(OutputFolderTest, AClaimLeftByAKilledRunIsTakenOverAndAStrangerIsNot) {
   run_command("kill -KILL " + std::to_string(killed.pid));
   ASSERT_TRUE(wait_gone(killed.pid));
   ASSERT_TRUE(fs::exists(sandbox_ / "run.partial"));  // nothing can catch SIGKILL
+  // It holds the start of a run: --resume continues it, nothing else empties it.
   CommandResult r = in_sandbox("run " + kTiny + " --quiet --out run");
+  ASSERT_EQ(r.status, 2) << r.out;
+  r = in_sandbox("run " + kTiny + " --quiet --episodes 5000 --out run --resume");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_FALSE(fs::exists(sandbox_ / "run.partial"));
   EXPECT_TRUE(fs::exists(sandbox_ / "run" / "summary.json"));
+
+  // A claim with no run's start in it (a command killed before writing one) is taken over.
+  fs::create_directories(sandbox_ / "other.partial");
+  write("sandbox/other.partial/.quadplan-owner", "99999999\n");
+  write("sandbox/other.partial/half-written.csv", "1,2");
+  r = in_sandbox("run " + kTiny + " --quiet --out other");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_FALSE(fs::exists(sandbox_ / "other.partial"));
+  EXPECT_FALSE(fs::exists(sandbox_ / "other" / "half-written.csv"));
 
   // A folder of the user's that happens to have the name.
   fs::create_directories(sandbox_ / "mine.partial");

@@ -103,7 +103,7 @@ TEST_F(RunFolderTest, WritesTheDeclaredFiles) {
   const std::vector<std::string> lines = lines_of(run_ / run_folder::kEpisodesFile);
   ASSERT_EQ(lines.size(), episodes_.size());
   const nlohmann::json first = nlohmann::json::parse(lines[0]);
-  EXPECT_EQ(first.size(), 12u) << first.dump();
+  EXPECT_EQ(first.size(), 13u) << first.dump();
   EXPECT_EQ(first[run_folder::episode_key::kTrajectoryHash].get<std::string>().size(), 16u);
   const nlohmann::json summary = nlohmann::json::parse(bytes_of(run_ / run_folder::kSummaryFile));
   EXPECT_EQ(summary["episodes"], 4);
@@ -132,8 +132,7 @@ TEST_F(RunFolderTest, ReadingBackGivesEveryFieldWritten) {
     EXPECT_EQ(got.start, want.start);
     EXPECT_EQ(got.goal, want.goal);
     EXPECT_EQ(got.trajectory_hash, want.trajectory_hash);
-    // Only their mean and maximum are written.
-    EXPECT_TRUE(got.decision_times_s.empty());
+    EXPECT_EQ(got.decision_times_s, want.decision_times_s);
     collided |= want.outcome == Outcome::kCollision;
     reached |= want.outcome == Outcome::kReached;
     // The CSV files: 9 significant digits.

@@ -293,7 +293,7 @@ TEST(Summary, CountsOutcomesAndWilsonInterval) {
   EXPECT_EQ(s.timeouts, 1);
   EXPECT_DOUBLE_EQ(s.success_fraction, 0.5);
   EXPECT_NEAR(s.mean_decision_time_s, 0.002, 1e-12);
-  EXPECT_DOUBLE_EQ(s.p99_decision_time_s, 0.003);
+  EXPECT_NEAR(s.p99_decision_time_s, 0.003, 0.003 * 0.005);  // the sketch's accuracy
   // Wilson 95% for 2 / 4: [0.150, 0.850].
   EXPECT_NEAR(s.success_ci95_low, 0.1500, 1e-3);
   EXPECT_NEAR(s.success_ci95_high, 0.8500, 1e-3);
@@ -310,3 +310,28 @@ TEST(Wilson, Extremes) {
 
 }  // namespace
 }  // namespace quadplan
+
+// The sketch's quantiles are within 0.5% of the sorted list's, and merging two sketches is the
+// same as one sketch of everything.
+TEST(DecisionTimeSketch, QuantilesWithinHalfAPercentAndMergeable) {
+  std::vector<double> times;
+  quadplan::DecisionTimeSketch all, a, b;
+  std::uint64_t state = 12345;
+  for (int i = 0; i < 20000; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    // Log-uniform over 1 us to 1 s, as decision times of different planners spread.
+    const double t = 1e-6 * std::pow(1e6, static_cast<double>(state >> 11) / 9007199254740992.0);
+    times.push_back(t);
+    all.add(t);
+    (i % 3 == 0 ? a : b).add(t);
+  }
+  a.merge(b);
+  std::sort(times.begin(), times.end());
+  for (const double q : {0.01, 0.5, 0.9, 0.99, 1.0}) {
+    const double exact = times[static_cast<std::size_t>(std::ceil(q * times.size())) - 1];
+    EXPECT_NEAR(all.quantile(q), exact, exact * 0.005) << q;
+    EXPECT_EQ(a.quantile(q), all.quantile(q)) << q;
+  }
+  EXPECT_EQ(a.count(), all.count());
+  EXPECT_NEAR(a.sum(), all.sum(), 1e-9 * all.sum());
+}

@@ -1,0 +1,262 @@
+// Past one process: shards joined by `quadplan merge`, and runs resumed after SIGKILL or SIGINT,
+// each compared with one uninterrupted run (every field but the wall-clock ones).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "tests/tools/run_quadplan.hpp"
+#include "tools/output_folder.hpp"
+#include "tools/run_folder.hpp"
+
+namespace quadplan {
+namespace {
+namespace fs = std::filesystem;
+using testing::quadplan;
+using testing::run_command;
+using testing::text_of;
+
+const std::string kDefault = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/default.yaml";
+const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
+
+// The episodes file without what the clock decides.
+std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* key : {run_folder::episode_key::kDecisionTimes,
+                            run_folder::episode_key::kMeanDecisionTime,
+                            run_folder::episode_key::kMaxDecisionTime}) {
+      j.erase(key);
+    }
+    lines.push_back(j);
+  }
+  return lines;
+}
+
+nlohmann::json summary_of(const fs::path& dir) {
+  nlohmann::json j = nlohmann::json::parse(text_of(dir / run_folder::kSummaryFile));
+  for (const char* key : {"mean_decision_time_s", "p50_decision_time_s", "p99_decision_time_s",
+                          "wall_time_s", "record", "threads"}) {
+    j.erase(key);
+  }
+  return j;
+}
+
+// Every file under `dir` but the summary and episodes, with its bytes.
+std::map<std::string, std::string> files_of(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    const std::string name = entry.path().lexically_relative(dir).string();
+    if (!entry.is_regular_file() || name == kOutputMarker) continue;
+    if (entry.path().filename() == run_folder::kSummaryFile) continue;
+    if (entry.path().filename() == run_folder::kEpisodesFile) continue;
+    if (entry.path().filename() == "bench.json" || entry.path().filename() == "table.md") continue;
+    files[name] = text_of(entry.path());
+  }
+  return files;
+}
+
+void expect_same_run(const fs::path& want, const fs::path& got) {
+  SCOPED_TRACE(got.string());
+  EXPECT_EQ(episodes_of(want), episodes_of(got));
+  EXPECT_EQ(summary_of(want), summary_of(got));
+  EXPECT_TRUE(files_of(want) == files_of(got)) << "the trajectory files differ";
+}
+
+class ScaleTest : public testing::TempDirTest {
+ protected:
+  testing::CommandResult in_dir(const std::string& args) {
+    return run_command("cd '" + dir_.string() + "' && " + QUADPLAN_BINARY + " " + args + " 2>&1");
+  }
+  // Starts quadplan in the background; returns its PID.
+  int start(const std::string& args) {
+    const testing::CommandResult r =
+        run_command("cd '" + dir_.string() + "' && { " + QUADPLAN_BINARY + " " + args +
+                    " > background.log 2>&1 & echo $!; }");
+    return std::stoi(r.out);
+  }
+  static void wait_gone(int pid) {
+    for (int i = 0; i < 1200 && fs::exists("/proc/" + std::to_string(pid)); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+  }
+  // Lines written so far into DIR.partial's episodes file.
+  int written(const std::string& out) {
+    const std::string text = text_of(dir_ / (out + ".partial") / run_folder::kEpisodesFile);
+    return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  }
+};
+
+TEST_F(ScaleTest, ThreeShardsMergedEqualTheWholeRun) {
+  const std::string run = "run " + kDefault + " --quiet --episodes 10 ";
+  ASSERT_EQ(in_dir(run + "--out whole").status, 0);
+  for (int k = 0; k < 3; ++k) {
+    const auto r = in_dir(run + "--threads 2 --shard " + std::to_string(k) + "/3 --out s" +
+                          std::to_string(k));
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  const nlohmann::json shard = nlohmann::json::parse(text_of(dir_ / "s1" / "summary.json"));
+  EXPECT_EQ(shard["shard"]["first_episode"], 3);
+  EXPECT_EQ(shard["shard"]["end_episode"], 6);
+  EXPECT_EQ(shard["episodes"], 3);
+  const auto merged = in_dir("merge --out merged s2 s0 s1");
+  ASSERT_EQ(merged.status, 0) << merged.out;
+  expect_same_run(dir_ / "whole", dir_ / "merged");
+}
+
+TEST_F(ScaleTest, BadMergesExitTwoNamingTheShardAndWriteNothing) {
+  const std::string run = "run " + kDefault + " --quiet --episodes 6 ";
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(in_dir(run + "--shard " + std::to_string(k) + "/3 --out s" + std::to_string(k)).status,
+              0);
+  }
+  ASSERT_EQ(in_dir(run + "--seed 9 --shard 2/3 --out other-seed").status, 0);
+  ASSERT_EQ(in_dir(run + "--shard 1/2 --out halves").status, 0);
+  ASSERT_EQ(in_dir(run + "--shard 2/3 --trajectories none --out no-files").status, 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"s0 s1", "shard 2 of 3 is missing"},
+      {"s0 s1 s1", "given twice"},
+      {"s0 s1 other-seed", "other-seed: scenario.yaml differs"},
+      {"s0 s1 halves", "halves: is shard 1 of 2"},
+      {"s0 s1 no-files", "--trajectories differs"},
+      {"s0 s1 nowhere", "nowhere: no such folder"},
+  };
+  for (const auto& [shards, message] : cases) {
+    SCOPED_TRACE(shards);
+    const auto r = in_dir("merge --out merged " + shards);
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "merged"));
+    EXPECT_FALSE(fs::exists(dir_ / "merged.partial"));
+  }
+  // A shard folder with an episode missing from its episodes file.
+  fs::copy(dir_ / "s2", dir_ / "cut", fs::copy_options::recursive);
+  const std::string lines = text_of(dir_ / "cut" / "episodes.jsonl");
+  std::ofstream(dir_ / "cut" / "episodes.jsonl") << lines.substr(0, lines.find('\n') + 1);
+  const auto r = in_dir("merge --out merged s0 s1 cut");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("cut: "), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "merged"));
+}
+
+TEST_F(ScaleTest, BenchShardsMergedEqualTheWholeBench) {
+  const std::string bench = "bench " + kBench + " --quiet --episodes 5 --sweep seed=1,2 ";
+  ASSERT_EQ(in_dir(bench + "--out whole").status, 0);
+  for (int k = 0; k < 2; ++k) {
+    const auto r = in_dir(bench + "--shard " + std::to_string(k) + "/2 --out s" + std::to_string(k));
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  const auto merged = in_dir("merge --out merged s1 s0");
+  ASSERT_EQ(merged.status, 0) << merged.out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir_ / "whole")) {
+    if (entry.path().filename() != run_folder::kSummaryFile) continue;
+    const fs::path run = entry.path().parent_path().lexically_relative(dir_ / "whole");
+    expect_same_run(dir_ / "whole" / run, dir_ / "merged" / run);
+  }
+  nlohmann::json want = nlohmann::json::parse(text_of(dir_ / "whole" / "bench.json"));
+  nlohmann::json got = nlohmann::json::parse(text_of(dir_ / "merged" / "bench.json"));
+  const auto success = [](const nlohmann::json& bench) {
+    std::vector<double> fractions;
+    for (const auto& r : bench["sweep"]["results"]) {
+      for (const auto& p : r["planners"]) fractions.push_back(p["success_fraction"]);
+    }
+    return fractions;
+  };
+  EXPECT_EQ(success(want), success(got));
+  EXPECT_FALSE(got.contains("shard"));
+}
+
+// Killed at several moments (SIGKILL: nothing runs at the end), then resumed: the same folder.
+TEST_F(ScaleTest, ARunKilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
+  const std::string run = "run " + kDefault + " --quiet --episodes 40 --threads 2 --out ";
+  ASSERT_EQ(in_dir(run + "whole").status, 0);
+  int kill_point = 0;
+  for (const int after : {1, 12, 30}) {
+    SCOPED_TRACE("killed after " + std::to_string(after) + " episodes");
+    const std::string out = "k" + std::to_string(after);
+    const int pid = start(run + out);
+    for (int i = 0; i < 4000 && written(out) < after && fs::exists("/proc/" + std::to_string(pid));
+         ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    run_command("kill -KILL " + std::to_string(pid));
+    wait_gone(pid);
+    ASSERT_TRUE(fs::exists(dir_ / (out + ".partial"))) << "finished before the kill";
+    kill_point = written(out);
+    const auto resumed = in_dir(run + out + " --resume");
+    ASSERT_EQ(resumed.status, 0) << resumed.out;
+    expect_same_run(dir_ / "whole", dir_ / out);
+  }
+  EXPECT_GT(kill_point, 0);
+}
+
+TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
+  const std::string run = "run " + kDefault + " --quiet --episodes 40 --out ";
+  ASSERT_EQ(in_dir(run + "whole").status, 0);
+  const int pid = start(run + "i");
+  for (int i = 0; i < 4000 && written("i") < 5; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const auto status = run_command("kill -INT " + std::to_string(pid) + "; while kill -0 " +
+                                  std::to_string(pid) + " 2>/dev/null; do sleep 0.01; done");
+  (void)status;
+  const std::string log = text_of(dir_ / "background.log");
+  EXPECT_NE(log.find("continue with:"), std::string::npos) << log;
+  EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+  ASSERT_TRUE(fs::exists(dir_ / "i.partial" / kResumeFile));
+
+  // Another planner, or another count of episodes: refused, and the folder is kept.
+  auto r = in_dir(run + "i --resume --set planner.depth=2");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("the planner differs"), std::string::npos) << r.out;
+  r = in_dir("run " + kDefault + " --quiet --episodes 41 --out i --resume");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("the scenario differs"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir_ / "i.partial" / kResumeFile));
+
+  r = in_dir(run + "i --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  expect_same_run(dir_ / "whole", dir_ / "i");
+}
+
+// The exit status of a stopped run: 128 + the signal.
+TEST_F(ScaleTest, SigintAndSigtermExitWith130And143) {
+  for (const auto& [signal, expected] :
+       std::vector<std::pair<std::string, int>>{{"INT", 130}, {"TERM", 143}}) {
+    SCOPED_TRACE(signal);
+    const auto r = run_command("cd '" + dir_.string() + "' && " + QUADPLAN_BINARY + " run " +
+                               kDefault + " --quiet --episodes 3000 --out s" + signal +
+                               " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -" + signal +
+                               " $pid; wait $pid; echo $?");
+    EXPECT_EQ(std::stoi(r.out), expected);
+  }
+}
+
+TEST_F(ScaleTest, TrajectoriesFailuresKeepsOnlyTheFailuresFiles) {
+  const auto r = in_dir("run " + kDefault + " --quiet --episodes 10 --trajectories failures --out f");
+  ASSERT_EQ(r.status, 0) << r.out;
+  int failures = 0;
+  for (const nlohmann::json& e : episodes_of(dir_ / "f")) {
+    const bool failed = e["outcome"] != "reached";
+    failures += failed;
+    EXPECT_EQ(fs::exists(dir_ / "f" / run_folder::trajectory_file(e["index"])), failed);
+  }
+  EXPECT_GT(failures, 0);
+  EXPECT_EQ(nlohmann::json::parse(text_of(dir_ / "f" / "summary.json"))["trajectories"], "failures");
+  const auto bad = in_dir("run " + kDefault + " --quiet --trajectories some --out g");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.out.find("--trajectories some: expected all, failures or none"), std::string::npos);
+  const auto shard = in_dir("run " + kDefault + " --quiet --shard 3/3 --out g");
+  EXPECT_EQ(shard.status, 2);
+  EXPECT_NE(shard.out.find("--shard 3/3: K must be from 0 to 2"), std::string::npos) << shard.out;
+  EXPECT_FALSE(fs::exists(dir_ / "g"));
+}
+
+}  // namespace
+}  // namespace quadplan
