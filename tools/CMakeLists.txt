@@ -22,9 +22,20 @@ add_library(quadplan_app
   plot.cpp
   learning_loader.cpp
   train_command.cpp
+  mpi_runner.cpp
   commands.cpp)
 target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json
   CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+
+# MPI (OpenMPI from Debian) spreads episodes over mpirun's ranks; without it quadplan runs alone.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(quadplan_app PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(quadplan_app PRIVATE QUADPLAN_HAVE_MPI)
+  set(QUADPLAN_HAVE_MPI ON PARENT_SCOPE)
+else()
+  message(STATUS "MPI not found: quadplan builds without mpirun support (install libopenmpi-dev)")
+endif()
 
 # The build's identity for run records, taken when CMake configures (reconfigure to refresh).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -12,6 +12,7 @@
 #include "tools/extract_command.hpp"
 #include "tools/learning_loader.hpp"
 #include "tools/merge_command.hpp"
+#include "tools/mpi_runner.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
@@ -131,8 +132,25 @@ int command_validate(const RunArgs& args) {
 // The planner parameter tables of scenarios/README.md, from the declarations (a test compares).
 }  // namespace
 
+namespace {
+
+int run_command_line(int argc, char** argv);
+
+}  // namespace
+
 int main_command(int argc, char** argv) {
   install_signal_cleanup();
+  // Under mpirun, ranks other than 0 fly episodes for rank 0 and run no command of their own.
+  if (mpi::start(argc, argv)) {
+    install_learned_planners();
+    return mpi::serve();
+  }
+  return mpi::finish(run_command_line(argc, argv));
+}
+
+namespace {
+
+int run_command_line(int argc, char** argv) {
   record_command_line(argc, argv);
   CLI::App app{"quadplan: quadrotor path planning among moving sphere obstacles"};
   app.require_subcommand(1);
@@ -205,7 +223,13 @@ int main_command(int argc, char** argv) {
     }
     if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
-    if (stress->parsed()) return command_stress(stress_args);
+    if (stress->parsed()) {
+      if (mpi::spreading()) {
+        throw InputError("quadplan stress does not spread over MPI ranks yet: run it without "
+                         "mpirun (--threads uses this machine's cores)");
+      }
+      return command_stress(stress_args);
+    }
     if (merge->parsed()) return command_merge(merge_args);
     if (render->parsed()) return command_render(render_args);
     if (train->parsed()) return command_train(train_options);
@@ -218,5 +242,7 @@ int main_command(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace
 
 }  // namespace quadplan

@@ -103,15 +103,22 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
   return r;
 }
 
-namespace {
-
-EpisodeResult run_one(const Scenario& scenario, int index, Environment& env, Planner& planner) {
+EpisodeResult fly_seeded_episode(const Scenario& scenario, int index, Environment& env,
+                                 Planner& planner) {
   const EpisodeLayout layout =
       make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index));
   return fly_episode(scenario, index, layout, env, planner);
 }
 
+namespace {
+
+EpisodeHelpers* registered_helpers = nullptr;
+
 }  // namespace
+
+void set_episode_helpers(EpisodeHelpers* helpers) {
+  registered_helpers = helpers;
+}
 
 void check_finite(const EpisodeResult& r) {
   const auto fail = [&](const std::string& what) {
@@ -170,21 +177,24 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
   std::mutex out_mutex;
   std::atomic<int> next{first}, done{0};
   std::exception_ptr failure;
+  // Every finished episode, flown here or by a helper, comes through here.
+  const auto deliver = [&](EpisodeResult&& result) {
+    const int finished = ++done;
+    if (options.on_episode_done) options.on_episode_done(finished, count);
+    std::lock_guard<std::mutex> lock(out_mutex);
+    waiting.emplace(result.index, std::move(result));
+    for (auto it = waiting.begin(); it != waiting.end() && it->first == next_out;
+         it = waiting.erase(it), ++next_out) {
+      sink(std::move(it->second));
+    }
+  };
   auto work = [&](int t) {
     try {
       Environment env(scenario);
       env.set_clearance_source(planners[t]->clearance_source());
       for (int i = next++; i < end; i = next++) {
         if (options.stop != nullptr && *options.stop) break;
-        EpisodeResult result = run_one(scenario, i, env, *planners[t]);
-        const int finished = ++done;
-        if (options.on_episode_done) options.on_episode_done(finished, count);
-        std::lock_guard<std::mutex> lock(out_mutex);
-        waiting.emplace(i, std::move(result));
-        for (auto it = waiting.begin(); it != waiting.end() && it->first == next_out;
-             it = waiting.erase(it), ++next_out) {
-          sink(std::move(it->second));
-        }
+        deliver(fly_seeded_episode(scenario, i, env, *planners[t]));
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(out_mutex);
@@ -192,10 +202,19 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
       next = end;  // stop the other workers
     }
   };
+  EpisodeHelpers* helpers = registered_helpers;
+  if (helpers != nullptr) helpers->begin(scenario, options.threads, next, end, options.stop, deliver);
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
   work(0);
   for (auto& w : workers) w.join();
+  if (helpers != nullptr) {
+    try {
+      helpers->end();
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
   if (failure) std::rethrow_exception(failure);
   return next_out - first;
 }
@@ -216,7 +235,7 @@ EpisodeResult run_episode(const Scenario& scenario, int index) {
   check_resources(upto, planner->clearance_source() == ClearanceSource::kMap);
   Environment env(upto);
   env.set_clearance_source(planner->clearance_source());
-  return run_one(upto, index, env, *planner);
+  return fly_seeded_episode(upto, index, env, *planner);
 }
 
 std::pair<double, double> wilson_interval(int successes, int trials) {

@@ -80,6 +80,27 @@ struct RunOptions {
 // (tools/mpi_runner.hpp) with the same result.
 int stream_episodes(const Scenario& scenario, const RunOptions& options,
                     const std::function<void(EpisodeResult&&)>& sink);
+// Flies some of a run's episodes in other processes (the MPI ranks of tools/mpi_runner.cpp). For
+// the length of one stream_episodes, they take episodes from `next` (the counter the local threads
+// take theirs from) while it is below `end`, and hand each one they finish to `deliver`, from a
+// thread of their own.
+class EpisodeHelpers {
+ public:
+  virtual ~EpisodeHelpers() = default;
+  virtual void begin(const Scenario& scenario, int threads, std::atomic<int>& next, int end,
+                     const std::atomic<bool>* stop,
+                     std::function<void(EpisodeResult&&)> deliver) = 0;
+  // Waits until every episode they took is delivered, then throws what failed there, if anything.
+  virtual void end() = 0;
+};
+// Registers the helpers every later stream_episodes uses (nullptr: none).
+void set_episode_helpers(EpisodeHelpers* helpers);
+
+// Flies episode `index` of the scenario in `env` with `planner`, both built for it, exactly as
+// stream_episodes does.
+EpisodeResult fly_seeded_episode(const Scenario& scenario, int index, Environment& env,
+                                 Planner& planner);
+
 // stream_episodes into a vector.
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options);
 // Flies `layout` as episode `index` of the scenario (its seed drives the planner) in `env`, which

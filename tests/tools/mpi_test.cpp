@@ -1,0 +1,118 @@
+// mpirun -np 3 (oversubscribed on 2 cores) gives the folder one process writes; a bad input or a
+// rank that dies ends the run with a message, never a hang.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/tools/run_quadplan.hpp"
+#include "tools/run_folder.hpp"
+
+namespace quadplan {
+namespace {
+namespace fs = std::filesystem;
+using testing::run_command;
+using testing::text_of;
+
+const std::string kDefault = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/default.yaml";
+const std::string kTiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
+const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
+// As root mpirun needs --allow-run-as-root; 3 ranks on 2 cores need --oversubscribe. A timeout
+// turns a hang into a failure.
+const std::string kMpirun =
+    "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun --allow-run-as-root "
+    "--oversubscribe -np 3 ";
+
+std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    for (const char* key : {run_folder::episode_key::kDecisionTimes,
+                            run_folder::episode_key::kMeanDecisionTime,
+                            run_folder::episode_key::kMaxDecisionTime}) {
+      j.erase(key);
+    }
+    lines.push_back(j);
+  }
+  return lines;
+}
+
+// Every trajectory file's bytes, by name.
+std::map<std::string, std::string> trajectories_of(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / run_folder::kTrajectoriesFolder)) {
+    if (entry.is_regular_file()) files[entry.path().lexically_relative(dir).string()] = text_of(entry.path());
+  }
+  return files;
+}
+
+class MpiTest : public testing::TempDirTest {
+ protected:
+  testing::CommandResult in_dir(const std::string& command) {
+    return run_command("cd '" + dir_.string() + "' && " + command + " 2>&1");
+  }
+  const std::string quadplan_ = QUADPLAN_BINARY;
+};
+
+TEST_F(MpiTest, ThreeRanksWriteWhatOneProcessWrites) {
+  const std::string run = " run " + kDefault + " --quiet --episodes 30 --out ";
+  ASSERT_EQ(in_dir(quadplan_ + run + "one").status, 0);
+  const auto r = in_dir(kMpirun + quadplan_ + run + "three --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(episodes_of(dir_ / "one"), episodes_of(dir_ / "three"));
+  EXPECT_TRUE(trajectories_of(dir_ / "one") == trajectories_of(dir_ / "three"));
+  EXPECT_EQ(text_of(dir_ / "one" / "scenario.yaml"), text_of(dir_ / "three" / "scenario.yaml"));
+  const auto success = [&](const char* out) {
+    return nlohmann::json::parse(text_of(dir_ / out / "summary.json"))["success_fraction"];
+  };
+  EXPECT_EQ(success("one"), success("three"));
+}
+
+TEST_F(MpiTest, ABenchOverThreeRanksEqualsOneProcess) {
+  const std::string bench = " bench " + kBench + " --quiet --episodes 6 --out ";
+  ASSERT_EQ(in_dir(quadplan_ + bench + "one").status, 0);
+  const auto r = in_dir(kMpirun + quadplan_ + bench + "three");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* label : {"hover", "greedy", "uniform2"}) {
+    SCOPED_TRACE(label);
+    EXPECT_EQ(episodes_of(dir_ / "one" / label), episodes_of(dir_ / "three" / label));
+    EXPECT_TRUE(trajectories_of(dir_ / "one" / label) == trajectories_of(dir_ / "three" / label));
+  }
+}
+
+TEST_F(MpiTest, BadInputExitsTwoOnEveryRankAndStressSaysItIsNotSpread) {
+  auto r = in_dir(kMpirun + quadplan_ + " run " + kDefault + " --quiet --set planner.depth=0");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("planner.depth"), std::string::npos) << r.out;
+  r = in_dir(kMpirun + quadplan_ + " stress " + kDefault + " --quiet --out s");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("does not spread over MPI ranks"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
+// A helper rank killed mid-run: mpirun ends the run with a message naming it, and rank 0's
+// folder can be resumed (here by one process) into the whole run.
+TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
+  const std::string run = " run " + kTiny + " --quiet --episodes 2000 --out ";
+  const auto r = in_dir(
+      "( " + kMpirun + quadplan_ + run + "k > mpirun.log 2>&1 & ) ; "
+      "for i in $(seq 400); do [ -s k.partial/episodes.jsonl ] && break; sleep 0.01; done; "
+      "for i in $(seq 200); do for p in $(pgrep -f 'quadplan run .* --out k$'); do "
+      "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then "
+      "kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
+      "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done");
+  ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
+  const std::string log = text_of(dir_ / "mpirun.log");
+  EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir_ / "k"));
+  ASSERT_TRUE(fs::exists(dir_ / "k.partial"));
+  const auto resumed = in_dir(quadplan_ + run + "k --threads 2 --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  ASSERT_EQ(in_dir(quadplan_ + run + "whole --threads 2").status, 0);
+  EXPECT_EQ(episodes_of(dir_ / "whole"), episodes_of(dir_ / "k"));
+}
+
+}  // namespace
+}  // namespace quadplan
