@@ -18,11 +18,16 @@ add_library(quadplan_app
   stress_shrink.cpp
   stress_command.cpp
   plot.cpp
+  bench_report.cpp
+  bench_page.cpp
+  plot_command.cpp
+  results_db.cpp
   learning_loader.cpp
   train_command.cpp
   commands.cpp)
+find_package(SQLite3 REQUIRED)  # quadplan db: OMPL's benchmark database
 target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json
-  CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+  CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS} SQLite::SQLite3)
 
 # The build's identity for run records, taken when CMake configures (reconfigure to refresh).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

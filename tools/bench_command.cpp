@@ -16,6 +16,7 @@
 #include "agents/scenario.hpp"
 #include "agents/scenario_text.hpp"
 #include "planners/registry.hpp"
+#include "tools/bench_page.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
@@ -264,7 +265,9 @@ void check_bench_scenario(const Scenario& scenario) {
     make_planner(section, scenario);
     // Each label names a folder next to these files.
     const std::string label = planner_label(section);
-    if (label == "table.md" || label == "bench.json") {
+    if (label == "table.md" || label == "bench.json" || label == kBenchPage ||
+        label == kStillsFolder || label.rfind(kSuccessPlot, 0) == 0 ||
+        label.rfind(kDecisionTimePlot, 0) == 0) {
       section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
     }
   }
@@ -310,6 +313,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
                     "repeat the comparison for each value: key.path=v1,v2,...");
   bench->add_flag("--force", args.force, "replace a non-empty output folder");
   bench->add_flag("--quiet", args.quiet, "no progress bar");
+  bench->add_flag("--plot", args.plot,
+                  "also plots (success, decision time: PNG and SVG) and stills for index.html");
   return bench;
 }
 
@@ -339,6 +344,7 @@ int command_bench(const BenchArgs& args) {
   table = sweep ? sweep_markdown(points, *sweep) : point_markdown(points.front());
   write_file(temp / "table.md", table);
   write_file(temp / "bench.json", json_text(bench_json(points, sweep, args), 2) + "\n");
+  write_bench_report(temp, args.plot);
   out.commit();
   std::cout << table;
   std::cout << "results in " << display_path(out.path()) << "/\n";

@@ -19,6 +19,7 @@ struct BenchArgs {
   std::string sweep;  // "key.path=v1,v2,..."; empty: no sweep
   bool force = false;
   bool quiet = false;
+  bool plot = false;  // plots and stills too (tools/bench_page.hpp); index.html always
 };
 
 // Registers the `bench` subcommand, filling `args` when parsed.

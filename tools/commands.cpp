@@ -13,9 +13,11 @@
 #include "tools/learning_loader.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
+#include "tools/plot_command.hpp"
 #include "tools/progress.hpp"
 #include "tools/render_command.hpp"
 #include "tools/result_table.hpp"
+#include "tools/results_db.hpp"
 #include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
 #include "tools/runner.hpp"
@@ -133,6 +135,15 @@ int main_command(int argc, char** argv) {
   StressArgs stress_args;
   CLI::App* stress = add_stress_command(app, stress_args);
 
+  PlotArgs plot_args;
+  CLI::App* plot = add_plot_command(app, plot_args);
+
+  DbArgs db_args;
+  CLI::App* db = add_db_command(app, db_args);
+
+  ExportArgs export_args;
+  CLI::App* export_command = add_export_command(app, export_args);
+
   RenderArgs render_args;
   CLI::App* render = add_render_command(app, render_args);
 
@@ -162,6 +173,9 @@ int main_command(int argc, char** argv) {
     if (bench->parsed()) return command_bench(bench_args);
     if (stress->parsed()) return command_stress(stress_args);
     if (render->parsed()) return command_render(render_args);
+    if (plot->parsed()) return command_plot(plot_args);
+    if (db->parsed()) return command_db(db_args);
+    if (export_command->parsed()) return command_export(export_args);
     if (train->parsed()) return command_train(train_options);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";

@@ -247,15 +247,35 @@ void OutputFolder::remove_created_parents() {
   created_parents_.clear();
 }
 
+namespace {
+void write_marker(const fs::path& dir) {
+  const Listing listing = listing_of(dir);
+  write_file(dir / kOutputMarker, nlohmann::json{{"format", kMarkerFormat},
+                                                 {"version", 1},
+                                                 {"entries", listing.entries},
+                                                 {"listing", hash_hex(listing.hash)}}
+                                          .dump() +
+                                      "\n");
+}
+}  // namespace
+
+bool written_by_quadplan(const fs::path& dir) {
+  try {
+    check_written_by_quadplan(dir);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+void update_output_marker(const fs::path& dir) {
+  fs::remove(dir / kOutputMarker);  // write_file makes only new files
+  write_marker(dir);
+}
+
 void OutputFolder::commit() {
   fs::remove(staging_ / kOwnerFile);
-  const Listing listing = listing_of(staging_);
-  write_file(staging_ / kOutputMarker, nlohmann::json{{"format", kMarkerFormat},
-                                                      {"version", 1},
-                                                      {"entries", listing.entries},
-                                                      {"listing", hash_hex(listing.hash)}}
-                                               .dump() +
-                                           "\n");
+  write_marker(staging_);
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(dir_, ec);
   const bool replace = fs::exists(status) && !(fs::is_directory(status) && fs::is_empty(dir_, ec));

@@ -28,6 +28,12 @@ void check_output_place(const std::filesystem::path& dir);
 // quadplan wrote it.
 void check_output_target(const std::filesystem::path& dir, bool force);
 
+// Does `dir` hold quadplan's marker and exactly what it lists? Commands that add files to a
+// folder quadplan wrote (`plot`) ask first, and then record the new listing with
+// update_output_marker, so --force still replaces the folder.
+bool written_by_quadplan(const std::filesystem::path& dir);
+void update_output_marker(const std::filesystem::path& dir);
+
 class OutputFolder {
  public:
   // Checks `given` (check_output_target) and claims its temporary sibling. Throws InputError for

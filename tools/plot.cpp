@@ -39,15 +39,24 @@ std::string gnuplot_quoted(const std::string& text) {
 }
 
 void plot_png(const fs::path& png, const std::string& script, int width, int height) {
+  plot_file(png, script, width, height);
+}
+
+void plot_file(const fs::path& png, const std::string& script, int width, int height) {
   // Hidden siblings; appended piece by piece (GCC 12 warns falsely on "." + std::string).
   std::string hidden = ".";
   hidden += png.filename().string();
   const fs::path temp = png.parent_path() / (hidden + ".tmp");
   const fs::path log = png.parent_path() / (hidden + ".log");
   std::ostringstream full;
-  full << "set terminal pngcairo size " << width << "," << height << " font 'sans,10'\n"
-       << "set output " << gnuplot_quoted(temp.string()) << "\n"
-       << script << "\nset output\n";
+  if (png.extension() == ".svg") {
+    // A fixed size (not `dynamic`): pages and tests know it; white, as the PNGs are.
+    full << "set terminal svg size " << width << "," << height
+         << " font 'sans,10' background '#ffffff'\n";
+  } else {
+    full << "set terminal pngcairo size " << width << "," << height << " font 'sans,10'\n";
+  }
+  full << "set output " << gnuplot_quoted(temp.string()) << "\n" << script << "\nset output\n";
   signal(SIGPIPE, SIG_IGN);  // a dead gnuplot must give an error from fwrite, not kill us
   const std::string command = "gnuplot 2>" + shell_quoted(log.string());
   FILE* pipe = popen(command.c_str(), "w");

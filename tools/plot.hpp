@@ -15,4 +15,8 @@ std::string gnuplot_quoted(const std::string& text);
 void plot_png(const std::filesystem::path& png, const std::string& script, int width = 900,
               int height = 600);
 
+// plot_png, or an SVG of that size when `file` ends in .svg.
+void plot_file(const std::filesystem::path& file, const std::string& script, int width = 900,
+               int height = 600);
+
 }  // namespace quadplan

@@ -1,6 +1,9 @@
 #include "tools/run_record.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
+
+#include <ctime>
 
 #include <fstream>
 #include <thread>
@@ -44,7 +47,21 @@ std::string cpu_model() {
   return "unknown";
 }
 
+namespace {
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+}  // namespace
+
 nlohmann::json run_record() {
+  // When the record is written (the end of the run), UTC: what OMPL's `date` holds.
+  char date[32] = {};
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &utc);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return {
@@ -53,6 +70,8 @@ nlohmann::json run_record() {
       {"git_revision", QUADPLAN_GIT_REVISION},
       {"build_type", QUADPLAN_BUILD_TYPE},
       {"compiler", QUADPLAN_COMPILER},
+      {"hostname", host_name()},
+      {"date", date},
       {"cpu", cpu_model()},
       {"cores", std::thread::hardware_concurrency()},
       {"peak_rss_bytes", static_cast<long long>(usage.ru_maxrss) * 1024},

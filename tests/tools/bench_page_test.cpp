@@ -1,0 +1,90 @@
+// The bench's index.html: relative links to files that exist, no script, nothing from the network,
+// and a real browser (headless Chromium) that shows its plots.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "tests/tools/image_check.hpp"
+#include "tests/tools/run_quadplan.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using quadplan::testing::quadplan;
+using quadplan::testing::read_png_info;
+using quadplan::testing::run_command;
+using quadplan::testing::text_of;
+
+std::string data(const std::string& name) {
+  return std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/" + name;
+}
+
+// %XX back to bytes.
+std::string url_decoded(const std::string& url) {
+  std::string out;
+  for (std::size_t i = 0; i < url.size(); ++i) {
+    if (url[i] == '%' && i + 2 < url.size()) {
+      out.push_back(static_cast<char>(std::stoi(url.substr(i + 1, 2), nullptr, 16)));
+      i += 2;
+    } else {
+      out.push_back(url[i]);
+    }
+  }
+  return out;
+}
+
+class BenchPage : public quadplan::testing::TempDirTest {};
+
+TEST_F(BenchPage, LinksOnlyToFilesInTheFolderAndRunsNoScript) {
+  const fs::path out = dir_ / "sweep";
+  const auto r = quadplan("bench " + data("tiny-bench.yaml") +
+                          " --quiet --plot --episodes 2 --sweep 'task.max_steps=5,[10]' --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string page = text_of(out / "index.html");
+  EXPECT_EQ(page.find("<script"), std::string::npos);
+  EXPECT_EQ(page.find("http"), std::string::npos) << "nothing from the network";
+  const std::regex link("(src|href)=\"([^\"]*)\"");
+  int links = 0, images = 0;
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator();
+       ++it) {
+    const std::string target = url_decoded((*it)[2]);
+    EXPECT_FALSE(fs::path(target).is_absolute()) << target;
+    EXPECT_TRUE(fs::exists(out / target)) << target;
+    ++links;
+    images += (*it)[1] == "src";
+  }
+  EXPECT_GE(images, 2 + 2 * 3) << "two plots and a still per planner and value";
+  EXPECT_GT(links, images);
+  EXPECT_NE(page.find("task.max_steps=[10]"), std::string::npos);
+}
+
+TEST_F(BenchPage, ChromiumShowsThePlots) {
+  const fs::path out = dir_ / "bench";
+  auto r = quadplan("bench " + data("tiny-bench.yaml") + " --quiet --plot --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const fs::path shot = dir_ / "shot.png";
+  // Its own profile folder; as root it needs --no-sandbox. The page is 1000 px wide so that
+  // the plots (900 px) show unscaled.
+  const std::string browser = "chromium --headless --no-sandbox --disable-gpu --user-data-dir=" +
+                              (dir_ / "profile").string() + " --screenshot=" + shot.string() +
+                              " --window-size=1000,1600 --hide-scrollbars file://" +
+                              (out / "index.html").string() + " 2>&1";
+  r = run_command("timeout 60 " + browser);
+  if (!fs::exists(shot)) {
+    GTEST_SKIP() << "chromium cannot start here (exit " << r.status
+                 << "): " << r.out.substr(0, 300);
+  }
+  const auto png = read_png_info(shot);
+  ASSERT_TRUE(png.ok);
+  EXPECT_EQ(png.width, 1000);
+  EXPECT_EQ(png.height, 1600);
+  // The decision-time plot's boxes and the success plot's whiskers are drawn in gnuplot's
+  // colours, which nothing else on the page uses: they show only if the images loaded.
+  const int plot_pixels = png.count(0x94, 0x00, 0xd3, 30) + png.count(0x00, 0x9e, 0x73, 30) +
+                          png.count(0x56, 0xb4, 0xe9, 30);
+  EXPECT_GT(plot_pixels, 500) << "the plots did not load: " << shot;
+}
+
+}  // namespace

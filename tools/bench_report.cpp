@@ -1,0 +1,352 @@
+#include "tools/bench_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "agents/config_node.hpp"
+#include "tools/plot.hpp"
+#include "tools/run_folder.hpp"
+
+namespace quadplan {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr std::uintmax_t kMaxBenchJson = 64u << 20;  // bytes: 1000s of planners x values
+constexpr std::size_t kMaxJsonLine = 1u << 16;       // bytes per episodes.jsonl line
+
+[[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
+  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+}
+
+// The field `key` of `object`, of the JSON type `is` accepts; `where` names it in messages.
+const nlohmann::json& field(const nlohmann::json& object, const char* key, const fs::path& file,
+                            int line, bool (nlohmann::json::*is)() const noexcept,
+                            const char* expected, const std::string& where = "") {
+  const std::string name = where.empty() ? key : where + "." + key;
+  if (!object.is_object() || !object.contains(key)) bad(file, line, name + ": missing");
+  const nlohmann::json& value = object[key];
+  if (!(value.*is)()) bad(file, line, name + ": expected " + expected);
+  return value;
+}
+
+double number(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+              const std::string& where = "") {
+  const double v =
+      field(o, key, file, line, &nlohmann::json::is_number, "a number", where).get<double>();
+  if (!std::isfinite(v)) bad(file, line, (where.empty() ? "" : where + ".") + key + ": not finite");
+  return v;
+}
+
+int whole(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+          const std::string& where = "") {
+  const auto& v =
+      field(o, key, file, line, &nlohmann::json::is_number_integer, "a whole number", where);
+  const long long n = v.get<long long>();
+  if (n < 0 || n > (1 << 30)) {
+    bad(file, line,
+        (where.empty() ? "" : where + ".") + key + ": out of range, got " + std::to_string(n));
+  }
+  return static_cast<int>(n);
+}
+
+std::string text(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+                 const std::string& where = "") {
+  return field(o, key, file, line, &nlohmann::json::is_string, "a string", where)
+      .get<std::string>();
+}
+
+nlohmann::json read_json_file(const fs::path& file, const std::string& missing_hint) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing" + missing_hint);
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec || size > kMaxBenchJson) bad(file, 0, "cannot read, or larger than 64 MiB");
+  std::ifstream in(file);
+  nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) bad(file, 0, "not a JSON object");
+  return json;
+}
+
+// A planner label or swept folder must stay inside the bench folder.
+void check_relative(const std::string& name, const fs::path& file, const std::string& where) {
+  const fs::path p(name);
+  if (p.is_absolute() || name.find("..") != std::string::npos || name.find('\0') != name.npos) {
+    bad(file, 0, where + ": '" + name + "' does not name a folder inside the bench");
+  }
+}
+
+std::vector<BenchPlanner> read_planners(const nlohmann::json& list, const fs::path& bench_dir,
+                                        const std::string& folder, const fs::path& file,
+                                        const std::string& where) {
+  if (!list.is_array() || list.empty()) bad(file, 0, where + ": expected a non-empty array");
+  std::vector<BenchPlanner> planners;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json& p = list[i];
+    const std::string at = where + "[" + std::to_string(i) + "]";
+    BenchPlanner planner;
+    planner.label = text(p, "label", file, 0, at);
+    check_relative(planner.label, file, at + ".label");
+    planner.kind = text(p, "kind", file, 0, at);
+    planner.parameters = p.value("parameters", nlohmann::json::object());
+    planner.episodes = whole(p, "episodes", file, 0, at);
+    planner.successes = whole(p, "successes", file, 0, at);
+    planner.success_fraction = number(p, "success_fraction", file, 0, at);
+    const auto& ci =
+        field(p, "success_ci95", file, 0, &nlohmann::json::is_array, "[low, high]", at);
+    if (ci.size() != 2 || !ci[0].is_number() || !ci[1].is_number()) {
+      bad(file, 0, at + ".success_ci95: expected [low, high]");
+    }
+    planner.ci_low = ci[0].get<double>();
+    planner.ci_high = ci[1].get<double>();
+    if (planner.episodes == 0 || planner.successes > planner.episodes ||
+        !(planner.ci_low <= planner.success_fraction &&
+          planner.success_fraction <= planner.ci_high)) {
+      bad(file, 0, at + ": episodes, successes and success_ci95 disagree");
+    }
+    planner.mean_decision_time = number(p, "mean_decision_time_s", file, 0, at);
+    planner.wall_time = number(p, "wall_time_s", file, 0, at);
+    planner.run_dir = bench_dir / folder / planner.label;
+    planner.runs =
+        read_episode_records(planner.run_dir / run_folder::kEpisodesFile, planner.episodes);
+    planners.push_back(std::move(planner));
+  }
+  return planners;
+}
+
+}  // namespace
+
+bool is_bench_folder(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "bench.json", ec);
+}
+
+std::vector<EpisodeRecord> read_episode_records(const fs::path& file, int expected) {
+  namespace key = run_folder::episode_key;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing");
+  std::ifstream in(file);
+  std::vector<EpisodeRecord> records;
+  std::string line;
+  int number_of_line = 0;
+  while (std::getline(in, line)) {
+    ++number_of_line;
+    if (line.empty()) continue;
+    if (line.size() > kMaxJsonLine) bad(file, number_of_line, "line longer than 64 KiB");
+    if (static_cast<int>(records.size()) >= expected) {
+      bad(file, number_of_line,
+          "more than the " + std::to_string(expected) + " episodes bench.json counts");
+    }
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) bad(file, number_of_line, "not a JSON object");
+    EpisodeRecord r;
+    r.index = whole(j, key::kIndex, file, number_of_line);
+    r.outcome = text(j, key::kOutcome, file, number_of_line);
+    if (r.outcome != "reached" && r.outcome != "collision" && r.outcome != "out_of_bounds" &&
+        r.outcome != "time_limit") {
+      bad(file, number_of_line,
+          std::string(key::kOutcome) + ": unknown outcome '" + r.outcome + "'");
+    }
+    r.steps = whole(j, key::kSteps, file, number_of_line);
+    r.episode_return = number(j, key::kReturn, file, number_of_line);
+    r.path_length = number(j, key::kPathLength, file, number_of_line);
+    r.min_clearance = number(j, key::kMinClearance, file, number_of_line);
+    r.mean_decision_time = number(j, key::kMeanDecisionTime, file, number_of_line);
+    r.max_decision_time = number(j, key::kMaxDecisionTime, file, number_of_line);
+    records.push_back(std::move(r));
+  }
+  if (static_cast<int>(records.size()) != expected) {
+    bad(file, 0,
+        "holds " + std::to_string(records.size()) + " episodes, bench.json counts " +
+            std::to_string(expected));
+  }
+  std::sort(records.begin(), records.end(),
+            [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.index < b.index; });
+  return records;
+}
+
+BenchData read_bench(const fs::path& given) {
+  std::error_code ec;
+  if (!fs::is_directory(given, ec)) bad(given, 0, "no such folder (a quadplan bench --out folder)");
+  BenchData bench;
+  bench.dir = fs::absolute(given).lexically_normal();
+  const fs::path file = bench.dir / "bench.json";
+  const nlohmann::json json = read_json_file(file, " (is this a quadplan bench folder?)");
+  bench.scenario = text(json, "scenario", file, 0);
+  bench.scenario_file = json.value("scenario_file", "");
+  bench.seed = static_cast<long long>(number(json, "seed", file, 0));
+  bench.episodes = whole(json, "episodes", file, 0);
+  bench.record = json.value("record", nlohmann::json::object());
+  if (json.contains("sweep")) {
+    const nlohmann::json& sweep = json["sweep"];
+    bench.sweep_key = text(sweep, "key", file, 0, "sweep");
+    const auto& results =
+        field(sweep, "results", file, 0, &nlohmann::json::is_array, "an array", "sweep");
+    if (results.empty()) bad(file, 0, "sweep.results: empty");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const std::string at = "sweep.results[" + std::to_string(i) + "]";
+      BenchPointData point;
+      if (!results[i].is_object() || !results[i].contains("value"))
+        bad(file, 0, at + ".value: missing");
+      point.value = results[i]["value"].is_string() ? results[i]["value"].get<std::string>()
+                                                    : results[i]["value"].dump();
+      point.folder = text(results[i], "folder", file, 0, at);
+      check_relative(point.folder, file, at + ".folder");
+      point.planners =
+          read_planners(results[i]["planners"], bench.dir, point.folder, file, at + ".planners");
+      bench.points.push_back(std::move(point));
+    }
+  } else {
+    if (!json.contains("planners")) bad(file, 0, "planners: missing");
+    bench.points.push_back(
+        {"", "", read_planners(json["planners"], bench.dir, "", file, "planners")});
+  }
+  // The episode's time limit, from the first planner's resolved scenario.
+  const Scenario first = load_run_scenario(bench.points.front().planners.front().run_dir);
+  bench.time_limit = first.task.max_steps / first.task.decision_rate;
+  return bench;
+}
+
+// ---- plots ----------------------------------------------------------------------------------
+namespace {
+
+// Every swept value a number? Then the x axis is that number, else the values' positions.
+bool numeric_values(const BenchData& bench) {
+  for (const BenchPointData& p : bench.points) {
+    char* end = nullptr;
+    std::strtod(p.value.c_str(), &end);
+    if (p.value.empty() || end == nullptr || *end != '\0') return false;
+  }
+  return true;
+}
+
+// The planners' labels in order of first appearance (a sweep may change the compare list).
+std::vector<std::string> labels_of(const BenchData& bench) {
+  std::vector<std::string> labels;
+  for (const BenchPointData& p : bench.points) {
+    for (const BenchPlanner& r : p.planners) {
+      if (std::find(labels.begin(), labels.end(), r.label) == labels.end())
+        labels.push_back(r.label);
+    }
+  }
+  return labels;
+}
+
+std::string title_of(const BenchData& bench, const std::string& what) {
+  std::ostringstream t;
+  t << what << ": " << bench.scenario << ", " << bench.episodes << " episodes per planner";
+  return t.str();
+}
+
+std::string success_script(const BenchData& bench) {
+  std::ostringstream s;
+  s.precision(10);
+  const std::vector<std::string> labels = labels_of(bench);
+  s << "set title " << gnuplot_quoted(title_of(bench, "Success")) << " noenhanced\n"
+    << "set ylabel 'success fraction (Wilson 95% interval)'\nset yrange [0:1.05]\n"
+    << "set grid ytics\nset key outside right top noenhanced\n";
+  if (bench.sweep_key.empty()) {
+    s << "$d << EOD\n";
+    for (std::size_t i = 0; i < bench.points[0].planners.size(); ++i) {
+      const BenchPlanner& p = bench.points[0].planners[i];
+      s << i << ' ' << p.success_fraction << ' ' << p.ci_low << ' ' << p.ci_high << '\n';
+    }
+    s << "EOD\nset xtics (";
+    for (std::size_t i = 0; i < bench.points[0].planners.size(); ++i) {
+      s << (i ? ", " : "") << gnuplot_quoted(bench.points[0].planners[i].label) << ' ' << i;
+    }
+    s << ") noenhanced\nset xrange [-0.6:" << bench.points[0].planners.size() - 0.4 << "]\n"
+      << "set style fill solid 0.5 border -1\nset boxwidth 0.6\nunset key\n"
+      << "plot $d using 1:2:($1+1) with boxes lc variable, "
+         "$d using 1:2:3:4 with yerrorbars lc black pt 7 ps 0.8 lw 1.5\n";
+    return s.str();
+  }
+  const bool numeric = numeric_values(bench);
+  s << "set xlabel " << gnuplot_quoted(bench.sweep_key) << " noenhanced\n";
+  if (!numeric) {
+    s << "set xtics (";
+    for (std::size_t i = 0; i < bench.points.size(); ++i) {
+      s << (i ? ", " : "") << gnuplot_quoted(bench.points[i].value) << ' ' << i;
+    }
+    s << ") noenhanced\nset xrange [-0.3:" << bench.points.size() - 0.7 << "]\n";
+  } else {
+    s << "set offsets graph 0.03, graph 0.03, 0, 0\n";
+  }
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    s << "$p" << l << " << EOD\n";
+    for (std::size_t i = 0; i < bench.points.size(); ++i) {
+      for (const BenchPlanner& p : bench.points[i].planners) {
+        if (p.label != labels[l]) continue;
+        if (numeric) {
+          s << bench.points[i].value;
+        } else {
+          s << i;
+        }
+        s << ' ' << p.success_fraction << ' ' << p.ci_low << ' ' << p.ci_high << '\n';
+      }
+    }
+    s << "EOD\n";
+  }
+  s << "set style fill transparent solid 0.15 noborder\nplot ";
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    s << (l ? ", " : "") << "$p" << l << " using 1:3:4 with filledcurves lc " << l + 1
+      << " notitle, $p" << l << " using 1:2 with linespoints lw 2 pt 7 lc " << l + 1 << " title "
+      << gnuplot_quoted(labels[l]);
+  }
+  s << '\n';
+  return s.str();
+}
+
+std::string decision_script(const BenchData& bench) {
+  std::ostringstream s;
+  s.precision(10);
+  const std::vector<std::string> labels = labels_of(bench);
+  std::string what = "Decision time per episode";
+  if (!bench.sweep_key.empty()) what += " (all values of " + bench.sweep_key + ")";
+  s << "set title " << gnuplot_quoted(title_of(bench, what)) << " noenhanced\n"
+    << "set ylabel 'mean decision time of an episode (us)'\nset logscale y\nset grid ytics\n"
+    << "unset key\nset style fill solid 0.4 border -1\nset boxwidth 0.5\n"
+    << "set style boxplot outliers pointtype 7\nset pointsize 0.4\n";
+  s << "set xtics (";
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    s << (l ? ", " : "") << gnuplot_quoted(labels[l]) << ' ' << l;
+  }
+  s << ") noenhanced\nset xrange [-0.6:" << labels.size() - 0.4 << "]\n";
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    s << "$t" << l << " << EOD\n";
+    for (const BenchPointData& point : bench.points) {
+      for (const BenchPlanner& p : point.planners) {
+        if (p.label != labels[l]) continue;
+        // Log scale: a time below 1 ns (a hover's) is drawn at 1 ns.
+        for (const EpisodeRecord& r : p.runs)
+          s << std::max(r.mean_decision_time * 1e6, 1e-3) << '\n';
+      }
+    }
+    s << "EOD\n";
+  }
+  s << "plot ";
+  for (std::size_t l = 0; l < labels.size(); ++l) {
+    s << (l ? ", " : "") << "$t" << l << " using (" << l << "):1 with boxplot lc " << l + 1;
+  }
+  s << '\n';
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::string> write_bench_plots(const BenchData& bench, const BenchPlotParams& params) {
+  std::vector<std::string> written;
+  const std::pair<const char*, std::string> plots[] = {{kSuccessPlot, success_script(bench)},
+                                                       {kDecisionTimePlot, decision_script(bench)}};
+  for (const auto& [name, script] : plots) {
+    for (const char* extension : {".png", ".svg"}) {
+      const std::string file = std::string(name) + extension;
+      plot_file(bench.dir / file, script, params.width, params.height);
+      written.push_back(file);
+    }
+  }
+  return written;
+}
+
+}  // namespace quadplan

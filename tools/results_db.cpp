@@ -1,0 +1,566 @@
+#include "tools/results_db.hpp"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "agents/config_node.hpp"
+#include "tools/output_folder.hpp"
+#include "tools/outputs.hpp"
+#include "tools/run_folder.hpp"
+#include "tools/signal_cleanup.hpp"
+
+namespace quadplan {
+namespace fs = std::filesystem;
+namespace {
+
+// OMPL's status enum plays this part: the episode's outcome as an index into these.
+const char* const kOutcomes[] = {"reached", "collision", "out_of_bounds", "time_limit"};
+
+int outcome_index(const std::string& outcome) {
+  for (int i = 0; i < 4; ++i) {
+    if (outcome == kOutcomes[i]) return i;
+  }
+  return -1;  // read_episode_records accepts only those four
+}
+
+std::string file_text(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Log tokens the EBNF leaves undefined are "strings without whitespace characters".
+std::string token(const std::string& text) {
+  std::string out;
+  for (const unsigned char c : text) out.push_back(std::isspace(c) ? '_' : static_cast<char>(c));
+  return out.empty() ? "-" : out;
+}
+
+std::string experiment_name(const BenchData& bench, const BenchPointData& point) {
+  return point.folder.empty() ? bench.scenario : bench.scenario + " " + point.folder;
+}
+
+std::string record_text(const BenchData& bench, const char* key, const std::string& fallback) {
+  const auto it = bench.record.find(key);
+  return it != bench.record.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+std::string version_of(const BenchData& bench) {
+  return record_text(bench, "quadplan_version", "unknown") + "-" +
+         record_text(bench, "git_revision", "unknown");
+}
+
+std::string cpuinfo_of(const BenchData& bench) {
+  std::string cpu = record_text(bench, "cpu", "unknown");
+  const auto cores = bench.record.find("cores");
+  if (cores != bench.record.end() && cores->is_number_integer()) {
+    cpu += ", " + std::to_string(cores->get<long long>()) + " cores";
+  }
+  return cpu;
+}
+
+double total_time(const BenchPointData& point) {
+  double total = 0.0;
+  for (const BenchPlanner& p : point.planners) total += p.wall_time;
+  return total;
+}
+
+// The planner's resolved parameters, one "name = value" each (OMPL's common properties).
+std::vector<std::pair<std::string, std::string>> settings_of(const BenchPlanner& p) {
+  std::vector<std::pair<std::string, std::string>> settings = {{"kind", p.kind}};
+  if (p.parameters.is_object()) {
+    for (const auto& [key, value] : p.parameters.items()) {
+      if (key == "label" || key == "kind") continue;
+      settings.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
+    }
+  }
+  return settings;
+}
+
+std::string settings_text(const BenchPlanner& p) {
+  nlohmann::json json = p.parameters.is_object() ? p.parameters : nlohmann::json::object();
+  json["kind"] = p.kind;
+  return json.dump();
+}
+
+// One row's values as text, in run_columns() order; "" for none.
+std::vector<std::string> run_values(const EpisodeRecord& r) {
+  auto real = [](double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.9g", v);
+    return std::string(text);
+  };
+  return {
+      r.success() ? "1" : "0", real(r.mean_decision_time), std::to_string(outcome_index(r.outcome)),
+      std::to_string(r.steps), real(r.path_length),        real(r.min_clearance),
+      real(r.episode_return),  real(r.max_decision_time),  std::to_string(r.index)};
+}
+
+std::string column_name(const RunColumn& c) {
+  std::string name = c.name;
+  for (char& ch : name) {
+    if (ch == ' ') ch = '_';
+  }
+  return name;
+}
+
+// ---- reading a run folder as a one-planner bench ---------------------------------------------
+
+[[noreturn]] void bad(const fs::path& file, const std::string& what) {
+  throw InputError(file.string() + ": " + what);
+}
+
+BenchData read_run_as_bench(const fs::path& given) {
+  BenchData bench;
+  bench.dir = fs::absolute(given).lexically_normal();
+  const fs::path file = bench.dir / run_folder::kSummaryFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    bad(file, "missing (neither a run folder nor a bench folder: no summary.json, no bench.json)");
+  }
+  if (fs::file_size(file, ec) > (1u << 20)) bad(file, "larger than 1 MiB");
+  std::ifstream in(file);
+  const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) bad(file, "not a JSON object");
+  const Scenario scenario = load_run_scenario(bench.dir);
+  auto need = [&](const char* key, bool ok) {
+    if (!json.contains(key)) bad(file, std::string(key) + ": missing");
+    if (!ok) bad(file, std::string(key) + ": malformed");
+  };
+  need("episodes", json.contains("episodes") && json["episodes"].is_number_integer() &&
+                       json["episodes"].get<long long>() == scenario.episodes);
+  need("planner", json.contains("planner") && json["planner"].is_string());
+  need("wall_time_s", json.contains("wall_time_s") && json["wall_time_s"].is_number());
+  need("success_ci95", json.contains("success_ci95") && json["success_ci95"].is_array() &&
+                           json["success_ci95"].size() == 2 &&
+                           json["success_ci95"][0].is_number() &&
+                           json["success_ci95"][1].is_number());
+  bench.scenario = scenario.name;
+  bench.scenario_file = json.value("scenario_file", "");
+  bench.seed = scenario.seed;
+  bench.episodes = scenario.episodes;
+  bench.time_limit = scenario.task.max_steps / scenario.task.decision_rate;
+  bench.record = json.value("record", nlohmann::json::object());
+  BenchPlanner p;
+  p.kind = json["planner"].get<std::string>();
+  p.parameters = json.value("planner_config", nlohmann::json::object());
+  p.label = p.parameters.is_object() && p.parameters.contains("label") &&
+                    p.parameters["label"].is_string()
+                ? p.parameters["label"].get<std::string>()
+                : p.kind;
+  p.episodes = scenario.episodes;
+  p.wall_time = json["wall_time_s"].get<double>();
+  p.ci_low = json["success_ci95"][0].get<double>();
+  p.ci_high = json["success_ci95"][1].get<double>();
+  p.run_dir = bench.dir;
+  p.runs = read_episode_records(bench.dir / run_folder::kEpisodesFile, scenario.episodes);
+  for (const EpisodeRecord& r : p.runs) p.successes += r.success();
+  p.success_fraction = static_cast<double>(p.successes) / p.episodes;
+  double decision = 0.0;
+  for (const EpisodeRecord& r : p.runs) decision += r.mean_decision_time;
+  p.mean_decision_time = decision / p.episodes;  // per episode: the decision count is not kept
+  bench.points.push_back({"", "", {p}});
+  return bench;
+}
+
+// ---- SQLite ---------------------------------------------------------------------------------
+
+class Db {
+ public:
+  Db(const fs::path& file, int flags) : file_(file) {
+    if (sqlite3_open_v2(file.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+      const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      db_ = nullptr;
+      throw std::runtime_error(file.string() + ": cannot open: " + message);
+    }
+    sqlite3_busy_timeout(db_, 5000);  // ms: another writer's transaction
+  }
+  ~Db() { sqlite3_close(db_); }
+  Db(const Db&) = delete;
+  Db& operator=(const Db&) = delete;
+
+  void exec(const std::string& sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string message = error ? error : sqlite3_errmsg(db_);
+      sqlite3_free(error);
+      throw std::runtime_error(file_.string() + ": " + message);
+    }
+  }
+  sqlite3* get() { return db_; }
+  const fs::path& file() const { return file_; }
+
+ private:
+  fs::path file_;
+  sqlite3* db_ = nullptr;
+};
+
+class Statement {
+ public:
+  Statement(Db& db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(db.file().string() + ": " + sqlite3_errmsg(db.get()));
+    }
+  }
+  ~Statement() { sqlite3_finalize(s_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& bind(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  Statement& bind(int i, long long v) {
+    sqlite3_bind_int64(s_, i, v);
+    return *this;
+  }
+  Statement& bind_null(int i) {
+    sqlite3_bind_null(s_, i);
+    return *this;
+  }
+  // Steps once; true when a row came back.
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) {
+      throw std::runtime_error(db_.file().string() + ": " + sqlite3_errmsg(db_.get()));
+    }
+    return false;
+  }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  long long integer(int column) { return sqlite3_column_int64(s_, column); }
+  std::string text(int column) {
+    const auto* t = sqlite3_column_text(s_, column);
+    return t ? reinterpret_cast<const char*>(t) : "";
+  }
+
+ private:
+  Db& db_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+// OMPL's tables (as ompl_benchmark_statistics.py creates them), created where missing.
+constexpr char kSchema[] = R"(
+CREATE TABLE IF NOT EXISTS experiments
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512), totaltime REAL, timelimit REAL,
+   memorylimit REAL, runcount INTEGER, version VARCHAR(128), hostname VARCHAR(1024),
+   cpuinfo TEXT, date DATETIME, seed INTEGER, setup TEXT);
+CREATE TABLE IF NOT EXISTS plannerConfigs
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512) NOT NULL, settings TEXT);
+CREATE TABLE IF NOT EXISTS enums
+  (name VARCHAR(512), value INTEGER, description TEXT, PRIMARY KEY (name, value));
+CREATE TABLE IF NOT EXISTS runs
+  (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, plannerid INTEGER,
+   FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE,
+   FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);
+CREATE TABLE IF NOT EXISTS progress
+  (runid INTEGER, time REAL, PRIMARY KEY (runid, time),
+   FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
+)";
+
+std::set<std::string> columns_of(Db& db, const std::string& table) {
+  Statement s(db, "SELECT name FROM pragma_table_info(?)");
+  s.bind(1, table);
+  std::set<std::string> names;
+  while (s.step()) names.insert(s.text(0));
+  return names;
+}
+
+// An existing file must be an SQLite database with OMPL's tables, or one with no tables at all.
+void check_existing(Db& db) {
+  std::set<std::string> tables;
+  try {
+    Statement s(db, "SELECT name FROM sqlite_master WHERE type = 'table'");
+    while (s.step()) tables.insert(s.text(0));
+  } catch (const std::runtime_error& e) {
+    throw InputError(db.file().string() + ": not an SQLite database (" + sqlite3_errmsg(db.get()) +
+                     "); quadplan db appends only to OMPL's");
+  }
+  if (tables.empty()) return;
+  const std::map<std::string, std::vector<std::string>> needed = {
+      {"experiments",
+       {"id", "name", "totaltime", "timelimit", "memorylimit", "runcount", "version", "hostname",
+        "cpuinfo", "date", "seed", "setup"}},
+      {"plannerConfigs", {"id", "name", "settings"}},
+      {"runs", {"id", "experimentid", "plannerid"}}};
+  for (const auto& [table, columns] : needed) {
+    if (!tables.count(table)) {
+      throw InputError(db.file().string() + ": not OMPL's benchmark database (no table " + table +
+                       "); refusing to add to it");
+    }
+    const std::set<std::string> have = columns_of(db, table);
+    for (const std::string& c : columns) {
+      if (!have.count(c)) {
+        throw InputError(db.file().string() + ": not OMPL's benchmark database (table " + table +
+                         " has no column " + c + "); refusing to add to it");
+      }
+    }
+  }
+}
+
+// Adds one experiment; false when the database holds it already (same name, date, host and
+// setup): appending a folder twice does not count its episodes twice.
+bool insert_experiment(Db& db, const BenchData& bench, const BenchPointData& point) {
+  const std::string name = experiment_name(bench, point);
+  const std::string date = record_text(bench, "date", "");
+  const std::string host = record_text(bench, "hostname", "unknown");
+  const std::string setup = file_text(point.planners.front().run_dir / run_folder::kScenarioFile);
+  {
+    Statement seen(db,
+                   "SELECT COUNT(*) FROM experiments WHERE name = ? AND date IS ? AND hostname = "
+                   "? AND setup = ?");
+    seen.bind(1, name).bind(3, host).bind(4, setup);
+    if (date.empty()) {
+      seen.bind_null(2);
+    } else {
+      seen.bind(2, date);
+    }
+    seen.step();
+    if (seen.integer(0) > 0) return false;
+  }
+  Statement e(db,
+              "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, "
+              "version, hostname, cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+  e.bind(1, name).bind(2, total_time(point)).bind(3, bench.time_limit).bind(4, 0.0);
+  e.bind(5, static_cast<long long>(point.planners.front().episodes)).bind(6, version_of(bench));
+  e.bind(7, host).bind(8, cpuinfo_of(bench));
+  if (date.empty()) {
+    e.bind_null(9);
+  } else {
+    e.bind(9, date);
+  }
+  e.bind(10, bench.seed).bind(11, setup);
+  e.step();
+  const long long experiment = sqlite3_last_insert_rowid(db.get());
+
+  std::string columns, marks;
+  for (const RunColumn& c : run_columns()) {
+    columns += ", \"" + column_name(c) + "\"";
+    marks += ",?";
+  }
+  Statement run(
+      db, "INSERT INTO runs (experimentid, plannerid" + columns + ") VALUES (?,?" + marks + ")");
+  for (const BenchPlanner& p : point.planners) {
+    const std::string settings = settings_text(p);
+    long long planner = 0;
+    Statement find(db, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
+    find.bind(1, p.label).bind(2, settings);
+    if (find.step()) {
+      planner = find.integer(0);
+    } else {
+      Statement add(db, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
+      add.bind(1, p.label).bind(2, settings);
+      add.step();
+      planner = sqlite3_last_insert_rowid(db.get());
+    }
+    for (const EpisodeRecord& r : p.runs) {
+      run.reset();
+      run.bind(1, experiment).bind(2, planner);
+      const std::vector<std::string> values = run_values(r);
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        const std::string type = run_columns()[i].type;
+        const int at = static_cast<int>(i) + 3;
+        if (type == "REAL") {
+          run.bind(at, std::stod(values[i]));
+        } else {
+          run.bind(at, std::stoll(values[i]));
+        }
+      }
+      run.step();
+    }
+  }
+  return true;
+}
+
+void write_db(Db& db, const std::vector<BenchData>& inputs, int& added, int& skipped) {
+  db.exec("PRAGMA foreign_keys = ON; BEGIN IMMEDIATE");
+  try {
+    db.exec(kSchema);
+    // A database from OMPL's script lacks quadplan's run columns: added as the script does.
+    const std::set<std::string> have = columns_of(db, "runs");
+    for (const RunColumn& c : run_columns()) {
+      if (!have.count(column_name(c))) {
+        db.exec("ALTER TABLE runs ADD COLUMN \"" + column_name(c) + "\" " + c.type);
+      }
+    }
+    Statement e(db, "INSERT OR IGNORE INTO enums (name, value, description) VALUES (?, ?, ?)");
+    for (int i = 0; i < 4; ++i) {
+      e.reset();
+      e.bind(1, std::string("outcome")).bind(2, static_cast<long long>(i));
+      e.bind(3, std::string(kOutcomes[i]));
+      e.step();
+    }
+    for (const BenchData& bench : inputs) {
+      for (const BenchPointData& point : bench.points) {
+        (insert_experiment(db, bench, point) ? added : skipped) += 1;
+      }
+    }
+    db.exec("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+}  // namespace
+
+const std::vector<RunColumn>& run_columns() {
+  static const std::vector<RunColumn> columns = {
+      {"solved", "BOOLEAN"},   {"time", "REAL"},
+      {"outcome", "INTEGER"},  {"steps", "INTEGER"},
+      {"path length", "REAL"}, {"min clearance", "REAL"},
+      {"return", "REAL"},      {"max decision time", "REAL"},
+      {"episode", "INTEGER"}};
+  return columns;
+}
+
+BenchData read_results_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(dir.string() + ": no such folder (a quadplan run or bench folder)");
+  }
+  return is_bench_folder(dir) ? read_bench(dir) : read_run_as_bench(dir);
+}
+
+std::string ompl_log(const BenchData& bench, const BenchPointData& point) {
+  std::ostringstream log;
+  log.precision(9);
+  log << "quadplan version " << token(version_of(bench)) << '\n'
+      << "Experiment " << token(experiment_name(bench, point)) << '\n';
+  // The swept value, when a number, as an experiment property.
+  char* end = nullptr;
+  const double value = std::strtod(point.value.c_str(), &end);
+  if (!point.value.empty() && *end == '\0' && std::isfinite(value)) {
+    log << "1 experiment properties\n" << token(bench.sweep_key) << " REAL=" << value << '\n';
+  }
+  log << "Running on " << token(record_text(bench, "hostname", "unknown")) << '\n'
+      << "Starting at " << token(record_text(bench, "date", "unknown")) << '\n'
+      << "<<<|\n"
+      << file_text(point.planners.front().run_dir / run_folder::kScenarioFile);
+  if (log.str().back() != '\n') log << '\n';
+  log << "|>>>\n<<<|\n"
+      << cpuinfo_of(bench) << "\n|>>>\n"
+      << bench.seed << " is the random seed\n"
+      << bench.time_limit << " seconds per run\n"
+      << 0.0 << " MB per run\n"
+      << point.planners.front().episodes << " runs per planner\n"
+      << total_time(point) << " seconds spent to collect the data\n"
+      << "1 enum type\noutcome";
+  for (const char* o : kOutcomes) log << '|' << o;
+  log << '\n' << point.planners.size() << " planners\n";
+  for (const BenchPlanner& p : point.planners) {
+    const auto settings = settings_of(p);
+    log << token(p.label) << '\n' << settings.size() << " common properties\n";
+    for (const auto& [name, value] : settings) log << name << " = " << token(value) << '\n';
+    log << run_columns().size() << " properties for each run\n";
+    for (const RunColumn& c : run_columns()) log << c.name << ' ' << c.type << '\n';
+    log << p.runs.size() << " runs\n";
+    for (const EpisodeRecord& r : p.runs) {
+      for (const std::string& v : run_values(r)) log << v << "; ";
+      log << '\n';
+    }
+    log << ".\n";
+  }
+  return log.str();
+}
+
+CLI::App* add_db_command(CLI::App& app, DbArgs& args) {
+  CLI::App* db = app.add_subcommand(
+      "db",
+      "write or append run and bench folders to an SQLite database in OMPL's benchmark "
+      "schema (Planner Arena)");
+  db->add_option("--out", args.out, "the database file (created, or appended to)")->required();
+  db->add_option("dirs", args.dirs, "run or bench folders")->required();
+  return db;
+}
+
+CLI::App* add_export_command(CLI::App& app, ExportArgs& args) {
+  CLI::App* e = app.add_subcommand("export", "a bench in another tool's format");
+  e->add_option("bench", args.bench, "the bench folder")->required();
+  e->add_flag("--ompl-log", args.ompl_log,
+              "OMPL's benchmark log format, one file per experiment (the only format so far)")
+      ->required();
+  e->add_option("--out", args.out, "output folder (default out/<scenario name>-ompl-log)");
+  e->add_flag("--force", args.force, "replace a non-empty output folder that quadplan wrote");
+  return e;
+}
+
+int command_db(const DbArgs& args) {
+  std::vector<BenchData> inputs;
+  for (const std::string& dir : args.dirs) inputs.push_back(read_results_folder(dir));
+  const fs::path file = fs::absolute(args.out).lexically_normal();
+  std::error_code ec;
+  int added = 0, skipped = 0;
+  const fs::file_status status = fs::symlink_status(file, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_regular_file(status)) {
+      throw InputError(args.out +
+                       ": not a regular file (a database file is created or appended to)");
+    }
+    Db db(file, SQLITE_OPEN_READWRITE);
+    check_existing(db);
+    write_db(db, inputs, added, skipped);
+  } else {
+    if (!fs::is_directory(file.parent_path(), ec)) {
+      throw InputError(args.out + ": its folder does not exist");
+    }
+    // A new database is built beside it and renamed: whole or not at all.
+    std::string hidden = ".";
+    hidden += file.filename().string();
+    const fs::path temp = file.parent_path() / (hidden + ".partial");
+    fs::remove(temp, ec);
+    RemovedOnSignal cleanup(temp);
+    try {
+      {
+        Db db(temp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+        write_db(db, inputs, added, skipped);
+      }
+      if (fs::exists(fs::symlink_status(file, ec))) {
+        throw std::runtime_error(args.out + ": was created by someone else meanwhile");
+      }
+      fs::rename(temp, file);
+    } catch (...) {
+      fs::remove(temp, ec);
+      throw;
+    }
+  }
+  std::cout << "added " << added << " experiment" << (added == 1 ? "" : "s") << " to "
+            << display_path(file);
+  if (skipped > 0) std::cout << " (" << skipped << " already there, skipped)";
+  std::cout << '\n';
+  return 0;
+}
+
+int command_export(const ExportArgs& args) {
+  const BenchData bench = read_results_folder(args.bench);
+  OutputFolder out(
+      args.out.empty() ? fs::path("out") / (bench.scenario + "-ompl-log") : fs::path(args.out),
+      args.force);
+  std::vector<std::string> names;
+  for (const BenchPointData& point : bench.points) {
+    const std::string name = (point.folder.empty() ? bench.scenario : point.folder) + ".log";
+    write_file(out.staging() / name, ompl_log(bench, point));
+    names.push_back(name);
+  }
+  out.commit();
+  std::cout << "wrote";
+  for (const std::string& n : names) std::cout << ' ' << n;
+  std::cout << " in " << display_path(out.path()) << "/\n";
+  return 0;
+}
+
+}  // namespace quadplan
