@@ -5,8 +5,11 @@ add_library(quadplan_render
   shader.cpp
   camera.cpp
   scene_renderer.cpp
+  text_overlay.cpp
   png_writer.cpp
   video_writer.cpp)
 # OSMesa linked directly and never libGL ahead of it (shared notes, pitfall 2).
-target_link_libraries(quadplan_render PUBLIC quadplan_world PRIVATE PkgConfig::OSMESA PNG::PNG)
+find_package(Freetype REQUIRED)  # labels on frames (libfreetype-dev, fonts-dejavu-core)
+target_link_libraries(quadplan_render PUBLIC quadplan_world PRIVATE PkgConfig::OSMESA PNG::PNG
+  Freetype::Freetype)
 target_compile_definitions(quadplan_render PRIVATE GL_GLEXT_PROTOTYPES)

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "world/world_config.hpp"
@@ -31,6 +32,15 @@ struct Scene {
   double vehicle_radius = 0.3;                                 // m
   // m; > 0 draws a translucent sphere of this radius round the vehicle (its safety distance).
   double halo_radius = 0.0;
+  // Text drawn over the finished frame (render/text_overlay.hpp); none by default.
+  struct Label {
+    std::string text;  // ASCII; other bytes are drawn as '?'
+    int x = 0, y = 0;  // px: top-left corner of the text, from the image's top-left
+    Eigen::Vector3f color{0.05f, 0.05f, 0.05f};
+    bool swatch = false;  // a square of swatch_color before the text (a legend's entry)
+    Eigen::Vector3f swatch_color{0.0f, 0.0f, 0.0f};
+  };
+  std::vector<Label> labels;
 };
 
 // RGB, 8 bits per channel, rows top-down as PNG and ffmpeg take them.

@@ -12,6 +12,7 @@
 #include "render/gl_context.hpp"
 #include "render/meshes.hpp"
 #include "render/shader.hpp"
+#include "render/text_overlay.hpp"
 
 namespace quadplan::render {
 namespace {
@@ -97,6 +98,7 @@ struct SceneRenderer::Gl {
   std::vector<std::uint32_t> indices;
   // This frame's spheres: x y z radius r g b a each; translucent ones apart, drawn last.
   std::vector<float> spheres, translucent;
+  std::unique_ptr<TextOverlay> text;  // made at the first frame with labels
 
   static Uniforms uniforms(GLuint program) {
     Uniforms u;
@@ -401,6 +403,13 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
     glBindVertexArray(gl.flat_vao);  // the core profile draws with some array bound
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }
+  // Labels at the output's size, over the filtered frame: text stays sharp at any supersample.
+  if (!scene.labels.empty()) {
+    if (!gl.text) gl.text = std::make_unique<TextOverlay>(params_.text);
+    glBindFramebuffer(GL_FRAMEBUFFER, gl.output.fbo);
+    glViewport(0, 0, ow, oh);
+    gl.text->draw(scene.labels, ow, oh, s != 1);
+  }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.output.fbo);
   Image image;
   image.width = ow;
@@ -417,6 +426,11 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
     }
   }
   return image;
+}
+
+const TextOverlay& SceneRenderer::text() {
+  if (!gl_->text) gl_->text = std::make_unique<TextOverlay>(params_.text);
+  return *gl_->text;
 }
 
 }  // namespace quadplan::render

@@ -5,6 +5,7 @@
 
 #include "render/camera.hpp"
 #include "render/scene.hpp"
+#include "render/text_overlay.hpp"
 
 namespace quadplan::render {
 
@@ -19,6 +20,7 @@ struct RenderParams {
   double grid_spacing = 1.0;   // m, between ground-grid lines
   double start_radius = 0.15;  // m, of the start marker
   float halo_alpha = 0.22f;    // opacity of the safety-distance halo
+  TextParams text;             // the labels' font size and boxes
 };
 
 class SceneRenderer {
@@ -35,6 +37,8 @@ class SceneRenderer {
   Image render(const Scene& scene, const CameraTarget& target = {});
   Image render(const Scene& scene, const Camera& camera);
   const RenderParams& params() const { return params_; }
+  // The labels' measures, for laying them out (loads the font on first use).
+  const TextOverlay& text();
 
  private:
   struct Gl;

@@ -161,7 +161,38 @@ unsigned int link(const std::string& vertex_source, const std::string& fragment_
   return program;
 }
 
+// Text and its boxes in output pixels from the top-left; `u_top_first`: the framebuffer's row 0
+// is the image's top row (after the box filter's flip). Glyphs are coverage in the atlas's red
+// channel; boxes sample its solid corner.
+const char* const kTextVertex = R"(#version 330 core
+layout(location = 0) in vec2 a_pixel;
+layout(location = 1) in vec2 a_uv;
+layout(location = 2) in vec4 a_color;
+uniform vec2 u_size;
+uniform int u_top_first;
+out vec2 v_uv;
+out vec4 v_color;
+void main() {
+  v_uv = a_uv;
+  v_color = a_color;
+  float y = a_pixel.y / u_size.y * 2.0 - 1.0;
+  gl_Position = vec4(a_pixel.x / u_size.x * 2.0 - 1.0, u_top_first == 1 ? y : -y, 0.0, 1.0);
+}
+)";
+
+const char* const kTextFragment = R"(#version 330 core
+in vec2 v_uv;
+in vec4 v_color;
+uniform sampler2D u_atlas;
+out vec4 frag_color;
+void main() { frag_color = vec4(v_color.rgb, v_color.a * texture(u_atlas, v_uv).r); }
+)";
+
 }  // namespace
+
+unsigned int build_text_program() {
+  return link(kTextVertex, kTextFragment);
+}
 
 unsigned int build_phong_program() {
   return link(kMeshVertex, std::string("#version 330 core\n") + kLighting + kMeshFragment);

@@ -13,5 +13,7 @@ unsigned int build_phong_program();
 unsigned int build_sphere_program();
 // Samples texture unit 0 (uniform u_source), u_height: the output's rows.
 unsigned int build_downsample_program();
+// Text from a glyph atlas (render/text_overlay.hpp): uniforms u_atlas, u_size, u_top_first.
+unsigned int build_text_program();
 
 }  // namespace quadplan::render

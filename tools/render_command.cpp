@@ -34,6 +34,7 @@ struct Frame {
   Eigen::Vector3d position, velocity;
   std::vector<Eigen::Vector3d> obstacles;
   int decision = 0;
+  double time = 0.0;  // s
 };
 
 Frame decision_frame(const EpisodeResult& e, int k) {
@@ -41,7 +42,8 @@ Frame decision_frame(const EpisodeResult& e, int k) {
   return {e.trajectory[k].position,
           e.trajectory[k].velocity,
           {e.obstacle_centers.begin() + k * n, e.obstacle_centers.begin() + (k + 1) * n},
-          k};
+          k,
+          e.trajectory[k].time};
 }
 
 std::vector<Frame> decision_frames(const EpisodeResult& e) {
@@ -61,8 +63,13 @@ std::vector<Frame> physics_frames(const Scenario& s, const EpisodeResult& e) {
   std::vector<Frame> frames;
   frames.reserve(static_cast<std::size_t>(e.steps) * env.physics_steps_per_decision() + 1);
   int decision = 0;
-  auto keep = [&frames, &decision](const World& world) {
-    Frame f{world.vehicle().position, world.vehicle().velocity, {}, decision};
+  const double physics_dt = 1.0 / s.world.physics_rate;
+  auto keep = [&frames, &decision, physics_dt](const World& world) {
+    Frame f{world.vehicle().position,
+            world.vehicle().velocity,
+            {},
+            decision,
+            static_cast<double>(frames.size()) * physics_dt};
     f.obstacles.reserve(world.obstacles().size());
     for (const Obstacle& o : world.obstacles()) f.obstacles.push_back(o.center);
     frames.push_back(std::move(f));
@@ -130,8 +137,14 @@ void render_episode(const Scenario& s, const EpisodeResult& e, const fs::path& d
     const double phase = count > 1 ? static_cast<double>(i) / (count - 1) : 0.0;
     return render::CameraTarget{phase, frames[i].position, frames[i].velocity};
   };
+  const int line = how.label == "none" ? 0 : renderer.text().line_height();
   auto draw = [&](int i) {
-    return renderer.render(frame_scene(s, e, frames[i], how.halo), target(i));
+    render::Scene scene = frame_scene(s, e, frames[i], how.halo);
+    if (how.label != "none") {
+      scene.labels = frame_labels(s, e, frames[i].decision, frames[i].time, i == count - 1,
+                                  how.label, line, how.params.height);
+    }
+    return renderer.render(scene, target(i));
   };
   fs::create_directory(dir);  // inside a temporary folder: never recreate one a signal removed
   const std::string stem = episode_stem(e.index);
@@ -162,6 +175,65 @@ void render_run(const fs::path& dir, const Scenario& scenario,
                    [&](int done, int) { progress.update(before + done, total); });
     before += static_cast<int>(episodes[i].trajectory.size()) + 1;
   }
+}
+
+std::vector<render::Scene::Label> frame_labels(const Scenario& s, const EpisodeResult& e,
+                                               int decision, double time_s, bool last,
+                                               const std::string& mode, int line,
+                                               int image_height) {
+  std::vector<render::Scene::Label> labels;
+  if (mode == "none") return labels;
+  const std::string planner = planner_label(s.planner);
+  char text[160];
+  std::snprintf(text, sizeof text, "%s | %s | episode %d, seed %llu", s.name.c_str(),
+                planner.c_str(), e.index, static_cast<unsigned long long>(e.seed));
+  const int margin = 8;  // px
+  labels.push_back({text, margin, margin});
+  std::snprintf(text, sizeof text, "t = %.1f s", time_s);
+  std::string status = text;
+  if (mode == "full") {
+    // The clearance at the end of the step that led here (none yet at the start).
+    const int k = std::clamp(decision, 0, static_cast<int>(e.trajectory.size()) - 1);
+    std::snprintf(text, sizeof text, "   speed %.2f m/s", e.trajectory[k].velocity.norm());
+    status += text;
+    if (k > 0) {
+      std::snprintf(text, sizeof text, "   clearance %.2f m", e.trajectory[k - 1].clearance);
+      status += text;
+    }
+  }
+  labels.push_back({status, margin, margin + line + 6});
+  if (last) {
+    const double end = e.trajectory.back().time;
+    const char* what = e.outcome == Outcome::kReached       ? "reached the goal"
+                       : e.outcome == Outcome::kCollision   ? "collision"
+                       : e.outcome == Outcome::kOutOfBounds ? "out of bounds"
+                       : e.outcome == Outcome::kTimeLimit   ? "time limit"
+                                                            : "running";
+    std::snprintf(text, sizeof text, "%s at t = %.1f s", what, end);
+    render::Scene::Label outcome{text, margin, image_height - margin - line};
+    if (e.outcome != Outcome::kReached) outcome.color = {0.8f, 0.05f, 0.05f};
+    labels.push_back(outcome);
+  }
+  return labels;
+}
+
+std::vector<render::Scene::Label> overlay_legend(const std::vector<EpisodeResult>& episodes,
+                                                 int line) {
+  std::vector<render::Scene::Label> labels;
+  const int margin = 8, shown = std::min<int>(20, static_cast<int>(episodes.size()));
+  for (int i = 0; i < shown; ++i) {
+    const EpisodeResult& e = episodes[i];
+    render::Scene::Label l{"episode " + std::to_string(e.index) + ": " + outcome_name(e.outcome),
+                           margin, margin + i * (line + 6)};
+    l.swatch = true;
+    l.swatch_color = kPalette[i % std::size(kPalette)];
+    labels.push_back(l);
+  }
+  if (static_cast<int>(episodes.size()) > shown) {
+    labels.push_back({"... and " + std::to_string(episodes.size() - shown) + " more", margin,
+                      margin + shown * (line + 6)});
+  }
+  return labels;
 }
 
 render::Scene overlay_scene(const Scenario& s, const std::vector<EpisodeResult>& episodes) {
@@ -231,6 +303,10 @@ CLI::App* add_render_command(CLI::App& app, RenderArgs& args) {
   cmd->add_option("--frames", args.frames, "a frame at every decision or every physics step")
       ->check(CLI::IsMember({"decision", "physics"}));
   cmd->add_flag("--halo", args.halo, "a translucent safety-distance sphere round the vehicle");
+  cmd->add_option("--label", args.label,
+                  "text on the frames: none, minimal (scenario, planner, episode, seed, time, "
+                  "outcome; a legend with --overlay) or full (also speed and clearance)")
+      ->check(CLI::IsMember({"none", "minimal", "full"}));
   cmd->add_flag("--quiet", args.quiet, "no progress bar");
   cmd->add_flag("--force", args.force, "replace a non-empty output folder quadplan wrote");
   cmd->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
@@ -270,6 +346,7 @@ int command_render(const RenderArgs& args) {
   how.fps = args.fps;
   how.physics_frames = args.frames == "physics";
   how.halo = args.halo;
+  how.label = args.label;
   // Like a run folder: claimed now, filled in its temporary sibling, moved into place at the end.
   OutputFolder out(
       args.out.empty() ? fs::path("out") / (scenario.name + "-render") : fs::path(args.out),
@@ -283,8 +360,9 @@ int command_render(const RenderArgs& args) {
       episodes = run_episodes(scenario, options);
     }
     render::SceneRenderer renderer(how.params);
-    render::write_png(out.staging() / "overlay.png",
-                      renderer.render(overlay_scene(scenario, episodes)));
+    render::Scene scene = overlay_scene(scenario, episodes);
+    if (how.label != "none") scene.labels = overlay_legend(episodes, renderer.text().line_height());
+    render::write_png(out.staging() / "overlay.png", renderer.render(scene));
     out.commit();
     std::cout << "image in " << display_path(out.path() / "overlay.png") << " (" << episodes.size()
               << " episodes)\n";

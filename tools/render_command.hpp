@@ -30,6 +30,7 @@ struct RenderArgs {
   int supersample = 2;              // 1 or 2: anti-aliasing, at 4x the drawing cost
   std::string frames = "decision";  // a frame per decision, or per physics step
   bool halo = false;                // the safety-distance halo round the vehicle
+  std::string label = "minimal";    // text on the frames: none, minimal or full
   bool quiet = false;               // no progress bar
   bool force = false;               // replace a non-empty output folder that quadplan wrote
   std::vector<std::string> sets;
@@ -42,7 +43,17 @@ struct EpisodeVideo {
   double fps = 0.0;             // frames/s; 0: real time (decision or physics rate)
   bool physics_frames = false;  // a frame at every physics step instead of every decision
   bool halo = false;            // a translucent sphere of safety distance round the vehicle
+  // Text on the frames: none; minimal (scenario, planner, episode and seed, the time, and the
+  // outcome on the last frame); full (minimal, and the speed and clearance on every frame).
+  std::string label = "minimal";
 };
+
+// The labels (EpisodeVideo::label's `mode`) of the frame at `decision` and `time_s` (s); the last
+// frame shows the outcome too. `line_height` and `image_height` in px lay them out.
+std::vector<render::Scene::Label> frame_labels(const Scenario& scenario, const EpisodeResult& e,
+                                               int decision, double time_s, bool last,
+                                               const std::string& mode, int line_height,
+                                               int image_height);
 
 // The scene at decision `k` of a recorded episode: obstacles where they were then, the path up to
 // there, the vehicle at that decision.
@@ -64,6 +75,10 @@ void render_run(const std::filesystem::path& dir, const Scenario& scenario,
 // are those of the first episode at its start (the same in every episode of a layout with only
 // static placed spheres, such as scenarios/fan.yaml).
 render::Scene overlay_scene(const Scenario& scenario, const std::vector<EpisodeResult>& episodes);
+// overlay_scene's legend: a colour swatch per episode with its outcome (the first 20, then a
+// count of the rest), `line_height` px apart.
+std::vector<render::Scene::Label> overlay_legend(const std::vector<EpisodeResult>& episodes,
+                                                 int line_height);
 
 // Registers the `render` subcommand, filling `args` when parsed.
 CLI::App* add_render_command(CLI::App& app, RenderArgs& args);

@@ -14,8 +14,9 @@ class RenderTest(unittest.TestCase):
         path, episode = support.data("tiny.yaml"), 1
         out = os.path.join(support.scratch(), "render")
         greedy = {"planner": {"kind": "greedy"}}  # tiny.yaml's own planner only hovers
+        # Env.render() draws no labels.
         support.quadplan("render", path, "--episode", str(episode), "--quiet", "--out", out,
-                         "--set", "planner={kind: greedy}")
+                         "--set", "planner={kind: greedy}", "--label", "none")
         still = support.read_png(os.path.join(out, f"episode-{episode}.png"))
 
         env = quadplan.Env(path, overrides=greedy, render_mode="rgb_array")

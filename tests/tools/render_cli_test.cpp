@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "render/scene_renderer.hpp"
+#include "tests/tools/image_check.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/render_command.hpp"
 #include "tools/run_folder.hpp"
@@ -401,3 +403,49 @@ TEST(OverlaySceneTest, EachPathIsDrawnInItsOwnColour) {
 
 }  // namespace
 }  // namespace quadplan
+
+// The labels: text where the header and the outcome go, more of it with --label full, and
+// with --label none the frame as it was; the rest of the frame is the same in all three.
+TEST_F(RenderCliTest, LabelsNameTheEpisodeAndNoneLeavesTheFrameBare) {
+  const fs::path run = tiny_run();
+  std::map<std::string, testing::PngInfo> still;
+  for (const std::string mode : {"none", "minimal", "full"}) {
+    const auto r = quadplan("render --from " + run.string() + " --episode 0 --quiet --label " +
+                            mode + " --out " + out(mode));
+    ASSERT_EQ(r.status, 0) << r.out;
+    still[mode] = testing::read_png_info(dir_ / mode / "episode-0.png");
+    ASSERT_TRUE(still[mode].ok) << mode;
+  }
+  const auto dark = [](const testing::PngInfo& png, int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::uint8_t* p = &png.rgba[(static_cast<std::size_t>(y) * png.width + x) * 4];
+        n += p[0] + p[1] + p[2] < 3 * 90;
+      }
+    }
+    return n;
+  };
+  const int h = still["none"].height;
+  // Header (scenario, planner, episode, seed; then the time), and the outcome at the bottom.
+  EXPECT_GT(dark(still["minimal"], 5, 5, 400, 30), dark(still["none"], 5, 5, 400, 30) + 50);
+  EXPECT_GT(dark(still["minimal"], 5, h - 30, 300, h - 3),
+            dark(still["none"], 5, h - 30, 300, h - 3) + 30);
+  // full adds the speed and the clearance to the time's line.
+  EXPECT_GT(dark(still["full"], 90, 28, 400, 52), dark(still["minimal"], 90, 28, 400, 52) + 30);
+  // The right half of the frame is untouched by any of them.
+  int changed = 0;
+  for (std::size_t i = 0; i < still["none"].rgba.size(); i += 4) {
+    const int x = static_cast<int>(i / 4) % still["none"].width;
+    if (x < 420) continue;
+    changed += still["none"].rgba[i] != still["full"].rgba[i] ||
+               still["none"].rgba[i + 1] != still["minimal"].rgba[i + 1];
+  }
+  EXPECT_EQ(changed, 0);
+  // --overlay's legend: one swatch per episode.
+  const auto r =
+      quadplan("render --from " + run.string() + " --overlay --quiet --out " + out("overlay"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto overlay = testing::read_png_info(dir_ / "overlay" / "overlay.png");
+  EXPECT_GT(dark(overlay, 5, 5, 250, 60), 50) << "the legend's text";
+}
