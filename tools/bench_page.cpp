@@ -1,5 +1,6 @@
 #include "tools/bench_page.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <sstream>
 
@@ -173,15 +174,24 @@ std::string bench_page_html(const BenchData& bench, const std::vector<BenchStill
   return h.str();
 }
 
-std::vector<std::string> write_bench_report(const fs::path& dir, bool plots) {
+std::vector<std::string> write_bench_report(const fs::path& dir, bool plots,
+                                            BenchReportTimes* seconds) {
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
   const BenchData bench = read_bench(dir);
   std::vector<std::string> written;
   std::vector<BenchStill> stills;
   if (plots) {
+    auto begin = Clock::now();
     written = write_bench_plots(bench);
+    if (seconds) seconds->plots_s = since(begin);
+    begin = Clock::now();
     std::error_code ec;
     fs::remove_all(bench.dir / kStillsFolder, ec);  // quadplan's own: redrawn whole
     stills = render_bench_stills(bench);
+    if (seconds) seconds->stills_s = since(begin);
     written.push_back(kStillsFolder);
   }
   // Whole or not at all: a hidden sibling renamed over the old page.

@@ -36,6 +36,11 @@ std::string html_escaped(const std::string& text);
 // Reads the bench in `dir` and (re)writes its plots (when `plots`: write_bench_plots and
 // render_bench_stills) and index.html, each file whole. Returns the files written, relative to
 // `dir`. Throws InputError for a bad bench folder, std::runtime_error when a tool fails.
-std::vector<std::string> write_bench_report(const std::filesystem::path& dir, bool plots);
+// `seconds`, when given, gets the time spent on the plots and on the stills.
+struct BenchReportTimes {
+  double plots_s = 0.0, stills_s = 0.0;
+};
+std::vector<std::string> write_bench_report(const std::filesystem::path& dir, bool plots,
+                                            BenchReportTimes* seconds = nullptr);
 
 }  // namespace quadplan

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -94,13 +95,15 @@ int plot_bench(const fs::path& dir) {
                      ": quadplan plot adds its files only to a bench folder exactly as quadplan "
                      "wrote it (its .quadplan-output lists something else)");
   }
-  const std::vector<std::string> written = write_bench_report(dir, true);
+  BenchReportTimes times;
+  const std::vector<std::string> written = write_bench_report(dir, true, &times);
   update_output_marker(dir);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   std::cout << "wrote";
   for (const std::string& name : written) std::cout << ' ' << name;
-  std::printf(" in %s/ (%.2f s)\n", display_path(dir).c_str(), wall);
+  std::printf(" in %s/ (%.2f s: plots %.2f s, stills %.2f s)\n", display_path(dir).c_str(), wall,
+              times.plots_s, times.stills_s);
   return 0;
 }
 
