@@ -138,7 +138,8 @@ std::string bench_page_html(const BenchData& bench, const std::vector<BenchStill
     << html_escaped(title) << "</title>\n<style>\n"
     << "body { font-family: sans-serif; margin: 1em 2em; }\n"
     << "table { border-collapse: collapse; margin: 0.5em 0 1.5em; }\n"
-    << "th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; }\n"
+    << "th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; "
+       "white-space: nowrap; }\n"
     << "th { background: #eee; } td:first-child, td:nth-child(2) { text-align: left; }\n"
     << "figure { display: inline-block; margin: 0.5em; vertical-align: top; }\n"
     << "img { max-width: 100%; height: auto; border: 1px solid #ddd; }\n"
@@ -146,17 +147,17 @@ std::string bench_page_html(const BenchData& bench, const std::vector<BenchStill
     << " episodes per planner from " << html_escaped(bench.scenario_file) << ", seed " << bench.seed
     << ": every planner flies the same episodes. "
     << "Files: <a href=\"table.md\">table.md</a>, <a href=\"bench.json\">bench.json</a>.</p>\n";
-  for (const BenchPointData& point : bench.points) {
-    if (!point.folder.empty()) h << "<h2>" << html_escaped(point.folder) << "</h2>\n";
-    h << planner_table_html(point);
-  }
   const std::string plots =
       plot_html(bench, kSuccessPlot,
                 bench.sweep_key.empty()
                     ? "Success fraction with its Wilson 95% interval"
                     : "Success fraction against " + bench.sweep_key + " with Wilson 95% bands") +
       plot_html(bench, kDecisionTimePlot, "Mean decision time per episode (log scale)");
-  if (!plots.empty()) h << "<h2>Plots</h2>\n" << plots;
+  h << plots;
+  for (const BenchPointData& point : bench.points) {
+    if (!point.folder.empty()) h << "<h2>" << html_escaped(point.folder) << "</h2>\n";
+    h << planner_table_html(point);
+  }
   if (!stills.empty()) {
     h << "<h2>Stills</h2>\n<p>Episode 0 of each planner, and its first failure if it has "
          "one.</p>\n";

@@ -2,6 +2,8 @@
 // and a real browser (headless Chromium) that shows its plots.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -39,7 +41,7 @@ class BenchPage : public quadplan::testing::TempDirTest {};
 TEST_F(BenchPage, LinksOnlyToFilesInTheFolderAndRunsNoScript) {
   const fs::path out = dir_ / "sweep";
   const auto r = quadplan("bench " + data("tiny-bench.yaml") +
-                          " --quiet --plot --episodes 2 --sweep 'task.max_steps=5,[10]' --out " +
+                          " --quiet --plot --episodes 2 --sweep 'world.obstacles.speed=[0.2,0.5],1' --out " +
                           out.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string page = text_of(out / "index.html");
@@ -57,7 +59,7 @@ TEST_F(BenchPage, LinksOnlyToFilesInTheFolderAndRunsNoScript) {
   }
   EXPECT_GE(images, 2 + 2 * 3) << "two plots and a still per planner and value";
   EXPECT_GT(links, images);
-  EXPECT_NE(page.find("task.max_steps=[10]"), std::string::npos);
+  EXPECT_NE(page.find("world.obstacles.speed=[0.2,0.5]"), std::string::npos);
 }
 
 TEST_F(BenchPage, ChromiumShowsThePlots) {
@@ -69,7 +71,7 @@ TEST_F(BenchPage, ChromiumShowsThePlots) {
   // the plots (900 px) show unscaled.
   const std::string browser = "chromium --headless --no-sandbox --disable-gpu --user-data-dir=" +
                               (dir_ / "profile").string() + " --screenshot=" + shot.string() +
-                              " --window-size=1000,1600 --hide-scrollbars file://" +
+                              " --window-size=1000,2600 --hide-scrollbars file://" +
                               (out / "index.html").string() + " 2>&1";
   r = run_command("timeout 60 " + browser);
   if (!fs::exists(shot)) {
@@ -79,12 +81,21 @@ TEST_F(BenchPage, ChromiumShowsThePlots) {
   const auto png = read_png_info(shot);
   ASSERT_TRUE(png.ok);
   EXPECT_EQ(png.width, 1000);
-  EXPECT_EQ(png.height, 1600);
-  // The decision-time plot's boxes and the success plot's whiskers are drawn in gnuplot's
-  // colours, which nothing else on the page uses: they show only if the images loaded.
-  const int plot_pixels = png.count(0x94, 0x00, 0xd3, 30) + png.count(0x00, 0x9e, 0x73, 30) +
-                          png.count(0x56, 0xb4, 0xe9, 30);
-  EXPECT_GT(plot_pixels, 500) << "the plots did not load: " << shot;
+  EXPECT_EQ(png.height, 2600);
+  // Loaded plots show their frames, lines of dark pixels far longer than any text or table
+  // border (#bbb); loaded stills show their sky's blue-white, used nowhere else on the page.
+  int longest = 0, sky = 0;
+  for (int y = 0; y < png.height; ++y) {
+    int run = 0;
+    for (int x = 0; x < png.width; ++x) {
+      const std::uint8_t* p = &png.rgba[(static_cast<std::size_t>(y) * png.width + x) * 4];
+      run = p[0] + p[1] + p[2] < 3 * 100 ? run + 1 : 0;
+      longest = std::max(longest, run);
+      sky += std::abs(p[0] - 245) <= 4 && std::abs(p[1] - 247) <= 4 && p[2] >= 251;
+    }
+  }
+  EXPECT_GE(longest, 600) << "the plots did not load: " << shot;
+  EXPECT_GT(sky, 20000) << "the stills did not load: " << shot;
 }
 
 }  // namespace

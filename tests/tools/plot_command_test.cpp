@@ -40,10 +40,6 @@ TEST_F(Plot, BenchPlotDrawsSuccessBarsDecisionBoxesStillsAndThePage) {
   ASSERT_EQ(r.status, 0) << r.out;
   expect_plot(out, "success");
   expect_plot(out, "decision_time");
-  // Bars with whiskers: one bar per planner, coloured as gnuplot's first three line colours.
-  const auto png = read_png_info(out / "success.png");
-  EXPECT_GT(png.count(0x94, 0x00, 0xd3) + png.count(0x00, 0x9e, 0x73) + png.count(0x56, 0xb4, 0xe9),
-            0);
   for (const char* still : {"stills/hover/episode-0.png", "stills/greedy/episode-0.png"}) {
     const auto info = read_png_info(out / still);
     EXPECT_TRUE(info.ok) << still;

@@ -401,9 +401,6 @@ TEST(OverlaySceneTest, EachPathIsDrawnInItsOwnColour) {
   }
 }
 
-}  // namespace
-}  // namespace quadplan
-
 // The labels: text where the header and the outcome go, more of it with --label full, and
 // with --label none the frame as it was; the rest of the frame is the same in all three.
 TEST_F(RenderCliTest, LabelsNameTheEpisodeAndNoneLeavesTheFrameBare) {
@@ -449,3 +446,6 @@ TEST_F(RenderCliTest, LabelsNameTheEpisodeAndNoneLeavesTheFrameBare) {
   const auto overlay = testing::read_png_info(dir_ / "overlay" / "overlay.png");
   EXPECT_GT(dark(overlay, 5, 5, 250, 60), 50) << "the legend's text";
 }
+
+}  // namespace
+}  // namespace quadplan
