@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "render/png_writer.hpp"
+#include "render/scene_renderer.hpp"
 #include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
 #include "tools/run_folder.hpp"
@@ -101,10 +103,13 @@ std::string html_escaped(const std::string& text) {
 
 std::vector<BenchStill> render_bench_stills(const BenchData& bench) {
   std::vector<BenchStill> stills;
-  EpisodeVideo how;
-  how.video = "none";
-  how.params.width = 480;  // px: a thumbnail-sized still, cheap to draw
-  how.params.height = 360;
+  render::RenderParams params;
+  params.width = 480;  // px: a thumbnail-sized still, cheap to draw
+  params.height = 360;
+  // One renderer (an OSMesa context and the font's atlas) for every still: making one per still
+  // cost more than the drawing.
+  render::SceneRenderer renderer(params);
+  const int line = renderer.text().line_height();
   for (const BenchPointData& point : bench.points) {
     for (const BenchPlanner& p : point.planners) {
       std::vector<int> wanted = {p.runs.front().index};
@@ -119,9 +124,16 @@ std::vector<BenchStill> render_bench_stills(const BenchData& bench) {
       const fs::path relative = fs::path(kStillsFolder) / point.folder / p.label;
       fs::create_directories(bench.dir / relative);
       for (const EpisodeResult& e : episodes) {
-        render_episode(scenario, e, bench.dir / relative, how);
+        // The last frame, as render_episode's still: the whole path.
+        const int last = static_cast<int>(e.trajectory.size()) - 1;
+        render::Scene scene = episode_scene(scenario, e, last);
+        scene.labels = frame_labels(scenario, e, last, e.trajectory[last].time, true, "minimal",
+                                    line, params.height);
+        const render::CameraTarget target{1.0, e.trajectory[last].position,
+                                          e.trajectory[last].velocity};
         char name[32];
         std::snprintf(name, sizeof name, "episode-%d.png", e.index);
+        render::write_png(bench.dir / relative / name, renderer.render(scene, target));
         stills.push_back(
             {point.folder, p.label, e.index, outcome_name(e.outcome), (relative / name).string()});
       }

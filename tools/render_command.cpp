@@ -184,11 +184,13 @@ std::vector<render::Scene::Label> frame_labels(const Scenario& s, const EpisodeR
   std::vector<render::Scene::Label> labels;
   if (mode == "none") return labels;
   const std::string planner = planner_label(s.planner);
+  // Three short lines, so that they fit a thumbnail: what, which episode, when.
+  const int margin = 8, step = line + 4;  // px
+  labels.push_back({s.name + " | " + planner, margin, margin});
   char text[160];
-  std::snprintf(text, sizeof text, "%s | %s | episode %d, seed %llu", s.name.c_str(),
-                planner.c_str(), e.index, static_cast<unsigned long long>(e.seed));
-  const int margin = 8;  // px
-  labels.push_back({text, margin, margin});
+  std::snprintf(text, sizeof text, "episode %d, seed %llu", e.index,
+                static_cast<unsigned long long>(e.seed));
+  labels.push_back({text, margin, margin + step});
   std::snprintf(text, sizeof text, "t = %.1f s", time_s);
   std::string status = text;
   if (mode == "full") {
@@ -201,7 +203,7 @@ std::vector<render::Scene::Label> frame_labels(const Scenario& s, const EpisodeR
       status += text;
     }
   }
-  labels.push_back({status, margin, margin + line + 6});
+  labels.push_back({status, margin, margin + 2 * step});
   if (last) {
     const double end = e.trajectory.back().time;
     const char* what = e.outcome == Outcome::kReached       ? "reached the goal"

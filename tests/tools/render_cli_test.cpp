@@ -424,12 +424,12 @@ TEST_F(RenderCliTest, LabelsNameTheEpisodeAndNoneLeavesTheFrameBare) {
     return n;
   };
   const int h = still["none"].height;
-  // Header (scenario, planner, episode, seed; then the time), and the outcome at the bottom.
+  // Header (scenario and planner; episode and seed; the time), and the outcome at the bottom.
   EXPECT_GT(dark(still["minimal"], 5, 5, 400, 30), dark(still["none"], 5, 5, 400, 30) + 50);
   EXPECT_GT(dark(still["minimal"], 5, h - 30, 300, h - 3),
             dark(still["none"], 5, h - 30, 300, h - 3) + 30);
-  // full adds the speed and the clearance to the time's line.
-  EXPECT_GT(dark(still["full"], 90, 28, 400, 52), dark(still["minimal"], 90, 28, 400, 52) + 30);
+  // full adds the speed and the clearance to the time's line (the third).
+  EXPECT_GT(dark(still["full"], 90, 44, 400, 70), dark(still["minimal"], 90, 44, 400, 70) + 30);
   // The right half of the frame is untouched by any of them.
   int changed = 0;
   for (std::size_t i = 0; i < still["none"].rgba.size(); i += 4) {
