@@ -265,9 +265,15 @@ void check_bench_scenario(const Scenario& scenario) {
     make_planner(section, scenario);
     // Each label names a folder next to these files.
     const std::string label = planner_label(section);
-    if (label == "table.md" || label == "bench.json" || label == kBenchPage ||
-        label == kStillsFolder || label.rfind(kSuccessPlot, 0) == 0 ||
-        label.rfind(kDecisionTimePlot, 0) == 0) {
+    const std::set<std::string> taken = {"table.md",
+                                         "bench.json",
+                                         kBenchPage,
+                                         kStillsFolder,
+                                         std::string(kSuccessPlot) + ".png",
+                                         std::string(kSuccessPlot) + ".svg",
+                                         std::string(kDecisionTimePlot) + ".png",
+                                         std::string(kDecisionTimePlot) + ".svg"};
+    if (taken.count(label)) {
       section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
     }
   }
