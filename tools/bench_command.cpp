@@ -16,6 +16,7 @@
 #include "agents/scenario.hpp"
 #include "agents/scenario_text.hpp"
 #include "planners/registry.hpp"
+#include "tools/bench_page.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/progress.hpp"
@@ -318,7 +319,15 @@ void check_bench_scenario(const Scenario& scenario) {
     make_planner(section, scenario);
     // Each label names a folder next to these files.
     const std::string label = planner_label(section);
-    if (label == "table.md" || label == "bench.json") {
+    const std::set<std::string> taken = {"table.md",
+                                         "bench.json",
+                                         kBenchPage,
+                                         kStillsFolder,
+                                         std::string(kSuccessPlot) + ".png",
+                                         std::string(kSuccessPlot) + ".svg",
+                                         std::string(kDecisionTimePlot) + ".png",
+                                         std::string(kDecisionTimePlot) + ".svg"};
+    if (taken.count(label)) {
       section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
     }
   }
@@ -365,6 +374,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
   bench->add_flag("--force", args.force, "replace a non-empty output folder");
   bench->add_flag("--quiet", args.quiet, "no progress bar");
   add_scale_options(*bench, args.shard, args.trajectories, args.resume);
+  bench->add_flag("--plot", args.plot,
+                  "also plots (success, decision time: PNG and SVG) and stills for index.html");
   return bench;
 }
 
@@ -458,6 +469,7 @@ int command_bench(const BenchArgs& args) {
     }
   }
   table = write_bench_reports(temp, points, sweep, bench_json(points, sweep, args));
+  write_bench_report(temp, args.plot);
   fs::remove(temp / kResumeFile);
   out.commit();
   std::cout << table;

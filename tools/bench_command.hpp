@@ -24,6 +24,7 @@ struct BenchArgs {
   std::string shard;                 // "K/N"; empty: every episode
   std::string trajectories = "all";  // which episodes keep their trajectory files
   bool resume = false;
+  bool plot = false;  // plots and stills too (tools/bench_page.hpp); index.html always
 };
 
 // Registers the `bench` subcommand, filling `args` when parsed.
