@@ -105,6 +105,26 @@ void BM_EnvironmentStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EnvironmentStep)->Unit(benchmark::kMicrosecond);
 
+// Whole episodes of scenarios/paper-table1-moving.yaml (25 linear movers, an orbit, a random
+// walk) flown by opd-700, its row of the bench table: episodes 0-19, the same in every repetition.
+// The episodes_per_s counter is what a stress campaign or a bench row gets per thread.
+void BM_Episode(benchmark::State& state) {
+  const Scenario s =
+      load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/paper-table1-moving.yaml",
+                    {"compare=[]", "planner={kind: opd, budget: 700, gamma: 0.9}"});
+  int index = 0;
+  std::int64_t decisions = 0;
+  for (auto _ : state) {
+    const EpisodeResult e = run_episode(s, index++ % s.episodes);
+    decisions += e.steps;
+  }
+  state.counters["episodes_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["decisions_per_s"] =
+      benchmark::Counter(static_cast<double>(decisions), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Episode)->Iterations(20)->Unit(benchmark::kMillisecond);
+
 // Decision time against budget for each tree search on scenarios/paper.yaml's first episode
 // (30 static spheres), and the planning-model steps per second inside each planner, tree
 // bookkeeping included. Arg: budget in model steps (uniform: depth).
