@@ -93,7 +93,8 @@ BENCHMARK(BM_DistanceMapBuild)->Unit(benchmark::kMillisecond);
 
 // One whole environment decision step: 20 physics steps, the map sync and the range scan.
 void BM_EnvironmentStep(benchmark::State& state) {
-  Scenario s = moving_scene(25, {"task.max_steps=100000"});  // the limit: never a time limit here
+  // One episode at the step limit: never a time limit here, and within the obstacle-row limit.
+  Scenario s = moving_scene(25, {"task.max_steps=100000", "episodes=1"});
   Environment env(s);
   env.reset(episode_seed(s.seed, 0));
   int k = 0;
