@@ -112,7 +112,7 @@ BENCHMARK(BM_EnvironmentStep)->Unit(benchmark::kMicrosecond);
 void BM_Episode(benchmark::State& state) {
   const Scenario s =
       load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/paper-table1-moving.yaml",
-                    {"compare=[]", "planner={kind: opd, budget: 700, gamma: 0.9}"});
+                    {"planner={kind: opd, budget: 700, gamma: 0.9}"});
   int index = 0;
   std::int64_t decisions = 0;
   for (auto _ : state) {
