@@ -299,8 +299,9 @@ void check_resources(const Scenario& s, bool distance_map) {
              "); raise world.map_resolution, or use fewer or smaller spheres");
   }
 
+  // Rays against the spheres cost rays * spheres, bounded by the sphere count's own limit.
   const double scan = s.sensor.rays * std::ceil(s.sensor.range / resolution);
-  if (scan > limits::kScanVoxels) {
+  if (s.sensor.source == SensorSource::kMap && scan > limits::kScanVoxels) {
     fail("sensor.rays", "one range scan would step through up to " + pretty_number(scan) +
                             " voxels (rays * range / world.map_resolution; limit " +
                             pretty_number(limits::kScanVoxels) +

@@ -187,6 +187,10 @@ void visit_fields(FieldVisitor& v, TaskConfig& t) {
 void visit_fields(FieldVisitor& v, SensorConfig& s) {
   v.integer("rays", s.rays, "", limits::kRays, "range-sensing directions over the sphere");
   v.number("range", s.range, limits::kSensorRange, "how far a ray sees");
+  static const std::vector<std::pair<std::string, SensorSource>> sources = {
+      {"spheres", SensorSource::kSpheres}, {"map", SensorSource::kMap}};
+  v.choice("source", s.source, sources,
+           "what rays hit: spheres (exact) or map (the OctoMap's voxels, the seed's sensor)");
 }
 
 void visit_fields(FieldVisitor& v, Scenario& s) {

@@ -29,15 +29,13 @@ struct PhysicsScene::Bodies {
   std::unique_ptr<btDefaultMotionState> vehicle_motion;
   std::unique_ptr<btRigidBody> vehicle;
 
-  // One shape and body per obstacle; shapes are per body since radii differ.
+  // One shape and object per obstacle; shapes are per object since radii differ.
   std::vector<std::unique_ptr<btSphereShape>> obstacle_shapes;
-  std::vector<std::unique_ptr<btDefaultMotionState>> obstacle_motions;
-  std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies;
+  std::vector<std::unique_ptr<btCollisionObject>> obstacle_objects;
 
   void clear() {
-    for (auto& body : obstacle_bodies) world.removeRigidBody(body.get());
-    obstacle_bodies.clear();
-    obstacle_motions.clear();
+    for (auto& object : obstacle_objects) world.removeCollisionObject(object.get());
+    obstacle_objects.clear();
     obstacle_shapes.clear();
     if (vehicle) world.removeRigidBody(vehicle.get());
     vehicle.reset();
@@ -52,6 +50,8 @@ PhysicsScene::PhysicsScene(double physics_rate, double vehicle_radius, double ve
       vehicle_mass_(vehicle_mass),
       bodies_(std::make_unique<Bodies>()) {
   bodies_->world.setGravity(btVector3(0, 0, 0));  // hover thrust cancels gravity
+  // Only active objects (the vehicle) get their boxes recomputed each step.
+  bodies_->world.setForceUpdateAllAabbs(false);
   bodies_->vehicle_shape.setUnscaledRadius(vehicle_radius_);
 }
 
@@ -79,28 +79,36 @@ void PhysicsScene::reset(const Eigen::Vector3d& start, const std::vector<Obstacl
   for (const Obstacle& o : obstacles) {
     pose.setOrigin(to_bt(o.center));
     auto shape = std::make_unique<btSphereShape>(o.radius);
-    auto motion = std::make_unique<btDefaultMotionState>(pose);
-    btRigidBody::btRigidBodyConstructionInfo kinematic(0, motion.get(), shape.get());
-    auto body = std::make_unique<btRigidBody>(kinematic);
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    body->setActivationState(DISABLE_DEACTIVATION);
-    b.world.addRigidBody(body.get(), kObstacleGroup, 0);
+    auto object = std::make_unique<btCollisionObject>();
+    object->setCollisionShape(shape.get());
+    object->setWorldTransform(pose);
+    // Not simulated: never integrated, its box never recomputed by a step (see sync_obstacles).
+    object->setActivationState(DISABLE_SIMULATION);
+    b.world.addCollisionObject(object.get(), kObstacleGroup, 0);
     b.obstacle_shapes.push_back(std::move(shape));
-    b.obstacle_motions.push_back(std::move(motion));
-    b.obstacle_bodies.push_back(std::move(body));
+    b.obstacle_objects.push_back(std::move(object));
   }
 }
 
-void PhysicsScene::step(const Eigen::Vector3d& accel_command, const Eigen::Vector3d& friction,
-                        const std::vector<Obstacle>& obstacles) {
+void PhysicsScene::sync_obstacles(const std::vector<Obstacle>& obstacles) {
   Bodies& b = *bodies_;
-  // Kinematic bodies: Bullet reads their pose from the motion state during the step.
   btTransform pose;
   pose.setIdentity();
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    btCollisionObject& object = *b.obstacle_objects[i];
+    if (to_bt(obstacles[i].center) == object.getWorldTransform().getOrigin()) continue;
     pose.setOrigin(to_bt(obstacles[i].center));
-    b.obstacle_motions[i]->setWorldTransform(pose);
+    object.setWorldTransform(pose);
+    b.world.updateSingleAabb(&object);
   }
+}
+
+Eigen::Vector3d PhysicsScene::obstacle_position(std::size_t i) const {
+  return from_bt(bodies_->obstacle_objects[i]->getWorldTransform().getOrigin());
+}
+
+void PhysicsScene::step(const Eigen::Vector3d& accel_command, const Eigen::Vector3d& friction) {
+  Bodies& b = *bodies_;
   const Eigen::Vector3d v = from_bt(b.vehicle->getLinearVelocity());
   const Eigen::Vector3d force = vehicle_mass_ * (accel_command - friction.cwiseProduct(v));
   b.vehicle->applyCentralForce(to_bt(force));

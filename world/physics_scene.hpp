@@ -1,6 +1,8 @@
 // The Bullet side of the world: the quadrotor as a dynamic sphere driven by the seed's linear
-// friction model, and the obstacles as kinematic spheres. Collisions are not Bullet's business
-// (FCL decides them, see collision_scene.hpp), so contacts are filtered out.
+// friction model, and the obstacles as spheres Bullet never simulates. Collisions are not
+// Bullet's business (FCL decides them, see collision_scene.hpp), so no pair is ever formed, and
+// nothing in Bullet reads an obstacle between decisions: their poses are written at decisions
+// only (sync_obstacles), which keeps them out of every physics step's broad-phase work.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,12 +25,13 @@ class PhysicsScene {
   PhysicsScene(const PhysicsScene&) = delete;
   PhysicsScene& operator=(const PhysicsScene&) = delete;
 
-  // Starts an episode: the vehicle at rest at `start`, one kinematic body per obstacle.
+  // Starts an episode: the vehicle at rest at `start`, one collision object per obstacle.
   void reset(const Eigen::Vector3d& start, const std::vector<Obstacle>& obstacles);
-  // One physics step of 1 / physics_rate seconds under F = m (beta u - theta v); the obstacles'
-  // kinematic bodies are moved to `obstacles` (already advanced by the caller).
-  void step(const Eigen::Vector3d& accel_command, const Eigen::Vector3d& friction,
-            const std::vector<Obstacle>& obstacles);
+  // One physics step of 1 / physics_rate seconds under F = m (beta u - theta v).
+  void step(const Eigen::Vector3d& accel_command, const Eigen::Vector3d& friction);
+  // Moves the obstacles' objects (and their broad-phase boxes) to `obstacles`: at decisions.
+  void sync_obstacles(const std::vector<Obstacle>& obstacles);
+  Eigen::Vector3d obstacle_position(std::size_t i) const;  // as of the last sync
   VehicleState vehicle() const;
   double dt() const { return dt_; }
 

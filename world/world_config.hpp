@@ -68,9 +68,16 @@ struct VehicleConfig {
   double beta = 1.0;  // m/s^2 per unit action
 };
 
+// What the range sensor's rays are cast against.
+enum class SensorSource {
+  kSpheres,  // the obstacle spheres themselves, exactly (the default: cheap, no voxel error)
+  kMap,      // the OctoMap's occupied voxels (the seed's sensor; keeps the map in step for it)
+};
+
 struct SensorConfig {
   int rays = 26;        // directions spread over the sphere
   double range = 10.0;  // m
+  SensorSource source = SensorSource::kSpheres;
 };
 
 }  // namespace quadplan

@@ -584,7 +584,7 @@ const BadCase kBadCases[] = {
      "(physics steps per decision) must be at most 10000, got 10000 / 0.5 = 20000"},
     {"rays_ten_million", "sensor:\n  rays: 10000000\n", 2, "sensor.rays",
      "must be in [1, 4096], got 10000000"},
-    {"scan_too_long", "sensor: {rays: 4096, range: 1000}\n", 1, "sensor.rays",
+    {"scan_too_long", "sensor: {rays: 4096, range: 1000, source: map}\n", 1, "sensor.rays",
      "one range scan would step through up to 2.05e7 voxels"},
     {"sensor_range_huge", "sensor:\n  range: 1e5\n", 2, "sensor.range",
      "must be in [0.01, 10000] m, got 1e5"},

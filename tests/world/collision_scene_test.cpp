@@ -51,6 +51,36 @@ TEST(CollisionScene, FollowsMovingObstacles) {
   EXPECT_NEAR(scene.clearance(), 0.5, 1e-9);
 }
 
+// Movers stay in the broad phase as enlarged boxes refitted only past the margin; the answers
+// are still exact at every step, against the analytic sphere distances.
+TEST(CollisionScene, RefitsOnlyPastTheMarginAndStaysExact) {
+  std::vector<Obstacle> obstacles = {sphere({2, 0, 0}, 0.8, MotionKind::kLinear),
+                                     sphere({-2, 1, 0}, 0.6, MotionKind::kLinear),
+                                     sphere({0, -3, 0}, 1.0)};
+  CollisionSceneConfig config;
+  config.margin = 0.1;
+  CollisionScene scene(config);
+  scene.reset(0.3, Eigen::Vector3d::Zero(), obstacles);
+  int steps = 0;
+  for (; steps < 400; ++steps) {  // 0.01 m per step each: through the vehicle and beyond
+    obstacles[0].center.x() -= 0.01;
+    obstacles[1].center.x() += 0.01;
+    const Eigen::Vector3d p(0, 0.002 * steps, 0);
+    scene.update(p, obstacles);
+    double analytic = 1e9;
+    for (const Obstacle& o : obstacles) {
+      analytic = std::min(analytic, (p - o.center).norm() - o.radius - 0.3);
+    }
+    ASSERT_EQ(scene.vehicle_collides(), analytic < 0) << "step " << steps;
+    if (analytic > 0) {
+      ASSERT_NEAR(scene.clearance(), analytic, 1e-9) << "step " << steps;
+    }
+  }
+  // Two movers, a refit per 0.1 m: 40 each, not one per step (400 each).
+  EXPECT_GE(scene.refits(), 2 * 39);
+  EXPECT_LE(scene.refits(), 2 * 40);
+}
+
 TEST(CollisionScene, NoObstaclesMeansInfiniteClearance) {
   CollisionScene scene;
   scene.reset(0.3, Eigen::Vector3d::Zero(), {});
