@@ -1,10 +1,11 @@
 // A capped Euclidean distance field over a box of voxels, kept up to date incrementally from the
 // voxels that became occupied or free, in time proportional to what changed: FIESTA's scheme
 // (Han et al. 2019, "FIESTA: Fast Incremental Euclidean Distance Fields for Online Motion
-// Planning of Aerial Robots"). Every voxel remembers its closest occupied voxel; a freed voxel's
-// dependants (kept in a list per occupied voxel) are cleared, and breadth-first waves from the
-// new occupied voxels and from the cleared region's rim propagate closest voxels outward, up to
-// the cap. OccupancyMap drives it with exactly the voxels it writes into the OctoMap.
+// Planning of Aerial Robots"). Every voxel remembers its closest occupied voxel; the voxels whose
+// closest was freed are cleared (found by scanning the blocks within the cap of a freed voxel,
+// which costs less than FIESTA's per-voxel lists here), and waves from the new occupied voxels
+// and from the cleared region's rim propagate closest voxels outward, nearest first, up to the
+// cap. OccupancyMap drives it with exactly the voxels it writes into the OctoMap.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,24 +44,31 @@ class DistanceField {
 
  private:
   static constexpr std::int32_t kNone = -1;
+  static constexpr int kBlock = 4;  // voxels per block edge, the unit of the clearing scan
+  struct Cell {
+    std::int32_t d2;       // squared distance to closest, voxel edges^2
+    std::int32_t closest;  // closest occupied voxel, kNone beyond the cap
+  };
   std::int32_t index(const Eigen::Vector3i& v) const {
     return (v.z() * config_.size.y() + v.y()) * config_.size.x() + v.x();
   }
   Eigen::Vector3i voxel_of(std::int32_t i) const;
-  void link(std::int32_t voxel, std::int32_t closest);
-  void unlink(std::int32_t voxel);
-  void lower(std::int32_t voxel, std::int32_t closest, std::int32_t d2);
+  std::int32_t block_of(const Eigen::Vector3i& v) const {
+    return ((v.z() / kBlock) * blocks_.y() + v.y() / kBlock) * blocks_.x() + v.x() / kBlock;
+  }
+  void clear_around(const Eigen::Vector3i& block);
 
   DistanceFieldConfig config_;
   std::int32_t cap2_ = 0;  // squared cap, voxel edges^2
-  std::int32_t far_ = 0;   // squared distance of a voxel with no occupied voxel within the cap
+  std::int32_t far_ = 0;   // d2 of a voxel with no occupied voxel within the cap
+  Eigen::Vector3i blocks_ = Eigen::Vector3i::Zero();
   std::vector<std::uint8_t> occupied_;
-  std::vector<std::int32_t> d2_;       // squared distance to closest_, voxel edges^2
-  std::vector<std::int32_t> closest_;  // closest occupied voxel, kNone beyond the cap
-  // Per occupied voxel, the doubly linked list of the voxels whose closest it is.
-  std::vector<std::int32_t> head_, next_, prev_;
+  std::vector<Cell> cells_;
+  std::vector<std::uint8_t> dirty_;     // per block: a voxel in it was freed since the update
+  std::vector<std::uint32_t> scanned_;  // per block: the update (epoch_) that last scanned it
+  std::uint32_t epoch_ = 0;
   // Changes since the last update, and the waves' queues (kept: no allocation once grown).
-  std::vector<std::int32_t> inserted_, freed_, clear_queue_, wave_;
+  std::vector<std::int32_t> inserted_, dirty_blocks_, clear_queue_, wave_;
   std::vector<std::vector<std::int32_t>> buckets_;  // by squared distance, 0 to cap2_
   std::size_t visited_ = 0;
 };
