@@ -112,7 +112,6 @@ TEST(World, SphereRaysMatchMapRaysWithinAVoxel) {
   }
   EXPECT_GT(hits, 3);
 }
-}
 
 // Bullet's obstacles are brought to the obstacles' places at decisions, not at every step; the
 // occupancy map (not kept in step without a reader) still answers for the last decision.
