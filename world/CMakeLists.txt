@@ -1,5 +1,4 @@
 add_library(quadplan_world
-  distance_field.cpp
   motion.cpp
   variates.cpp
   obstacles.cpp

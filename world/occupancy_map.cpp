@@ -1,13 +1,11 @@
 #include "world/occupancy_map.hpp"
 
+#include <dynamicEDT3D/dynamicEDTOctomap.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <optional>
-
-#include "world/distance_field.hpp"
 
 namespace quadplan {
 namespace {
@@ -29,17 +27,14 @@ struct OccupancyMap::Impl {
   explicit Impl(double resolution) : tree(resolution) {}
 
   octomap::OcTree tree;
-  // Over the keys of the bounds, built on the first refresh after a reset; from then on every
-  // write into the tree is written into it too, and its update() propagates them.
-  std::optional<DistanceField> field;
-  bool field_built = false;
-  Key field_origin;  // the key of voxel (0, 0, 0)
+  std::unique_ptr<DynamicEDTOctomap> edt;
   // Each sphere's voxels (sorted), and the centre and radius they were computed from. The
   // tree's occupied voxels are always the union of these lists.
   std::vector<std::vector<Key>> sphere_keys;
   std::vector<Eigen::Vector3d> sphere_centers;
   std::vector<double> sphere_radii;
   std::vector<Key> scratch;
+  std::size_t changed_since_refresh = 0;
 
   // The one test of "voxel k belongs to the sphere (c, r)": its centre lies inside.
   bool inside(const Key& k, const Eigen::Vector3d& c, double r) const {
@@ -83,18 +78,9 @@ struct OccupancyMap::Impl {
     return false;
   }
 
-  // The field's voxel of key k (maybe outside the field).
-  Eigen::Vector3i voxel(const Key& k) const {
-    return {k[0] - field_origin[0], k[1] - field_origin[1], k[2] - field_origin[2]};
-  }
-
   void set(const Key& k, bool occupied) {
     tree.setNodeValue(k, occupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog(),
                       true);  // lazy: inner nodes are never read, every query goes to the leaves
-    if (field_built) {
-      const Eigen::Vector3i v = voxel(k);
-      if (field->contains(v)) field->set(v, occupied);
-    }
   }
 
   // Moves sphere i's voxels from its old list to `now`; returns how many voxels changed.
@@ -130,11 +116,8 @@ OccupancyMap::OccupancyMap(const OccupancyMapConfig& config)
 OccupancyMap::~OccupancyMap() = default;
 
 void OccupancyMap::reset(const std::vector<Obstacle>& obstacles) {
-  // The field is kept (tens of MB, allocated once) and refilled at the next refresh.
-  std::optional<DistanceField> field = std::move(impl_->field);
   impl_ = std::make_unique<Impl>(config_.resolution);
   Impl& m = *impl_;
-  m.field = std::move(field);
   m.sphere_keys.resize(obstacles.size());
   m.sphere_centers.resize(obstacles.size());
   m.sphere_radii.resize(obstacles.size());
@@ -156,48 +139,34 @@ void OccupancyMap::update(const std::vector<Obstacle>& obstacles) {
     m.sphere_centers[i] = obstacles[i].center;
     changed += m.move(i, m.scratch);
   }
+  m.changed_since_refresh += changed;
   if (changed > 0) distances_fresh_ = false;
 }
 
 void OccupancyMap::refresh_distances() {
   if (distances_fresh_) return;
   Impl& m = *impl_;
-  if (!m.field_built) {
-    Key hi;
-    m.field_origin = m.tree.coordToKey(to_point(config_.bounds.min));
-    hi = m.tree.coordToKey(to_point(config_.bounds.max));
-    DistanceFieldConfig c;
-    c.size = Eigen::Vector3i(hi[0] - m.field_origin[0] + 1, hi[1] - m.field_origin[1] + 1,
-                             hi[2] - m.field_origin[2] + 1);
-    c.max_distance_voxels = config_.max_distance / config_.resolution;
-    if (m.field && m.field->config().size == c.size &&
-        m.field->config().max_distance_voxels == c.max_distance_voxels) {
-      m.field->clear();
-    } else {
-      m.field.emplace(c);
-    }
-    m.field_built = true;
-    for (const auto& keys : m.sphere_keys) {
-      for (const Key& k : keys) {
-        const Eigen::Vector3i v = m.voxel(k);
-        if (m.field->contains(v)) m.field->set(v, true);
-      }
-    }
+  // DynamicEDT3D repairs itself per changed voxel, at about 40 us each here (25 spheres moving
+  // 0.2 m change ~12k voxels: 0.5 s), while a fresh build costs ~45-120 ms whatever changed:
+  // past this many changes, building anew is the faster way to the same distances.
+  constexpr std::size_t kIncrementalLimit = 2000;
+  if (!m.edt || m.changed_since_refresh > kIncrementalLimit) {
+    m.edt.reset();
+    m.tree.resetChangeDetection();
+    m.edt = std::make_unique<DynamicEDTOctomap>(static_cast<float>(config_.max_distance), &m.tree,
+                                                to_point(config_.bounds.min),
+                                                to_point(config_.bounds.max), false);
   }
-  m.field->update();  // everything after a build, else only the changed voxels' surroundings
+  m.edt->update();  // full after a build, else only from the tree's changed keys
+  m.changed_since_refresh = 0;
   distances_fresh_ = true;
 }
 
 double OccupancyMap::distance(const Eigen::Vector3d& p) const {
-  const Impl& m = *impl_;
-  Key k;
-  if (!m.tree.coordToKeyChecked(to_point(p), k)) return 0.0;
-  const Eigen::Vector3i v = m.voxel(k);
-  if (!m.field->contains(v)) return 0.0;  // outside the mapped box
-  // The field measures between voxel centres; the obstacle's surface is about half a voxel
-  // nearer.
-  const double d = m.field->distance(v) * config_.resolution;  // infinite beyond the cap
-  return std::clamp(d - 0.5 * config_.resolution, 0.0, config_.max_distance);
+  const float d = impl_->edt->getDistance(to_point(p));
+  if (d == DynamicEDTOctomap::distanceValue_Error) return 0.0;  // outside the mapped box
+  // The EDT measures between voxel centres; the obstacle's surface is about half a voxel nearer.
+  return std::clamp(static_cast<double>(d) - 0.5 * config_.resolution, 0.0, config_.max_distance);
 }
 
 double OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

@@ -509,7 +509,7 @@ const BadCase kBadCases[] = {
     {"rays_fraction", "sensor:\n  rays: 2.5\n", 2, "sensor.rays", "expected an integer"},
     {"range_zero", "sensor:\n  range: 0\n", 2, "sensor.range", "must be > 0, got 0"},
     {"sensor_unknown", "sensor:\n  rays: 8\n  fov: 90\n", 3, "sensor.fov",
-     "unknown key (known: rays, range)"},
+     "unknown key (known: rays, range, source)"},
     // ranges (agents/scenario_limits.hpp): values that used to validate, then crash or hang
     {"bounds_max_huge", "world:\n  bounds: {max: [1.797e308, 10, 10]}\n", 2, "world.bounds.max.0",
      "must be in [-10000, 10000] m, got 1.797e308"},
