@@ -1,6 +1,10 @@
 #include "agents/environment.hpp"
 
 #include <algorithm>
+
+#include "agents/scenario_limits.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 #include "world/random.hpp"
@@ -149,7 +153,13 @@ void Environment::observe() {
 }
 
 void check_layouts(const Scenario& scenario) {
-  for (int i = 0; i < scenario.episodes; ++i) {
+  const double spheres =
+      std::max(1.0, scenario.world.obstacles.count +
+                        static_cast<double>(scenario.world.obstacles.placed.size()));
+  const int checked = static_cast<int>(std::min<double>(
+      {static_cast<double>(scenario.episodes), static_cast<double>(limits::kLayoutCheckEpisodes),
+       std::max(1.0, limits::kLayoutSpheres / spheres)}));
+  for (int i = 0; i < checked; ++i) {
     try {
       make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(i));
     } catch (const LayoutError& e) {

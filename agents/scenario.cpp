@@ -323,24 +323,13 @@ void check_resources(const Scenario& s, bool distance_map) {
              pretty_number(limits::kEpisodeObstacleSteps) +
              "); use fewer spheres, or lower task.max_steps or world.physics_rate");
   }
-  if (s.episodes * spheres > limits::kLayoutSpheres) {
-    fail("episodes", "the run would lay out " + pretty_number(s.episodes * spheres) +
-                         " spheres before its first episode (episodes * spheres; limit " +
-                         pretty_number(limits::kLayoutSpheres) +
-                         "); run fewer episodes or use fewer spheres");
-  }
-  const double rows = s.episodes * (s.task.max_steps + 1.0);
-  if (rows > limits::kTrajectoryRows) {
-    fail("episodes", "the run would keep up to " + pretty_number(rows) +
-                         " trajectory rows (episodes * (task.max_steps + 1); limit " +
-                         pretty_number(limits::kTrajectoryRows) +
-                         "); run fewer episodes or lower task.max_steps");
-  }
+  // An episode's trajectory rows (max_steps + 1) are bounded by task.max_steps's own range.
+  const double rows = s.task.max_steps + 1.0;
   if (rows * spheres > limits::kObstacleRows) {
-    fail("episodes", "the run would keep up to " + pretty_number(rows * spheres) +
-                         " obstacle rows (episodes * (task.max_steps + 1) * spheres; limit " +
-                         pretty_number(limits::kObstacleRows) +
-                         "); run fewer episodes, or lower task.max_steps or the sphere count");
+    fail("task.max_steps", "an episode would keep up to " + pretty_number(rows * spheres) +
+                               " obstacle rows ((task.max_steps + 1) * spheres; limit " +
+                               pretty_number(limits::kObstacleRows) +
+                               "); lower task.max_steps or the sphere count");
   }
 }
 

@@ -40,7 +40,7 @@ inline constexpr Limits kDecisionRate{0.01, 1000, "Hz"};
 inline constexpr Limits kMaxSteps{1, 100000};
 inline constexpr Limits kGoalTolerance{0.001, 10000, "m"};
 inline constexpr Limits kSafetyDistance{0, 100, "m"};
-inline constexpr Limits kEpisodes{1, 1000000};
+inline constexpr Limits kEpisodes{1, 1e9};  // a campaign over shards or MPI ranks
 // Episode numbers stay exact in a double (2^53) and in the files' integers.
 inline constexpr Limits kFirstEpisode{0, 1e15};
 // Every ray is cast at every decision.
@@ -67,13 +67,15 @@ inline constexpr double kMapVoxels = 4e7;
 inline constexpr double kSphereVoxels = 1e7;
 // Voxels one range scan steps through (rays * range / resolution), at every decision.
 inline constexpr double kScanVoxels = 1e7;
-// Spheres laid out before the first episode (episodes * spheres): check_layouts builds every
-// episode's layout up front, at ~25 us a random sphere.
+// Spheres laid out before the first episode: check_layouts builds the layouts of the first
+// episodes up front (at ~25 us a random sphere), at most this many spheres and 1000 episodes;
+// a later episode whose layout cannot be built stops the run with its message then.
 inline constexpr double kLayoutSpheres = 1e6;
-// Rows kept in memory until the run's files are written: a trajectory row is ~90 bytes (and
-// ~100 bytes of CSV), an obstacle row 24 bytes (~60 of CSV): ~1 GB each at most.
-inline constexpr double kTrajectoryRows = 1e7;
-inline constexpr double kObstacleRows = 2e7;
+inline constexpr int kLayoutCheckEpisodes = 1000;
+// Obstacle rows one episode keeps in memory until its files are written (episodes stream to disk
+// as they finish), 24 bytes each: ~100 MB at most. Its trajectory rows are at most
+// task.max_steps + 1 (~90 bytes each).
+inline constexpr double kObstacleRows = 4e6;
 // OctoMap keys are 16 bits: coordinates within 32767 voxels of the origin.
 inline constexpr double kMapKeyReach = 32767;
 

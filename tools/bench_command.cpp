@@ -23,8 +23,8 @@
 #include "tools/result_table.hpp"
 #include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
-#include "tools/runner.hpp"
 #include "tools/run_writer.hpp"
+#include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"
 
 namespace quadplan {
@@ -461,8 +461,7 @@ int command_bench(const BenchArgs& args) {
       if (!result) {
         out.keep();
         std::cerr << "quadplan: stopped; what the bench wrote is kept in "
-                  << display_path(out.staging()) << "\ncontinue with: " << resume_command()
-                  << "\n";
+                  << display_path(out.staging()) << "\ncontinue with: " << resume_command() << "\n";
         return 128 + stop.signal();
       }
       point.results.push_back(std::move(*result));

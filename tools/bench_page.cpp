@@ -122,12 +122,11 @@ std::vector<BenchStill> render_bench_stills(const BenchData& bench) {
       }
       // Only episodes that kept their files (--trajectories failures or none keeps fewer).
       std::error_code ec;
-      wanted.erase(std::remove_if(wanted.begin(), wanted.end(),
-                                  [&](int i) {
-                                    return !fs::exists(p.run_dir / run_folder::trajectory_file(i),
-                                                       ec);
-                                  }),
-                   wanted.end());
+      wanted.erase(
+          std::remove_if(
+              wanted.begin(), wanted.end(),
+              [&](int i) { return !fs::exists(p.run_dir / run_folder::trajectory_file(i), ec); }),
+          wanted.end());
       if (wanted.empty()) continue;
       const Scenario scenario = load_run_scenario(p.run_dir);
       const std::vector<EpisodeResult> episodes = load_run_episodes(p.run_dir, wanted);

@@ -42,8 +42,8 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool force = false;
   bool quiet = false;
-  int render = 0;  // draw the first N episodes into render/ (PNG and MP4)
-  std::string shard;                // "K/N"; empty: the whole run
+  int render = 0;                    // draw the first N episodes into render/ (PNG and MP4)
+  std::string shard;                 // "K/N"; empty: the whole run
   std::string trajectories = "all";  // which episodes keep their trajectory files
   bool resume = false;
 };
@@ -63,7 +63,9 @@ int command_run(const RunArgs& args) {
   writing.threads = args.threads;
   writing.trajectories = parse_kept_trajectories(args.trajectories);
   if (!args.shard.empty()) writing.shard = parse_shard(args.shard);
-  const auto [first, end] = shard_episodes(scenario.episodes, writing.shard);
+  // Plain names, not a structured binding: the lambdas below capture them.
+  const std::pair<int, int> block = shard_episodes(scenario.episodes, writing.shard);
+  const int first = block.first, end = block.second;
   if (args.render > end - first) {
     throw InputError("--render " + std::to_string(args.render) + ": the run has only " +
                      std::to_string(end - first) + " episodes");
@@ -236,8 +238,9 @@ int run_command_line(int argc, char** argv) {
     if (bench->parsed()) return command_bench(bench_args);
     if (stress->parsed()) {
       if (mpi::spreading()) {
-        throw InputError("quadplan stress does not spread over MPI ranks yet: run it without "
-                         "mpirun (--threads uses this machine's cores)");
+        throw InputError(
+            "quadplan stress does not spread over MPI ranks yet: run it without "
+            "mpirun (--threads uses this machine's cores)");
       }
       return command_stress(stress_args);
     }

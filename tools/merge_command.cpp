@@ -56,7 +56,8 @@ struct RunShard {
 };
 
 RunShard read_run_shard(const fs::path& shard, const fs::path& dir) {
-  RunShard s{shard, dir, small_file(shard, dir / kScenarioFile), json_file(shard, dir / kSummaryFile)};
+  RunShard s{shard, dir, small_file(shard, dir / kScenarioFile),
+             json_file(shard, dir / kSummaryFile)};
   if (s.summary.contains("shard")) {
     const nlohmann::json& k = s.summary["shard"];
     for (const char* key : {"index", "count", "first_episode", "end_episode"}) {
@@ -112,8 +113,8 @@ std::vector<RunShard> checked_cover(std::vector<RunShard> shards, const Scenario
             [](const RunShard& a, const RunShard& b) { return a.index < b.index; });
   for (std::size_t k = 1; k < shards.size(); ++k) {
     if (shards[k].index == shards[k - 1].index) {
-      refuse(shards[k].shard, "overlaps " + display_path(shards[k - 1].shard) + ": both are shard " +
-                                  std::to_string(shards[k].index) + " of " +
+      refuse(shards[k].shard, "overlaps " + display_path(shards[k - 1].shard) +
+                                  ": both are shard " + std::to_string(shards[k].index) + " of " +
                                   std::to_string(model.count));
     }
   }
@@ -148,8 +149,8 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
     for_each_episode_line(jsonl, scenario, [&](const EpisodeLine& line) {
       if (line.episode.index != next) {
         refuse(s.shard, jsonl.string() + ":" + std::to_string(line.line) + ": episode " +
-                            std::to_string(line.episode.index) + " where " +
-                            std::to_string(next) + " belongs");
+                            std::to_string(line.episode.index) + " where " + std::to_string(next) +
+                            " belongs");
       }
       if (keeps_trajectory(kept, line.episode)) {
         for (const fs::path& file : {trajectory_file(next), obstacles_file(next)}) {
@@ -241,13 +242,14 @@ int command_merge(const MergeArgs& args) {
     folders = run_folders(shards.front(), benches.front());
     for (std::size_t k = 1; k < shards.size(); ++k) {
       if (run_folders(shards[k], benches[k]) != folders) {
-        refuse(shards[k], "holds other planners or swept values than " +
-                              display_path(shards.front()));
+        refuse(shards[k],
+               "holds other planners or swept values than " + display_path(shards.front()));
       }
     }
   } else {
     for (const fs::path& shard : shards) {
-      if (fs::exists(shard / "bench.json")) refuse(shard, "is a bench folder, the first is a run's");
+      if (fs::exists(shard / "bench.json"))
+        refuse(shard, "is a bench folder, the first is a run's");
     }
   }
 

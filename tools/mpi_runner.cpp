@@ -54,13 +54,13 @@ namespace {
 
 // The messages between rank 0 and a helper.
 enum Tag : int {
-  kJob = 1,     // 0 -> helper: a run starts (threads, then the resolved scenario's YAML)
-  kRequest,     // helper -> 0: one of its threads wants episodes
-  kBlock,       // 0 -> helper: episodes [first, end); empty: no more in this run
-  kResult,      // helper -> 0: one finished episode
-  kError,       // helper -> 0: what failed there (the run fails with it)
-  kDone,        // helper -> 0: all its threads are done with this run
-  kQuit,        // 0 -> helper: the command is over
+  kJob = 1,  // 0 -> helper: a run starts (threads, then the resolved scenario's YAML)
+  kRequest,  // helper -> 0: one of its threads wants episodes
+  kBlock,    // 0 -> helper: episodes [first, end); empty: no more in this run
+  kResult,   // helper -> 0: one finished episode
+  kError,    // helper -> 0: what failed there (the run fails with it)
+  kDone,     // helper -> 0: all its threads are done with this run
+  kQuit,     // 0 -> helper: the command is over
 };
 
 int world_rank = 0, world_size = 1;
@@ -190,8 +190,7 @@ std::vector<char> text_bytes(const std::string& text) {
 class RankHelpers final : public EpisodeHelpers {
  public:
   void begin(const Scenario& scenario, int threads, std::atomic<int>& next, int end,
-             const std::atomic<bool>* stop,
-             std::function<void(EpisodeResult&&)> deliver) override {
+             const std::atomic<bool>* stop, std::function<void(EpisodeResult&&)> deliver) override {
     Writer job;
     job.put(threads);
     const std::string yaml = resolved_yaml(with_resolved_planners(scenario));
@@ -229,8 +228,9 @@ class RankHelpers final : public EpisodeHelpers {
           }
         } else if (status.MPI_TAG == kError) {
           if (!failed) {
-            failure_ = std::make_exception_ptr(std::runtime_error(
-                "MPI rank " + std::to_string(from) + ": " + std::string(bytes.begin(), bytes.end())));
+            failure_ = std::make_exception_ptr(
+                std::runtime_error("MPI rank " + std::to_string(from) + ": " +
+                                   std::string(bytes.begin(), bytes.end())));
           }
           failed = true;
           next = end;
@@ -275,8 +275,8 @@ RankHelpers& rank_helpers() {
 
 // The scenario rank 0 sent, loaded as a file is (the loader reads files).
 Scenario load_sent_scenario(const std::string& yaml) {
-  const fs::path file = fs::temp_directory_path() /
-                        ("quadplan-mpi-" + std::to_string(::getpid()) + "-scenario.yaml");
+  const fs::path file =
+      fs::temp_directory_path() / ("quadplan-mpi-" + std::to_string(::getpid()) + "-scenario.yaml");
   {
     std::ofstream out(file, std::ios::binary);
     out << yaml;
@@ -299,7 +299,7 @@ void fly_job(const std::vector<char>& job) {
   std::string error;
   try {
     const Scenario scenario = load_sent_scenario(yaml);
-    std::vector<std::unique_ptr<Planner>> planners;
+    std::vector<std::unique_ptr<Planner> > planners;
     for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
     auto work = [&](int t) {
       try {

@@ -25,7 +25,7 @@ namespace {
   throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
 }
 
-constexpr std::size_t kMaxCsvLine = 1024;    // characters; a recorded row takes about 150
+constexpr std::size_t kMaxCsvLine = 1024;  // characters; a recorded row takes about 150
 // Characters of an episodes.jsonl line: about 400, and up to 24 per decision time.
 std::size_t max_json_line(const Scenario& s) {
   return 4096 + 24 * static_cast<std::size_t>(std::max(0, s.task.max_steps));
@@ -251,8 +251,8 @@ EpisodeResult read_episode_line(const fs::path& jsonl, const Scenario& s, const 
   }
   for (const nlohmann::json& t : times) {
     if (!t.is_number() || !std::isfinite(t.get<double>()) || t.get<double>() < 0) {
-      bad(jsonl, line, std::string(key::kDecisionTimes) + ": expected numbers >= 0, got " +
-                           t.dump());
+      bad(jsonl, line,
+          std::string(key::kDecisionTimes) + ": expected numbers >= 0, got " + t.dump());
     }
     e.decision_times_s.push_back(t.get<double>());
   }

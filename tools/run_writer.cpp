@@ -6,11 +6,11 @@
 #include <sstream>
 
 #include "agents/config_node.hpp"
+#include "planners/registry.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/run_folder.hpp"
 #include "tools/run_record.hpp"
-#include "planners/registry.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -159,19 +159,18 @@ void RunWriter::start() {
 
 void RunWriter::resume() {
   const std::string where = display_path(folder_) + ": --resume: ";
-  const nlohmann::json was = nlohmann::json::parse(read_text(folder_ / kResumeFile), nullptr,
-                                                   false);
+  const nlohmann::json was =
+      nlohmann::json::parse(read_text(folder_ / kResumeFile), nullptr, false);
   const nlohmann::json now = resume_state(options_);
   if (!was.is_object() || was.value("format", "") != "quadplan-run") {
     throw InputError(where + kResumeFile + " is not quadplan's; remove the folder to start over");
   }
   for (const char* key : {"quadplan_version", "git_revision", "shard", "trajectories"}) {
     if (was.value(key, nlohmann::json()) != now[key]) {
-      const std::string what = std::string(key) == "git_revision" ? "the quadplan revision"
-                               : std::string(key) == "shard"      ? "--shard"
-                               : std::string(key) == "trajectories"
-                                   ? "--trajectories"
-                                   : "the quadplan version";
+      const std::string what = std::string(key) == "git_revision"   ? "the quadplan revision"
+                               : std::string(key) == "shard"        ? "--shard"
+                               : std::string(key) == "trajectories" ? "--trajectories"
+                                                                    : "the quadplan version";
       throw InputError(where + what + " differs: " + was.value(key, nlohmann::json()).dump() +
                        " there, " + now[key].dump() +
                        " now (resume with the same build and options, or remove the folder)");
@@ -195,9 +194,9 @@ void RunWriter::resume() {
       jsonl, scenario_,
       [&](const EpisodeLine& line) {
         if (line.episode.index != next_) {
-          throw InputError(jsonl.string() + ":" + std::to_string(line.line) +
-                           ": index: expected " + std::to_string(next_) + ", got " +
-                           std::to_string(line.episode.index) + "; this folder cannot be resumed");
+          throw InputError(jsonl.string() + ":" + std::to_string(line.line) + ": index: expected " +
+                           std::to_string(next_) + ", got " + std::to_string(line.episode.index) +
+                           "; this folder cannot be resumed");
         }
         summary_.add(line.episode);
         ++next_;
@@ -225,8 +224,7 @@ void RunWriter::write(const EpisodeResult& e) {
       std::error_code ec;
       fs::create_directory(file.parent_path(), ec);
       if (ec) {
-        throw std::runtime_error(file.parent_path().string() + ": cannot create: " +
-                                 ec.message());
+        throw std::runtime_error(file.parent_path().string() + ": cannot create: " + ec.message());
       }
       trajectory_group_ = group;
     }
@@ -273,9 +271,10 @@ Summary read_run_summary(const fs::path& dir, const Scenario& scenario) {
                         [&](const EpisodeLine& line) { builder.add(line.episode); });
   const nlohmann::json summary =
       nlohmann::json::parse(read_text(dir / kSummaryFile), nullptr, false);
-  const double wall = summary.is_object() && summary.value("wall_time_s", nlohmann::json()).is_number()
-                          ? summary["wall_time_s"].get<double>()
-                          : 0.0;
+  const double wall =
+      summary.is_object() && summary.value("wall_time_s", nlohmann::json()).is_number()
+          ? summary["wall_time_s"].get<double>()
+          : 0.0;
   return builder.summary(wall);
 }
 

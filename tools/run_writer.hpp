@@ -48,8 +48,8 @@ class RunWriter {
   // complete episode instead: a different scenario, planner, quadplan revision, shard or
   // --trajectories is refused with InputError naming what differs, and a line cut short by a
   // kill is dropped (that episode flies again).
-  RunWriter(std::filesystem::path folder, const Scenario& scenario,
-            const RunWriterOptions& options, bool resume);
+  RunWriter(std::filesystem::path folder, const Scenario& scenario, const RunWriterOptions& options,
+            bool resume);
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;

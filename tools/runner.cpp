@@ -105,8 +105,14 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
 
 EpisodeResult fly_seeded_episode(const Scenario& scenario, int index, Environment& env,
                                  Planner& planner) {
-  const EpisodeLayout layout =
-      make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index));
+  EpisodeLayout layout;
+  try {
+    layout = make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index));
+  } catch (const LayoutError& e) {
+    // Past the episodes check_layouts built up front.
+    throw InputError(scenario.error_at(
+        e.field(), std::string(e.what()) + " (episode " + std::to_string(index) + ")"));
+  }
   return fly_episode(scenario, index, layout, env, planner);
 }
 
@@ -153,7 +159,6 @@ void check_finite(const EpisodeResult& r) {
     }
   }
 }
-
 
 int stream_episodes(const Scenario& scenario, const RunOptions& options,
                     const std::function<void(EpisodeResult&&)>& sink) {
@@ -203,7 +208,8 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
     }
   };
   EpisodeHelpers* helpers = registered_helpers;
-  if (helpers != nullptr) helpers->begin(scenario, options.threads, next, end, options.stop, deliver);
+  if (helpers != nullptr)
+    helpers->begin(scenario, options.threads, next, end, options.stop, deliver);
   std::vector<std::thread> workers;
   for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
   work(0);
@@ -221,8 +227,7 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
 
 std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptions& options) {
   std::vector<EpisodeResult> results;
-  stream_episodes(scenario, options,
-                  [&](EpisodeResult&& e) { results.push_back(std::move(e)); });
+  stream_episodes(scenario, options, [&](EpisodeResult&& e) { results.push_back(std::move(e)); });
   return results;
 }
 
@@ -249,16 +254,17 @@ std::pair<double, double> wilson_interval(int successes, int trials) {
 namespace {
 
 // The sketch's buckets: 1% wide from 1 ns; a time past the last (~10^4 s) counts in it.
-constexpr double kSketchMin = 1e-9;          // s
-constexpr double kSketchGamma = 1.01;        // each bucket's upper over lower edge
-constexpr int kSketchBuckets = 3010;         // gamma^3010 = 1.0e13: up to 10^4 s
+constexpr double kSketchMin = 1e-9;    // s
+constexpr double kSketchGamma = 1.01;  // each bucket's upper over lower edge
+constexpr int kSketchBuckets = 3010;   // gamma^3010 = 1.0e13: up to 10^4 s
 const double kLogGamma = std::log(kSketchGamma);
 
 }  // namespace
 
 void DecisionTimeSketch::add(double seconds) {
   if (buckets_.empty()) buckets_.assign(kSketchBuckets, 0);
-  const double steps = seconds > kSketchMin ? std::ceil(std::log(seconds / kSketchMin) / kLogGamma) : 0;
+  const double steps =
+      seconds > kSketchMin ? std::ceil(std::log(seconds / kSketchMin) / kLogGamma) : 0;
   ++buckets_[static_cast<std::size_t>(std::min<double>(steps, kSketchBuckets - 1))];
   ++count_;
   sum_ += seconds;

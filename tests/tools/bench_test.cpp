@@ -18,8 +18,8 @@
 #include "agents/config_node.hpp"
 #include "tools/bench_command.hpp"
 
-#include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
+#include "tools/run_folder.hpp"
 
 namespace {
 namespace fs = std::filesystem;

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "tools/run_folder.hpp"
 #include "tests/tools/run_quadplan.hpp"
+#include "tools/run_folder.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -143,7 +143,7 @@ TEST_F(Cli, HardenedInputsExitTwoQuickly) {
       {"run " + tiny() + " --set task.decision_rate=1e-7", "task.decision_rate: must be in"},
       {"run " + tiny() + " --set sensor.rays=10000000", "sensor.rays: must be in [1, 4096]"},
       {"run " + tiny() + " --set task.max_steps=2000000000", "task.max_steps: must be in"},
-      {"run " + tiny() + " --set episodes=1000000000", "episodes: must be in [1, 1000000]"},
+      {"run " + tiny() + " --set episodes=10000000000", "episodes: must be in [1, 1e9]"},
       {"run " + tiny() + " --set 'world.bounds={max: [1.797e308, 10, 10]}'",
        "world.bounds.max.0: must be in"},
       {"run " + tiny() + " --set world.map_resolution=1e-4", "world.map_resolution: must be in"},
@@ -176,7 +176,8 @@ TEST_F(Cli, RunsAtTheLimitsWriteFiniteNumbers) {
     const std::string summary((std::istreambuf_iterator<char>(summary_file)),
                               std::istreambuf_iterator<char>());
     EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
-    for (const fs::path& name : {quadplan::run_folder::trajectory_file(0), quadplan::run_folder::obstacles_file(0)}) {
+    for (const fs::path& name :
+         {quadplan::run_folder::trajectory_file(0), quadplan::run_folder::obstacles_file(0)}) {
       std::ifstream csv(out / name);
       std::string line;
       std::getline(csv, line);  // the header

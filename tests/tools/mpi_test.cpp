@@ -29,9 +29,9 @@ std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
   std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
   for (std::string line; std::getline(in, line);) {
     nlohmann::json j = nlohmann::json::parse(line);
-    for (const char* key : {run_folder::episode_key::kDecisionTimes,
-                            run_folder::episode_key::kMeanDecisionTime,
-                            run_folder::episode_key::kMaxDecisionTime}) {
+    for (const char* key :
+         {run_folder::episode_key::kDecisionTimes, run_folder::episode_key::kMeanDecisionTime,
+          run_folder::episode_key::kMaxDecisionTime}) {
       j.erase(key);
     }
     lines.push_back(j);
@@ -42,8 +42,10 @@ std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
 // Every trajectory file's bytes, by name.
 std::map<std::string, std::string> trajectories_of(const fs::path& dir) {
   std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir / run_folder::kTrajectoriesFolder)) {
-    if (entry.is_regular_file()) files[entry.path().lexically_relative(dir).string()] = text_of(entry.path());
+  for (const auto& entry :
+       fs::recursive_directory_iterator(dir / run_folder::kTrajectoriesFolder)) {
+    if (entry.is_regular_file())
+      files[entry.path().lexically_relative(dir).string()] = text_of(entry.path());
   }
   return files;
 }
@@ -97,7 +99,8 @@ TEST_F(MpiTest, BadInputExitsTwoOnEveryRankAndStressSaysItIsNotSpread) {
 TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
   const std::string run = " run " + kTiny + " --quiet --episodes 2000 --out ";
   const auto r = in_dir(
-      "( " + kMpirun + quadplan_ + run + "k > mpirun.log 2>&1 & ) ; "
+      "( " + kMpirun + quadplan_ + run +
+      "k > mpirun.log 2>&1 & ) ; "
       "for i in $(seq 400); do [ -s k.partial/episodes.jsonl ] && break; sleep 0.01; done; "
       "for i in $(seq 200); do for p in $(pgrep -f 'quadplan run .* --out k$'); do "
       "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then "

@@ -10,9 +10,9 @@
 #include <fstream>
 #include <thread>
 
+#include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/run_folder.hpp"
-#include "tests/tools/run_quadplan.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -198,7 +198,8 @@ TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalKeepsTheRunForResume) {
         << second.out;
     run_command("kill -" + signal + " " + std::to_string(first.pid));
     ASSERT_TRUE(wait_gone(first.pid));
-    EXPECT_EQ(quadplan::testing::text_of(first.log).find("continue with:") != std::string::npos, true)
+    EXPECT_EQ(quadplan::testing::text_of(first.log).find("continue with:") != std::string::npos,
+              true)
         << quadplan::testing::text_of(first.log);
     EXPECT_NE(quadplan::testing::text_of(first.log).find("--resume"), std::string::npos);
     EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));

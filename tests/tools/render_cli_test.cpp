@@ -191,8 +191,7 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + bad_goal.string(), {"episodes.jsonl:1", "goal", "[x, y, z]"});
 
   const fs::path bad_number = broken("bad-number");
-  replace_line(bad_number / run_folder::trajectory_file(0), 3,
-               "1,0.2,abc,0,0,0,0,0,hover,0,0");
+  replace_line(bad_number / run_folder::trajectory_file(0), 3, "1,0.2,abc,0,0,0,0,0,hover,0,0");
   expect_refused("--from " + bad_number.string(), {"episode-0000000.csv:3", "x", "abc"});
 
   const fs::path short_csv = broken("short-csv");
@@ -200,8 +199,7 @@ TEST_F(RenderCliTest, BadRunFoldersExitTwoNamingFileAndField) {
   expect_refused("--from " + short_csv.string(), {"episode-0000000.csv:2", "11 fields"});
 
   const fs::path bad_action = broken("bad-action");
-  replace_line(bad_action / run_folder::trajectory_file(0), 2,
-               "0,0,-5,-5,2,0,0,0,sideways,0,0");
+  replace_line(bad_action / run_folder::trajectory_file(0), 2, "0,0,-5,-5,2,0,0,0,sideways,0,0");
   expect_refused("--from " + bad_action.string(), {"episode-0000000.csv:2", "action", "sideways"});
 }
 

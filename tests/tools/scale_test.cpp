@@ -29,9 +29,9 @@ std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
   std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
   for (std::string line; std::getline(in, line);) {
     nlohmann::json j = nlohmann::json::parse(line);
-    for (const char* key : {run_folder::episode_key::kDecisionTimes,
-                            run_folder::episode_key::kMeanDecisionTime,
-                            run_folder::episode_key::kMaxDecisionTime}) {
+    for (const char* key :
+         {run_folder::episode_key::kDecisionTimes, run_folder::episode_key::kMeanDecisionTime,
+          run_folder::episode_key::kMaxDecisionTime}) {
       j.erase(key);
     }
     lines.push_back(j);
@@ -97,8 +97,8 @@ TEST_F(ScaleTest, ThreeShardsMergedEqualTheWholeRun) {
   const std::string run = "run " + kDefault + " --quiet --episodes 10 ";
   ASSERT_EQ(in_dir(run + "--out whole").status, 0);
   for (int k = 0; k < 3; ++k) {
-    const auto r = in_dir(run + "--threads 2 --shard " + std::to_string(k) + "/3 --out s" +
-                          std::to_string(k));
+    const auto r =
+        in_dir(run + "--threads 2 --shard " + std::to_string(k) + "/3 --out s" + std::to_string(k));
     ASSERT_EQ(r.status, 0) << r.out;
   }
   const nlohmann::json shard = nlohmann::json::parse(text_of(dir_ / "s1" / "summary.json"));
@@ -113,8 +113,8 @@ TEST_F(ScaleTest, ThreeShardsMergedEqualTheWholeRun) {
 TEST_F(ScaleTest, BadMergesExitTwoNamingTheShardAndWriteNothing) {
   const std::string run = "run " + kDefault + " --quiet --episodes 6 ";
   for (int k = 0; k < 3; ++k) {
-    ASSERT_EQ(in_dir(run + "--shard " + std::to_string(k) + "/3 --out s" + std::to_string(k)).status,
-              0);
+    ASSERT_EQ(
+        in_dir(run + "--shard " + std::to_string(k) + "/3 --out s" + std::to_string(k)).status, 0);
   }
   ASSERT_EQ(in_dir(run + "--seed 9 --shard 2/3 --out other-seed").status, 0);
   ASSERT_EQ(in_dir(run + "--shard 1/2 --out halves").status, 0);
@@ -149,7 +149,8 @@ TEST_F(ScaleTest, BenchShardsMergedEqualTheWholeBench) {
   const std::string bench = "bench " + kBench + " --quiet --episodes 5 --sweep seed=1,2 ";
   ASSERT_EQ(in_dir(bench + "--out whole").status, 0);
   for (int k = 0; k < 2; ++k) {
-    const auto r = in_dir(bench + "--shard " + std::to_string(k) + "/2 --out s" + std::to_string(k));
+    const auto r =
+        in_dir(bench + "--shard " + std::to_string(k) + "/2 --out s" + std::to_string(k));
     ASSERT_EQ(r.status, 0) << r.out;
   }
   const auto merged = in_dir("merge --out merged s1 s0");
@@ -239,7 +240,8 @@ TEST_F(ScaleTest, SigintAndSigtermExitWith130And143) {
 }
 
 TEST_F(ScaleTest, TrajectoriesFailuresKeepsOnlyTheFailuresFiles) {
-  const auto r = in_dir("run " + kDefault + " --quiet --episodes 10 --trajectories failures --out f");
+  const auto r =
+      in_dir("run " + kDefault + " --quiet --episodes 10 --trajectories failures --out f");
   ASSERT_EQ(r.status, 0) << r.out;
   int failures = 0;
   for (const nlohmann::json& e : episodes_of(dir_ / "f")) {
@@ -248,7 +250,8 @@ TEST_F(ScaleTest, TrajectoriesFailuresKeepsOnlyTheFailuresFiles) {
     EXPECT_EQ(fs::exists(dir_ / "f" / run_folder::trajectory_file(e["index"])), failed);
   }
   EXPECT_GT(failures, 0);
-  EXPECT_EQ(nlohmann::json::parse(text_of(dir_ / "f" / "summary.json"))["trajectories"], "failures");
+  EXPECT_EQ(nlohmann::json::parse(text_of(dir_ / "f" / "summary.json"))["trajectories"],
+            "failures");
   const auto bad = in_dir("run " + kDefault + " --quiet --trajectories some --out g");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.out.find("--trajectories some: expected all, failures or none"), std::string::npos);
