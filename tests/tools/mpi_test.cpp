@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/tools/run_folder_compare.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/run_folder.hpp"
 
@@ -25,18 +26,7 @@ const std::string kMpirun =
     "--oversubscribe -np 3 ";
 
 std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
-  std::vector<nlohmann::json> lines;
-  std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
-  for (std::string line; std::getline(in, line);) {
-    nlohmann::json j = nlohmann::json::parse(line);
-    for (const char* key :
-         {run_folder::episode_key::kDecisionTimes, run_folder::episode_key::kMeanDecisionTime,
-          run_folder::episode_key::kMaxDecisionTime}) {
-      j.erase(key);
-    }
-    lines.push_back(j);
-  }
-  return lines;
+  return testing::episodes_without_times(dir);
 }
 
 // Every trajectory file's bytes, by name.

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/tools/run_folder_compare.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/run_folder.hpp"
@@ -25,18 +26,7 @@ const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-
 
 // The episodes file without what the clock decides.
 std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
-  std::vector<nlohmann::json> lines;
-  std::istringstream in(text_of(dir / run_folder::kEpisodesFile));
-  for (std::string line; std::getline(in, line);) {
-    nlohmann::json j = nlohmann::json::parse(line);
-    for (const char* key :
-         {run_folder::episode_key::kDecisionTimes, run_folder::episode_key::kMeanDecisionTime,
-          run_folder::episode_key::kMaxDecisionTime}) {
-      j.erase(key);
-    }
-    lines.push_back(j);
-  }
-  return lines;
+  return testing::episodes_without_times(dir);
 }
 
 nlohmann::json summary_of(const fs::path& dir) {
