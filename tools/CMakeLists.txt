@@ -26,7 +26,9 @@ add_library(quadplan_app
   results_db.cpp
   learning_loader.cpp
   train_command.cpp
+  mpi_messages.cpp
   mpi_runner.cpp
+  mpi_stress.cpp
   commands.cpp)
 find_package(SQLite3 REQUIRED)  # quadplan db: OMPL's benchmark database
 target_link_libraries(quadplan_app PUBLIC quadplan_planners quadplan_render nlohmann_json::nlohmann_json

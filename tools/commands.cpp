@@ -236,14 +236,7 @@ int run_command_line(int argc, char** argv) {
     }
     if (extract->parsed()) return command_extract(extract_args);
     if (bench->parsed()) return command_bench(bench_args);
-    if (stress->parsed()) {
-      if (mpi::spreading()) {
-        throw InputError(
-            "quadplan stress does not spread over MPI ranks yet: run it without "
-            "mpirun (--threads uses this machine's cores)");
-      }
-      return command_stress(stress_args);
-    }
+    if (stress->parsed()) return command_stress(stress_args);
     if (merge->parsed()) return command_merge(merge_args);
     if (render->parsed()) return command_render(render_args);
     if (plot->parsed()) return command_plot(plot_args);

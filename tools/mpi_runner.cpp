@@ -24,84 +24,28 @@ int ranks() {
 
 #else
 
-#include <mpi.h>
-#include <unistd.h>
-
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <exception>
-#include <filesystem>
-#include <fstream>
 #include <memory>
-#include <mutex>
-#include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "agents/environment.hpp"
 #include "planners/registry.hpp"
+#include "tools/mpi_messages.hpp"
+#include "tools/mpi_stress.hpp"
 #include "tools/outputs.hpp"
 #include "tools/runner.hpp"
 
 namespace quadplan::mpi {
-namespace fs = std::filesystem;
 namespace {
-
-// The messages between rank 0 and a helper.
-enum Tag : int {
-  kJob = 1,  // 0 -> helper: a run starts (threads, then the resolved scenario's YAML)
-  kRequest,  // helper -> 0: one of its threads wants episodes
-  kBlock,    // 0 -> helper: episodes [first, end); empty: no more in this run
-  kResult,   // helper -> 0: one finished episode
-  kError,    // helper -> 0: what failed there (the run fails with it)
-  kDone,     // helper -> 0: all its threads are done with this run
-  kQuit,     // 0 -> helper: the command is over
-};
 
 int world_rank = 0, world_size = 1;
 bool initialised = false;
 
 // ---- an episode as bytes -----------------------------------------------------------------------
-
-class Writer {
- public:
-  template <class T>
-  void put(const T& x) {
-    const auto* p = reinterpret_cast<const char*>(&x);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
-  }
-  void put(const Eigen::Vector3d& v) {
-    for (int a = 0; a < 3; ++a) put(v[a]);
-  }
-  std::vector<char> bytes;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::vector<char>& bytes) : bytes_(bytes) {}
-  template <class T>
-  T get() {
-    if (at_ + sizeof(T) > bytes_.size()) throw std::runtime_error("MPI: a message was cut short");
-    T x;
-    std::memcpy(&x, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return x;
-  }
-  Eigen::Vector3d vector() {
-    Eigen::Vector3d v;
-    for (int a = 0; a < 3; ++a) v[a] = get<double>();
-    return v;
-  }
-
- private:
-  const std::vector<char>& bytes_;
-  std::size_t at_ = 0;
-};
 
 std::vector<char> encode(const EpisodeResult& e) {
   Writer w;
@@ -164,27 +108,6 @@ EpisodeResult decode(const std::vector<char>& bytes) {
   return e;
 }
 
-// ---- messages ----------------------------------------------------------------------------------
-
-void send(const std::vector<char>& bytes, int to, int tag) {
-  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
-}
-
-// The next message from `from` (any rank: MPI_ANY_SOURCE); its tag and sender in `status`.
-std::vector<char> receive(int from, MPI_Status& status) {
-  MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-  int count = 0;
-  MPI_Get_count(&status, MPI_BYTE, &count);
-  std::vector<char> bytes(count);
-  MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  return bytes;
-}
-
-std::vector<char> text_bytes(const std::string& text) {
-  return std::vector<char>(text.begin(), text.end());
-}
-
 // ---- rank 0: handing out episodes --------------------------------------------------------------
 
 class RankHelpers final : public EpisodeHelpers {
@@ -193,76 +116,22 @@ class RankHelpers final : public EpisodeHelpers {
              const std::atomic<bool>* stop, std::function<void(EpisodeResult&&)> deliver) override {
     Writer job;
     job.put(threads);
-    const std::string yaml = resolved_yaml(with_resolved_planners(scenario));
-    job.bytes.insert(job.bytes.end(), yaml.begin(), yaml.end());
-    for (int r = 1; r < world_size; ++r) send(job.bytes, r, kJob);
-    failure_ = nullptr;
-    finished_ = false;
+    job.put_text(resolved_yaml(with_resolved_planners(scenario)));
+    send_to_helpers(job.bytes, kJob);
     stop_ = stop;
-    // Blocks shrink as the run nears its end, so the ranks finish together.
-    const int takers = world_size * std::max(1, threads);
-    coordinator_ = std::thread([this, &next, end, stop, takers, deliver = std::move(deliver)] {
-      int running = world_size - 1;
-      bool failed = false;
-      while (running > 0) {
-        MPI_Status status;
-        const std::vector<char> bytes = receive(MPI_ANY_SOURCE, status);
-        const int from = status.MPI_SOURCE;
-        if (status.MPI_TAG == kRequest) {
-          int block[2] = {0, 0};
-          if (!failed && !(stop != nullptr && *stop)) {
-            const int size = std::clamp((end - next.load()) / (4 * takers), 1, 16);
-            block[0] = next.fetch_add(size);
-            block[1] = std::min(block[0] + size, end);
-            if (block[0] >= end) block[0] = block[1] = end;
-          }
-          MPI_Send(block, 2, MPI_INT, from, kBlock, MPI_COMM_WORLD);
-        } else if (status.MPI_TAG == kResult) {
-          if (failed) continue;
-          try {
-            deliver(decode(bytes));
-          } catch (...) {
-            failure_ = std::current_exception();
-            failed = true;
-            next = end;
-          }
-        } else if (status.MPI_TAG == kError) {
-          if (!failed) {
-            failure_ = std::make_exception_ptr(
-                std::runtime_error("MPI rank " + std::to_string(from) + ": " +
-                                   std::string(bytes.begin(), bytes.end())));
-          }
-          failed = true;
-          next = end;
-        } else if (status.MPI_TAG == kDone) {
-          --running;
-        }
-      }
-      finished_ = true;
-    });
+    coordinator_.start(
+        next, end, world_size * std::max(1, threads), stop,
+        [deliver = std::move(deliver)](const std::vector<char>& bytes) { deliver(decode(bytes)); });
   }
 
   void end() override {
-    // Stopped by a signal (mpirun sends SIGTERM when a rank dies): a dead rank never says it is
-    // done, so wait a little, then leave with what is written.
-    for (int i = 0; stop_ != nullptr && *stop_ && !finished_ && i < 300; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (!finished_ && stop_ != nullptr && *stop_) {
-      coordinator_.detach();
-      abandoned = true;
-      return;
-    }
-    if (coordinator_.joinable()) coordinator_.join();
-    if (failure_) std::rethrow_exception(failure_);
+    if (!coordinator_.wait(stop_)) abandoned = true;
   }
 
   bool abandoned = false;  // a rank never answered: MPI cannot be shut down cleanly
 
  private:
-  std::thread coordinator_;
-  std::exception_ptr failure_;
-  std::atomic<bool> finished_{false};
+  BlockCoordinator coordinator_;
   const std::atomic<bool>* stop_ = nullptr;
 };
 
@@ -273,67 +142,27 @@ RankHelpers& rank_helpers() {
 
 // ---- a helper rank: flying what rank 0 hands out -----------------------------------------------
 
-// The scenario rank 0 sent, loaded as a file is (the loader reads files).
-Scenario load_sent_scenario(const std::string& yaml) {
-  const fs::path file =
-      fs::temp_directory_path() / ("quadplan-mpi-" + std::to_string(::getpid()) + "-scenario.yaml");
-  {
-    std::ofstream out(file, std::ios::binary);
-    out << yaml;
-  }
-  try {
-    Scenario scenario = load_scenario(file.string());
-    fs::remove(file);
-    return scenario;
-  } catch (...) {
-    fs::remove(file);
-    throw;
-  }
-}
-
 void fly_job(const std::vector<char>& job) {
   Reader header(job);
   const int threads = std::max(1, header.get<int>());
-  const std::string yaml(job.begin() + sizeof(int), job.end());
-  std::mutex mpi_mutex;  // MPI_THREAD_SERIALIZED: one call at a time
-  std::string error;
+  const std::string yaml = header.text();
+  std::unique_ptr<Scenario> scenario;
+  std::vector<std::unique_ptr<Planner> > planners;
+  std::vector<std::unique_ptr<Environment> > envs;
   try {
-    const Scenario scenario = load_sent_scenario(yaml);
-    std::vector<std::unique_ptr<Planner> > planners;
-    for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
-    auto work = [&](int t) {
-      try {
-        Environment env(scenario);
-        env.set_clearance_source(planners[t]->clearance_source());
-        for (;;) {
-          int block[2] = {0, 0};
-          {
-            std::lock_guard<std::mutex> lock(mpi_mutex);
-            MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, MPI_COMM_WORLD);
-            MPI_Recv(block, 2, MPI_INT, 0, kBlock, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-          }
-          if (block[0] >= block[1]) return;
-          for (int i = block[0]; i < block[1]; ++i) {
-            const std::vector<char> bytes =
-                encode(fly_seeded_episode(scenario, i, env, *planners[t]));
-            std::lock_guard<std::mutex> lock(mpi_mutex);
-            send(bytes, 0, kResult);
-          }
-        }
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mpi_mutex);
-        if (error.empty()) error = e.what();
-      }
-    };
-    std::vector<std::thread> workers;
-    for (int t = 1; t < threads; ++t) workers.emplace_back(work, t);
-    work(0);
-    for (auto& w : workers) w.join();
+    scenario = std::make_unique<Scenario>(load_sent_scenario(yaml));
+    for (int t = 0; t < threads; ++t) {
+      planners.push_back(make_planner(scenario->planner, *scenario));
+      envs.push_back(std::make_unique<Environment>(*scenario));
+      envs.back()->set_clearance_source(planners.back()->clearance_source());
+    }
   } catch (const std::exception& e) {
-    error = e.what();
+    send_failure(e.what());
+    return;
   }
-  if (!error.empty()) send(text_bytes(error), 0, kError);
-  send({}, 0, kDone);
+  serve_blocks(threads, [&](int t, int index) {
+    return encode(fly_seeded_episode(*scenario, index, *envs[t], *planners[t]));
+  });
 }
 
 }  // namespace
@@ -354,7 +183,10 @@ bool start(int argc, char** argv) {
     }
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
-  if (world_size > 1 && world_rank == 0) set_episode_helpers(&rank_helpers());
+  if (world_size > 1 && world_rank == 0) {
+    set_episode_helpers(&rank_helpers());
+    set_stress_helpers(&rank_stress_helpers());
+  }
   return world_rank != 0;
 }
 
@@ -364,6 +196,7 @@ int serve() {
     const std::vector<char> bytes = receive(0, status);
     if (status.MPI_TAG == kQuit) break;
     if (status.MPI_TAG == kJob) fly_job(bytes);
+    if (status.MPI_TAG == kStressJob) serve_stress_job(bytes);
   }
   MPI_Finalize();
   return 0;
@@ -376,6 +209,7 @@ int finish(int status) {
     std::_Exit(status);
   }
   set_episode_helpers(nullptr);
+  set_stress_helpers(nullptr);
   for (int r = 1; r < world_size; ++r) send({}, r, kQuit);
   MPI_Finalize();
   return status;

@@ -196,6 +196,76 @@ bool more_severe(const StressEpisode& a, const StressEpisode& b) {
 
 namespace {
 
+StressHelpers* stress_helpers = nullptr;
+
+// The random sphere nearest the vehicle at the decision it came closest to any sphere (the
+// spheres placed by hand come first in the layout).
+int culprit_of(const EpisodeResult& r, int placed) {
+  const std::size_t n = r.obstacle_radii.size();
+  if (n == 0 || r.trajectory.size() < 2) return -1;
+  // Row k's clearance is at the end of its step, where row k + 1 is; the last row has none.
+  std::size_t step = 0;
+  for (std::size_t k = 0; k + 1 < r.trajectory.size(); ++k) {
+    if (r.trajectory[k].clearance < r.trajectory[step].clearance) step = k;
+  }
+  const std::size_t row = step + 1;
+  int nearest = -1;
+  double gap = kInf;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d =
+        (r.obstacle_centers[row * n + i] - r.trajectory[row].position).norm() - r.obstacle_radii[i];
+    if (d < gap) {
+      gap = d;
+      nearest = static_cast<int>(i);
+    }
+  }
+  return nearest >= placed ? nearest - placed : -1;
+}
+
+}  // namespace
+
+void set_stress_helpers(StressHelpers* helpers) {
+  stress_helpers = helpers;
+}
+
+EpisodeLayout stress_layout(const Scenario& scenario, int index, const Proposal& proposal) {
+  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
+  return make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+}
+
+StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& failure, int index,
+                                 const Proposal& proposal, Environment& env, Planner& planner) {
+  StressEpisode e;
+  e.index = index;
+  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
+  EpisodeLayout layout;
+  try {
+    layout =
+        make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+  } catch (const LayoutError&) {
+    // The proposal's draws found no room for the spheres: no episode, never a failure (under
+    // the prior this has probability ~0: the loader checked the first episodes).
+    e.layout_refused = true;
+    e.robustness = kInf;
+    e.log_weight = variates.log_weight();
+    e.draws = std::move(variates.draws());
+    return e;
+  }
+  const EpisodeResult r = fly_episode(scenario, index, layout, env, planner);
+  e.outcome = r.outcome;
+  e.robustness = robustness(scenario, r, failure);
+  e.failed = failure.contains(r.outcome);
+  e.log_weight = variates.log_weight();
+  e.trajectory_hash = r.trajectory_hash;
+  e.obstacles = static_cast<int>(layout.obstacles.size());
+  e.draws = std::move(variates.draws());
+  e.culprit = culprit_of(r, static_cast<int>(scenario.world.obstacles.placed.size()));
+  if (e.failed) e.layout = std::move(layout);
+  return e;
+}
+
+namespace {
+
 // The budget and its bookkeeping: episodes flown in index order, the failures kept.
 class Search final : public StressSearch {
  public:
@@ -209,6 +279,10 @@ class Search final : public StressSearch {
       envs_.push_back(std::make_unique<Environment>(scenario));
       envs_.back()->set_clearance_source(planners_[t]->clearance_source());
     }
+    if (stress_helpers != nullptr) stress_helpers->begin(scenario, options.failure, threads_);
+  }
+  ~Search() override {
+    if (stress_helpers != nullptr) stress_helpers->end();
   }
 
   int remaining() const override { return options_.episodes - result_.episodes_simulated; }
@@ -221,11 +295,15 @@ class Search final : public StressSearch {
     std::atomic<int> next{0};
     std::exception_ptr failure;
     std::mutex failure_mutex;
+    const auto done = [&] {
+      if (options_.on_episode_done) options_.on_episode_done(++done_, options_.episodes);
+    };
     auto work = [&](int t) {
       try {
         for (int k = next++; k < count; k = next++) {
-          batch[k] = fly_one(first + k, proposal, *envs_[t], *planners_[t]);
-          if (options_.on_episode_done) options_.on_episode_done(++done_, options_.episodes);
+          batch[k] = fly_stress_episode(scenario_, options_.failure, first + k, proposal, *envs_[t],
+                                        *planners_[t]);
+          done();
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
@@ -233,10 +311,25 @@ class Search final : public StressSearch {
         next = count;
       }
     };
+    if (stress_helpers != nullptr && count > 0) {
+      // An episode flown elsewhere comes without its layout: a failure's is drawn again here.
+      stress_helpers->fly(proposal, first, count, next, [&](StressEpisode&& e) {
+        if (e.failed) e.layout = stress_layout(scenario_, e.index, proposal);
+        batch[e.index - first] = std::move(e);
+        done();
+      });
+    }
     std::vector<std::thread> workers;
     for (int t = 1; t < std::min(threads_, count); ++t) workers.emplace_back(work, t);
     work(0);
     for (auto& w : workers) w.join();
+    if (stress_helpers != nullptr && count > 0) {
+      try {
+        stress_helpers->wait();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
     if (failure) std::rethrow_exception(failure);
     account(batch);
     return batch;
@@ -252,60 +345,6 @@ class Search final : public StressSearch {
   }
 
  private:
-  StressEpisode fly_one(int index, const Proposal& proposal, Environment& env, Planner& planner) {
-    StressEpisode e;
-    e.index = index;
-    ProposalVariates variates(scenario_.seed_of_episode(index), proposal);
-    EpisodeLayout layout;
-    try {
-      layout = make_layout(scenario_.world, scenario_.vehicle, scenario_.seed_of_episode(index),
-                           variates);
-    } catch (const LayoutError&) {
-      // The proposal's draws found no room for the spheres: no episode, never a failure (under
-      // the prior this has probability ~0: the loader checked the first episodes).
-      e.layout_refused = true;
-      e.robustness = kInf;
-      e.log_weight = variates.log_weight();
-      e.draws = std::move(variates.draws());
-      return e;
-    }
-    const EpisodeResult r = fly_episode(scenario_, index, layout, env, planner);
-    e.outcome = r.outcome;
-    e.robustness = robustness(scenario_, r, options_.failure);
-    e.failed = options_.failure.contains(r.outcome);
-    e.log_weight = variates.log_weight();
-    e.trajectory_hash = r.trajectory_hash;
-    e.obstacles = static_cast<int>(layout.obstacles.size());
-    e.draws = std::move(variates.draws());
-    e.culprit = culprit_of(r, static_cast<int>(scenario_.world.obstacles.placed.size()));
-    if (e.failed) e.layout = std::move(layout);
-    return e;
-  }
-
-  // The random sphere nearest the vehicle at the decision it came closest to any sphere (the
-  // spheres placed by hand come first in the layout).
-  static int culprit_of(const EpisodeResult& r, int placed) {
-    const std::size_t n = r.obstacle_radii.size();
-    if (n == 0 || r.trajectory.size() < 2) return -1;
-    // Row k's clearance is at the end of its step, where row k + 1 is; the last row has none.
-    std::size_t step = 0;
-    for (std::size_t k = 0; k + 1 < r.trajectory.size(); ++k) {
-      if (r.trajectory[k].clearance < r.trajectory[step].clearance) step = k;
-    }
-    const std::size_t row = step + 1;
-    int nearest = -1;
-    double gap = kInf;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double d = (r.obstacle_centers[row * n + i] - r.trajectory[row].position).norm() -
-                       r.obstacle_radii[i];
-      if (d < gap) {
-        gap = d;
-        nearest = static_cast<int>(i);
-      }
-    }
-    return nearest >= placed ? nearest - placed : -1;
-  }
-
   // In index order, so the bookkeeping is the same for any thread count.
   void account(const std::vector<StressEpisode>& batch) {
     for (const StressEpisode& e : batch) {

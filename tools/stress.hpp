@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -200,6 +201,32 @@ struct StressResult {
   std::vector<StressEpisode> kept;  // the `keep` most severe distinct failures, most severe first
   std::vector<ProgressRow> progress;
 };
+
+// Episode `index` of the search, drawn from `proposal` and flown in `env` by `planner` (both
+// built for the scenario): a pure function of the scenario, the failure kinds, the index and the
+// proposal, so any thread or MPI rank may fly it. A failure keeps its layout.
+StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& failure, int index,
+                                 const Proposal& proposal, Environment& env, Planner& planner);
+// The layout fly_stress_episode flew, drawn again (for a failure flown elsewhere).
+EpisodeLayout stress_layout(const Scenario& scenario, int index, const Proposal& proposal);
+
+// Where a search's batches may also fly besides this process's threads: the other MPI ranks
+// (tools/mpi_stress.cpp). The search's threads and the helpers take episodes from one counter.
+class StressHelpers {
+ public:
+  virtual ~StressHelpers() = default;
+  // A search starts; its planner and failure kinds hold until end().
+  virtual void begin(const Scenario& scenario, const FailureKinds& failure, int threads) = 0;
+  // Helpers fly batch offsets taken from `next` (below `count`) as episodes first + offset from
+  // `proposal`, handing each to `deliver` (on a thread of theirs) until the counter runs out.
+  virtual void fly(const Proposal& proposal, int first, int count, std::atomic<int>& next,
+                   std::function<void(StressEpisode&&)> deliver) = 0;
+  // Waits until every episode of the batch they took is delivered; throws what failed there.
+  virtual void wait() = 0;
+  virtual void end() = 0;
+};
+// Registers the helpers every later run_stress uses (nullptr: none).
+void set_stress_helpers(StressHelpers* helpers);
 
 // Runs the method on the scenario's planner with the budget. Throws InputError for a bad planner
 // section before any episode flies.

@@ -1,8 +1,9 @@
-// mpirun -np 3 (oversubscribed on 2 cores) gives the folder one process writes; a bad input or a
-// rank that dies ends the run with a message, never a hang.
+// mpirun -np 3 (oversubscribed on 2 cores) gives the folder one process writes (run, bench and
+// stress); a bad input or a rank that dies ends the command with a message, never a hang.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -74,13 +75,52 @@ TEST_F(MpiTest, ABenchOverThreeRanksEqualsOneProcess) {
   }
 }
 
-TEST_F(MpiTest, BadInputExitsTwoOnEveryRankAndStressSaysItIsNotSpread) {
+// A stress search's files without what the clock and the command line put in them.
+std::map<std::string, std::string> stress_files_of(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file() || entry.path().extension() == ".png") continue;
+    files[entry.path().lexically_relative(dir).string()] = text_of(entry.path());
+  }
+  nlohmann::json summary = nlohmann::json::parse(files.at("summary.json"));
+  for (const char* clock : {"wall_time_s", "threads", "record"}) summary.erase(clock);
+  files["summary.json"] = summary.dump(2);
+  return files;
+}
+
+// Each batch is flown by all ranks and the method sees it whole: the same search, iteration by
+// iteration, with the same failures kept, shrunk and replayed.
+TEST_F(MpiTest, AStressSearchOverThreeRanksIsTheOneProcessSearch) {
+  const std::string cone = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/cone.yaml";
+  struct Case {
+    std::string args;
+    int failures_at_least;
+  };
+  for (const Case& c : {Case{cone + " --method cem --episodes 300 --keep 3 --shrink", 3},
+                        Case{std::string(QUADPLAN_SOURCE_DIR) +
+                                 "/scenarios/moving.yaml --method cem --episodes 300 --keep 3",
+                             20}}) {
+    SCOPED_TRACE(c.args);
+    fs::remove_all(dir_ / "one");
+    fs::remove_all(dir_ / "three");
+    ASSERT_EQ(in_dir(quadplan_ + " stress " + c.args + " --quiet --out one").status, 0);
+    const auto r =
+        in_dir(kMpirun + quadplan_ + " stress " + c.args + " --quiet --threads 2 " + "--out three");
+    ASSERT_EQ(r.status, 0) << r.out;
+    const auto one = stress_files_of(dir_ / "one");
+    EXPECT_TRUE(one == stress_files_of(dir_ / "three"));
+    const nlohmann::json summary = nlohmann::json::parse(one.at("summary.json"));
+    EXPECT_GE(summary["failures_found"].get<int>(), c.failures_at_least) << summary;
+  }
+}
+
+TEST_F(MpiTest, BadInputExitsTwoOnEveryRank) {
   auto r = in_dir(kMpirun + quadplan_ + " run " + kDefault + " --quiet --set planner.depth=0");
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("planner.depth"), std::string::npos) << r.out;
-  r = in_dir(kMpirun + quadplan_ + " stress " + kDefault + " --quiet --out s");
+  r = in_dir(kMpirun + quadplan_ + " stress " + kDefault + " --quiet --method annealing --out s");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.out.find("does not spread over MPI ranks"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--method annealing"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir_ / "s"));
 }
 
@@ -105,6 +145,28 @@ TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
   ASSERT_EQ(resumed.status, 0) << resumed.out;
   ASSERT_EQ(in_dir(quadplan_ + run + "whole --threads 2").status, 0);
   EXPECT_EQ(episodes_of(dir_ / "whole"), episodes_of(dir_ / "k"));
+}
+
+// A search has nothing to resume: a dead rank ends it at once, naming the rank, and what it was
+// writing is removed.
+TEST_F(MpiTest, ARankThatDiesEndsTheStressSearch) {
+  const std::string stress = std::string(QUADPLAN_SOURCE_DIR) +
+                             "/scenarios/moving.yaml --method random --episodes 100000 --quiet "
+                             "--out k";
+  const auto r = in_dir(
+      "( " + kMpirun + quadplan_ + " stress " + stress +
+      " > mpirun.log 2>&1; echo \"status $?\" >> mpirun.log ) & "
+      "for i in $(seq 400); do [ -d k.partial ] && break; sleep 0.01; done; sleep 1; "
+      "for i in $(seq 200); do for p in $(pgrep -f 'quadplan stress .* --out k$'); do "
+      "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then "
+      "kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
+      "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done");
+  ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
+  const std::string log = text_of(dir_ / "mpirun.log");
+  EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
+  EXPECT_EQ(log.find("status 0"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir_ / "k"));
+  EXPECT_FALSE(fs::exists(dir_ / "k.partial"));
 }
 
 }  // namespace
