@@ -33,7 +33,13 @@ void send_to_helpers(const std::vector<char>& bytes, int tag) {
 }
 
 std::vector<char> receive(int from, MPI_Status& status) {
-  MPI_Probe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+  // MPI_Probe polls without pause: the waiting thread would take a core from the ones flying.
+  // Messages here are seconds apart or arrive in bursts, so a 100 us nap costs nothing.
+  for (int arrived = 0;;) {
+    MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+    if (arrived) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
   int count = 0;
   MPI_Get_count(&status, MPI_BYTE, &count);
   std::vector<char> bytes(count);
