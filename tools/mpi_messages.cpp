@@ -10,6 +10,8 @@
 #include <fstream>
 #include <mutex>
 
+#include "planners/registry.hpp"
+
 namespace quadplan::mpi {
 
 int rank() {
@@ -139,7 +141,7 @@ void serve_blocks(int threads, const std::function<std::vector<char>(int thread,
   send({}, 0, kDone);
 }
 
-Scenario load_sent_scenario(const std::string& yaml) {
+Fliers make_fliers(const std::string& yaml, int threads) {
   namespace fs = std::filesystem;
   const fs::path file =
       fs::temp_directory_path() / ("quadplan-mpi-" + std::to_string(::getpid()) + "-scenario.yaml");
@@ -147,14 +149,21 @@ Scenario load_sent_scenario(const std::string& yaml) {
     std::ofstream out(file, std::ios::binary);
     out << yaml;
   }
+  Fliers fliers;
   try {
-    Scenario scenario = load_scenario(file.string());
+    fliers.scenario = std::make_unique<Scenario>(load_scenario(file.string()));
     fs::remove(file);
-    return scenario;
   } catch (...) {
     fs::remove(file);
     throw;
   }
+  const Scenario& scenario = *fliers.scenario;
+  for (int t = 0; t < threads; ++t) {
+    fliers.planners.push_back(make_planner(scenario.planner, scenario));
+    fliers.envs.push_back(std::make_unique<Environment>(scenario));
+    fliers.envs.back()->set_clearance_source(fliers.planners.back()->clearance_source());
+  }
+  return fliers;
 }
 
 void send_failure(const std::string& what) {

@@ -11,12 +11,15 @@
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "agents/environment.hpp"
 #include "agents/scenario.hpp"
+#include "planners/planner.hpp"
 
 namespace quadplan::mpi {
 
@@ -107,8 +110,14 @@ class BlockCoordinator {
 // A helper rank's side: `threads` threads ask rank 0 for blocks and send fly(thread, k)'s bytes
 // for each k of them; then the rank says it is done (after the first error, if any).
 void serve_blocks(int threads, const std::function<std::vector<char>(int thread, int k)>& fly);
-// On a helper: the scenario rank 0 sent as its resolved YAML, loaded as a file is.
-Scenario load_sent_scenario(const std::string& yaml);
+// On a helper: the scenario rank 0 sent as its resolved YAML (loaded as a file is), and a
+// planner and an environment for each thread, built on this thread.
+struct Fliers {
+  std::unique_ptr<Scenario> scenario;
+  std::vector<std::unique_ptr<Planner> > planners;
+  std::vector<std::unique_ptr<Environment> > envs;
+};
+Fliers make_fliers(const std::string& yaml, int threads);
 // Tells rank 0 this rank failed before flying anything, and is done.
 void send_failure(const std::string& what);
 

@@ -45,7 +45,7 @@ namespace {
 int world_rank = 0, world_size = 1;
 bool initialised = false;
 
-// ---- an episode as bytes -----------------------------------------------------------------------
+// ---- an episode as bytes ------------------------------------------------------------------------
 
 std::vector<char> encode(const EpisodeResult& e) {
   Writer w;
@@ -108,7 +108,7 @@ EpisodeResult decode(const std::vector<char>& bytes) {
   return e;
 }
 
-// ---- rank 0: handing out episodes --------------------------------------------------------------
+// ---- rank 0: handing out episodes ---------------------------------------------------------------
 
 class RankHelpers final : public EpisodeHelpers {
  public:
@@ -140,28 +140,22 @@ RankHelpers& rank_helpers() {
   return *helpers;
 }
 
-// ---- a helper rank: flying what rank 0 hands out -----------------------------------------------
+// ---- a helper rank: flying what rank 0 hands out ------------------------------------------------
 
 void fly_job(const std::vector<char>& job) {
   Reader header(job);
   const int threads = std::max(1, header.get<int>());
   const std::string yaml = header.text();
-  std::unique_ptr<Scenario> scenario;
-  std::vector<std::unique_ptr<Planner> > planners;
-  std::vector<std::unique_ptr<Environment> > envs;
+  Fliers fliers;
   try {
-    scenario = std::make_unique<Scenario>(load_sent_scenario(yaml));
-    for (int t = 0; t < threads; ++t) {
-      planners.push_back(make_planner(scenario->planner, *scenario));
-      envs.push_back(std::make_unique<Environment>(*scenario));
-      envs.back()->set_clearance_source(planners.back()->clearance_source());
-    }
+    fliers = make_fliers(yaml, threads);
   } catch (const std::exception& e) {
     send_failure(e.what());
     return;
   }
   serve_blocks(threads, [&](int t, int index) {
-    return encode(fly_seeded_episode(*scenario, index, *envs[t], *planners[t]));
+    return encode(
+        fly_seeded_episode(*fliers.scenario, index, *fliers.envs[t], *fliers.planners[t]));
   });
 }
 

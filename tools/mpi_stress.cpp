@@ -14,7 +14,7 @@
 namespace quadplan::mpi {
 namespace {
 
-// ---- a search's pieces as bytes ---------------------------------------------------------------
+// ---- a search's pieces as bytes -----------------------------------------------------------------
 
 void put(Writer& w, const SiteGaussian& g) {
   w.put(g.mean);
@@ -99,8 +99,7 @@ StressEpisode decode(const std::vector<char>& bytes) {
   return e;
 }
 
-// ---- rank 0
-// --------------------------------------------------------------------------------------
+// ---- rank 0 -------------------------------------------------------------------------------------
 
 class RankStressHelpers final : public StressHelpers {
  public:
@@ -142,8 +141,7 @@ StressHelpers& rank_stress_helpers() {
   return *helpers;
 }
 
-// ---- a helper rank
-// -------------------------------------------------------------------------------
+// ---- a helper rank ------------------------------------------------------------------------------
 
 void serve_stress_job(const std::vector<char>& job) {
   Reader header(job);
@@ -155,16 +153,9 @@ void serve_stress_job(const std::vector<char>& job) {
   const std::string yaml = header.text();
   // A scenario this rank cannot load fails every batch it is sent, with the reason.
   std::string error;
-  std::unique_ptr<Scenario> scenario;
-  std::vector<std::unique_ptr<Planner> > planners;
-  std::vector<std::unique_ptr<Environment> > envs;
+  Fliers fliers;
   try {
-    scenario = std::make_unique<Scenario>(load_sent_scenario(yaml));
-    for (int t = 0; t < threads; ++t) {
-      planners.push_back(make_planner(scenario->planner, *scenario));
-      envs.push_back(std::make_unique<Environment>(*scenario));
-      envs.back()->set_clearance_source(planners.back()->clearance_source());
-    }
+    fliers = make_fliers(yaml, threads);
   } catch (const std::exception& e) {
     error = e.what();
   }
@@ -181,8 +172,8 @@ void serve_stress_job(const std::vector<char>& job) {
     const int first = batch.get<int>();
     const Proposal proposal = get_proposal(batch);
     serve_blocks(threads, [&](int t, int k) {
-      return encode(
-          fly_stress_episode(*scenario, failure, first + k, proposal, *envs[t], *planners[t]));
+      return encode(fly_stress_episode(*fliers.scenario, failure, first + k, proposal,
+                                       *fliers.envs[t], *fliers.planners[t]));
     });
   }
 }

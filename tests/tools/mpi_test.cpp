@@ -41,6 +41,19 @@ std::map<std::string, std::string> trajectories_of(const fs::path& dir) {
   return files;
 }
 
+// Shell: once `[ READY ]` holds (at most 4 s), kills rank 1 of the mpirun of `quadplan COMMAND
+// ... --out k`, says "killed", and waits for mpirun to end.
+std::string kill_rank_one(const std::string& command, const std::string& ready) {
+  return "for i in $(seq 400); do [ " + ready +
+         " ] && break; sleep 0.01; done; "
+         "for i in $(seq 200); do for p in $(pgrep -f 'quadplan " +
+         command +
+         " .* --out k$'); do "
+         "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; "
+         "then kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
+         "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done";
+}
+
 class MpiTest : public testing::TempDirTest {
  protected:
   testing::CommandResult in_dir(const std::string& command) {
@@ -128,14 +141,8 @@ TEST_F(MpiTest, BadInputExitsTwoOnEveryRank) {
 // folder can be resumed (here by one process) into the whole run.
 TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
   const std::string run = " run " + kTiny + " --quiet --episodes 2000 --out ";
-  const auto r = in_dir(
-      "( " + kMpirun + quadplan_ + run +
-      "k > mpirun.log 2>&1 & ) ; "
-      "for i in $(seq 400); do [ -s k.partial/episodes.jsonl ] && break; sleep 0.01; done; "
-      "for i in $(seq 200); do for p in $(pgrep -f 'quadplan run .* --out k$'); do "
-      "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then "
-      "kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
-      "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done");
+  const auto r = in_dir("( " + kMpirun + quadplan_ + run + "k > mpirun.log 2>&1 & ) ; " +
+                        kill_rank_one("run", "-s k.partial/episodes.jsonl"));
   ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
   const std::string log = text_of(dir_ / "mpirun.log");
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
@@ -153,14 +160,9 @@ TEST_F(MpiTest, ARankThatDiesEndsTheStressSearch) {
   const std::string stress = std::string(QUADPLAN_SOURCE_DIR) +
                              "/scenarios/moving.yaml --method random --episodes 100000 --quiet "
                              "--out k";
-  const auto r = in_dir(
-      "( " + kMpirun + quadplan_ + " stress " + stress +
-      " > mpirun.log 2>&1; echo \"status $?\" >> mpirun.log ) & "
-      "for i in $(seq 400); do [ -d k.partial ] && break; sleep 0.01; done; sleep 1; "
-      "for i in $(seq 200); do for p in $(pgrep -f 'quadplan stress .* --out k$'); do "
-      "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; then "
-      "kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
-      "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done");
+  const auto r = in_dir("( ( " + kMpirun + quadplan_ + " stress " + stress +
+                        " > mpirun.log 2>&1; echo \"status $?\" >> mpirun.log ) & ) ; " +
+                        kill_rank_one("stress", "-d k.partial"));
   ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
   const std::string log = text_of(dir_ / "mpirun.log");
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
