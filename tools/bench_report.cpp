@@ -79,14 +79,12 @@ void check_relative(const std::string& name, const fs::path& file, const std::st
 std::vector<BenchPlanner> read_planners(const nlohmann::json& list, const fs::path& bench_dir,
                                         const std::string& folder, const fs::path& file,
                                         const std::string& where) {
-  if (!list.is_array() || list.empty()) bad(file, 0, where + ": expected a non-empty array");
   std::vector<BenchPlanner> planners;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const nlohmann::json& p = list[i];
     const std::string at = where + "[" + std::to_string(i) + "]";
     BenchPlanner planner;
-    planner.label = text(p, "label", file, 0, at);
-    check_relative(planner.label, file, at + ".label");
+    planner.label = p["label"].get<std::string>();  // checked by read_bench_layout
     planner.kind = text(p, "kind", file, 0, at);
     planner.parameters = p.value("parameters", nlohmann::json::object());
     planner.episodes = whole(p, "episodes", file, 0, at);
@@ -158,41 +156,74 @@ std::vector<EpisodeRecord> read_episode_records(const fs::path& file, int expect
   return records;
 }
 
+BenchLayout read_bench_layout(const fs::path& dir) {
+  BenchLayout layout;
+  const fs::path file = dir / "bench.json";
+  layout.json = read_json_file(file, " (is this a quadplan bench folder?)");
+  const nlohmann::json& json = layout.json;
+  const auto add = [&](std::string value, std::string folder, const nlohmann::json& planners,
+                       const std::string& where) {
+    if (!planners.is_array() || planners.empty()) {
+      bad(file, 0, where + ": expected a non-empty array");
+    }
+    for (std::size_t i = 0; i < planners.size(); ++i) {
+      const std::string at = where + "[" + std::to_string(i) + "]";
+      check_relative(text(planners[i], "label", file, 0, at), file, at + ".label");
+    }
+    layout.points.push_back({std::move(value), std::move(folder), planners});
+  };
+  if (json.contains("sweep")) {
+    const nlohmann::json& sweep = json["sweep"];
+    const auto& results =
+        field(sweep, "results", file, 0, &nlohmann::json::is_array, "an array", "sweep");
+    if (results.empty()) bad(file, 0, "sweep.results: empty");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const std::string at = "sweep.results[" + std::to_string(i) + "]";
+      if (!results[i].is_object() || !results[i].contains("value"))
+        bad(file, 0, at + ".value: missing");
+      const nlohmann::json& value = results[i]["value"];
+      const std::string folder = text(results[i], "folder", file, 0, at);
+      check_relative(folder, file, at + ".folder");
+      add(value.is_string() ? value.get<std::string>() : value.dump(), folder,
+          results[i].value("planners", nlohmann::json()), at + ".planners");
+    }
+  } else {
+    if (!json.contains("planners")) bad(file, 0, "planners: missing");
+    add("", "", json["planners"], "planners");
+  }
+  return layout;
+}
+
+std::vector<fs::path> BenchLayout::run_folders() const {
+  std::vector<fs::path> folders;
+  for (const Point& point : points) {
+    for (const nlohmann::json& p : point.planners) {
+      folders.push_back(fs::path(point.folder) / p["label"].get<std::string>());
+    }
+  }
+  return folders;
+}
+
 BenchData read_bench(const fs::path& given) {
   std::error_code ec;
   if (!fs::is_directory(given, ec)) bad(given, 0, "no such folder (a quadplan bench --out folder)");
   BenchData bench;
   bench.dir = fs::absolute(given).lexically_normal();
   const fs::path file = bench.dir / "bench.json";
-  const nlohmann::json json = read_json_file(file, " (is this a quadplan bench folder?)");
+  const BenchLayout layout = read_bench_layout(bench.dir);
+  const nlohmann::json& json = layout.json;
   bench.scenario = text(json, "scenario", file, 0);
   bench.scenario_file = json.value("scenario_file", "");
   bench.seed = static_cast<long long>(number(json, "seed", file, 0));
   bench.episodes = whole(json, "episodes", file, 0);
   bench.record = json.value("record", nlohmann::json::object());
-  if (json.contains("sweep")) {
-    const nlohmann::json& sweep = json["sweep"];
-    bench.sweep_key = text(sweep, "key", file, 0, "sweep");
-    const auto& results =
-        field(sweep, "results", file, 0, &nlohmann::json::is_array, "an array", "sweep");
-    if (results.empty()) bad(file, 0, "sweep.results: empty");
-    for (std::size_t i = 0; i < results.size(); ++i) {
-      const std::string at = "sweep.results[" + std::to_string(i) + "]";
-      BenchPointData point;
-      if (!results[i].is_object() || !results[i].contains("value"))
-        bad(file, 0, at + ".value: missing");
-      point.value = results[i]["value"].is_string() ? results[i]["value"].get<std::string>()
-                                                    : results[i]["value"].dump();
-      point.folder = text(results[i], "folder", file, 0, at);
-      check_relative(point.folder, file, at + ".folder");
-      point.planners =
-          read_planners(results[i]["planners"], bench.dir, point.folder, file, at + ".planners");
-      bench.points.push_back(std::move(point));
-    }
-  } else {
-    if (!json.contains("planners")) bad(file, 0, "planners: missing");
-    bench.points.push_back(
-        {"", "", read_planners(json["planners"], bench.dir, "", file, "planners")});
+  if (json.contains("sweep")) bench.sweep_key = text(json["sweep"], "key", file, 0, "sweep");
+  for (std::size_t i = 0; i < layout.points.size(); ++i) {
+    const BenchLayout::Point& point = layout.points[i];
+    const std::string at =
+        bench.sweep_key.empty() ? "planners" : "sweep.results[" + std::to_string(i) + "].planners";
+    bench.points.push_back({point.value, point.folder,
+                            read_planners(point.planners, bench.dir, point.folder, file, at)});
   }
   // The episode's time limit, from the first planner's resolved scenario.
   const Scenario first = load_run_scenario(bench.points.front().planners.front().run_dir);

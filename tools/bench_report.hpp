@@ -57,6 +57,22 @@ struct BenchData {
   std::vector<BenchPointData> points;
 };
 
+// bench.json without the runs: per swept value (one point without a sweep) its folder and its
+// planners' entries, each with a label; labels and folders are checked to stay inside the bench.
+// What merge walks and read_bench reads. Throws InputError naming bench.json.
+struct BenchLayout {
+  struct Point {
+    std::string value;        // the swept value as YAML/JSON text; empty without a sweep
+    std::string folder;       // relative to the bench folder; empty without a sweep
+    nlohmann::json planners;  // bench.json's entries, a non-empty array
+  };
+  nlohmann::json json;  // the whole of bench.json
+  std::vector<Point> points;
+
+  std::vector<std::filesystem::path> run_folders() const;  // folder/label, relative to the bench
+};
+BenchLayout read_bench_layout(const std::filesystem::path& dir);
+
 // Is `dir` a bench folder (it holds bench.json)?
 bool is_bench_folder(const std::filesystem::path& dir);
 

@@ -12,6 +12,7 @@
 
 #include "agents/config_node.hpp"
 #include "tools/bench_command.hpp"
+#include "tools/bench_report.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/result_table.hpp"
@@ -187,26 +188,13 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
   return summary;
 }
 
-// The run folders inside a bench folder, relative to it ("" for a run folder itself).
-std::vector<fs::path> run_folders(const fs::path& shard, const nlohmann::json& bench) {
-  std::vector<fs::path> folders;
-  const auto add_planners = [&](const fs::path& point, const nlohmann::json& planners) {
-    if (!planners.is_array()) refuse(shard, "bench.json: planners: expected a list");
-    for (const nlohmann::json& p : planners) {
-      if (!p.is_object() || !p.value("label", nlohmann::json()).is_string()) {
-        refuse(shard, "bench.json: planners: each needs a label");
-      }
-      folders.push_back(point / p["label"].get<std::string>());
-    }
-  };
-  if (bench.contains("sweep")) {
-    for (const nlohmann::json& r : bench["sweep"].value("results", nlohmann::json::array())) {
-      add_planners(r.value("folder", std::string()), r.value("planners", nlohmann::json()));
-    }
-  } else {
-    add_planners("", bench.value("planners", nlohmann::json()));
+// The run folders inside a bench folder, relative to it.
+std::vector<fs::path> run_folders(const fs::path& shard) {
+  try {
+    return read_bench_layout(shard).run_folders();
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + "; nothing was merged");
   }
-  return folders;
 }
 
 }  // namespace
@@ -232,16 +220,14 @@ int command_merge(const MergeArgs& args) {
     shards.push_back(shard);
   }
   const bool bench = fs::exists(shards.front() / "bench.json");
-  std::vector<nlohmann::json> benches;
   std::vector<fs::path> folders = {""};
   if (bench) {
     for (const fs::path& shard : shards) {
       if (!fs::exists(shard / "bench.json")) refuse(shard, "has no bench.json, the first has");
-      benches.push_back(json_file(shard, shard / "bench.json"));
     }
-    folders = run_folders(shards.front(), benches.front());
+    folders = run_folders(shards.front());
     for (std::size_t k = 1; k < shards.size(); ++k) {
-      if (run_folders(shards[k], benches[k]) != folders) {
+      if (run_folders(shards[k]) != folders) {
         refuse(shards[k],
                "holds other planners or swept values than " + display_path(shards.front()));
       }
@@ -273,7 +259,7 @@ int command_merge(const MergeArgs& args) {
   }
   std::string table;
   if (bench) {
-    table = write_merged_bench_reports(out.staging(), benches.front());
+    table = write_merged_bench_reports(out.staging(), read_bench_layout(shards.front()).json);
   } else {
     const Scenario& scenario = scenarios.front();
     table = summary_table(scenario, read_run_summary(out.staging(), scenario));
