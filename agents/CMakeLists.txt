@@ -1,5 +1,6 @@
 add_library(quadplan_agents
   config_node.cpp
+  message_text.cpp
   fields.cpp
   scenario.cpp
   scenario_fields.cpp

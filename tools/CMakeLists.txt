@@ -23,6 +23,7 @@ add_library(quadplan_app
   bench_report.cpp
   bench_page.cpp
   plot_command.cpp
+  ompl_format.cpp
   results_db.cpp
   learning_loader.cpp
   train_command.cpp

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tools/bench_report.hpp"
+#include "tools/ompl_format.hpp"
 
 namespace quadplan {
 
@@ -34,20 +35,5 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& args);
 // Throw InputError (exit 2) for a bad folder or a file that is not an OMPL benchmark database.
 int command_db(const DbArgs& args);
 int command_export(const ExportArgs& args);
-
-// A run folder (summary.json, episodes.jsonl, scenario.yaml) or a bench folder, read as a
-// bench: a run is one point with one planner. Throws InputError.
-BenchData read_results_folder(const std::filesystem::path& dir);
-
-// One experiment (a point of `bench`) in OMPL's log format.
-std::string ompl_log(const BenchData& bench, const BenchPointData& point);
-
-// The run columns quadplan writes, in order: name as in the log (OMPL's database replaces the
-// spaces by '_') and type.
-struct RunColumn {
-  const char* name;
-  const char* type;  // BOOLEAN, INTEGER or REAL
-};
-const std::vector<RunColumn>& run_columns();
 
 }  // namespace quadplan
