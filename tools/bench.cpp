@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
@@ -206,6 +207,23 @@ const EpisodeResult& render_episode(Scenario& scenario) {
   return episode;
 }
 
+// With QUADPLAN_BENCH_VIDEO_DIR set, the video benchmarks keep their MP4s there, and
+// BM_VideoEncode also writes the 600 frames it fed (frames-640x480-rgb24.raw), so that quality
+// can be measured against a lossless encode of the same frames:
+//   ffmpeg -f rawvideo -pix_fmt rgb24 -s 640x480 -r 30 -i DIR/frames-640x480-rgb24.raw
+//          -c:v ffv1 DIR/lossless.mkv
+//   ffmpeg -i DIR/render-video-2.mp4 -i DIR/lossless.mkv -lavfi psnr -f null -
+bool keep_bench_videos() {
+  return std::getenv("QUADPLAN_BENCH_VIDEO_DIR") != nullptr;
+}
+std::filesystem::path bench_video_path(const std::string& name) {
+  if (const char* dir = std::getenv("QUADPLAN_BENCH_VIDEO_DIR")) {
+    std::filesystem::create_directories(dir);
+    return std::filesystem::path(dir) / name;
+  }
+  return std::filesystem::temp_directory_path() / ("quadplan-bench-" + name);
+}
+
 // One 640x480 frame of that episode with its whole trajectory: drawing, anti-aliasing and
 // reading the pixels back, what a still or each video frame costs. Arg: supersampling per axis
 // (2, the default, anti-aliases; 1 shows what it costs). Real time, since llvmpipe draws on
@@ -238,7 +256,7 @@ void BM_RenderVideo(benchmark::State& state) {
   render::RenderParams params;
   params.supersample = static_cast<int>(state.range(0));
   render::SceneRenderer renderer(params);
-  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-video.mp4";
+  const auto path = bench_video_path("render-video-" + std::to_string(state.range(0)) + ".mp4");
   constexpr int kFrames = 600;
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
@@ -247,7 +265,7 @@ void BM_RenderVideo(benchmark::State& state) {
     }
     writer.finish();
   }
-  std::filesystem::remove(path);
+  if (!keep_bench_videos()) std::filesystem::remove(path);
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
 }
@@ -269,14 +287,24 @@ void BM_VideoEncode(benchmark::State& state) {
   for (int k = 0; k <= episode.steps; ++k) {
     frames.push_back(renderer.render(episode_scene(s, episode, k)));
   }
-  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-encode.mp4";
+  const auto path = bench_video_path("encode.mp4");
   constexpr int kFrames = 600;
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
     for (int i = 0; i < kFrames; ++i) writer.add_frame(frames[i % frames.size()]);
     writer.finish();
   }
-  std::filesystem::remove(path);
+  if (keep_bench_videos()) {
+    // The frames as fed, for a lossless reference: see bench_video_path.
+    std::ofstream raw(path.parent_path() / "frames-640x480-rgb24.raw", std::ios::binary);
+    for (int i = 0; i < kFrames; ++i) {
+      const auto& rgb = frames[i % frames.size()].rgb;
+      raw.write(reinterpret_cast<const char*>(rgb.data()),
+                static_cast<std::streamsize>(rgb.size()));
+    }
+  } else {
+    std::filesystem::remove(path);
+  }
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
 }
