@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "render/box_filter.hpp"
 #include "render/gl_context.hpp"
 #include "render/meshes.hpp"
 #include "render/shader.hpp"
@@ -74,15 +75,17 @@ struct SceneRenderer::Gl {
   // All drawing goes to framebuffer objects, so OSMesa's own buffer stays tiny: it is copied
   // out at every flush.
   GlContext context{16, 16};
-  GLuint mesh_program = 0, sphere_program = 0, downsample_program = 0;
-  GLint u_source = -1, u_height = -1;
+  GLuint mesh_program = 0, sphere_program = 0;
   struct Uniforms {
     GLint view_projection = -1, eye = -1, forward = -1, up = -1, ortho = -1, light = -1;
   } mesh_u, sphere_u;
   GLint u_unlit = -1;
   const Mesh cylinder = unit_cylinder(8, false);  // tubes and arms: their ends are hidden
   const Mesh rotor = unit_cylinder(12, true);
-  Target scene, output;  // drawn at the supersampled size; box-filtered down to the image size
+  // Drawn at the supersampled size; `output`, at the image size, only holds a filtered frame
+  // that gets labels.
+  Target scene, output;
+  std::vector<std::uint8_t> supersampled;  // the scene read back, RGBA bottom-up, to be filtered
   // The sky, ground and box as the last camera saw them (colour and depth): copying them costs
   // a fraction of drawing the ground, which covers much of the frame, again. Redrawn whenever
   // the camera or the bounds change (every frame for orbit and chase).
@@ -125,9 +128,6 @@ struct SceneRenderer::Gl {
     mesh_u = uniforms(mesh_program);
     sphere_u = uniforms(sphere_program);
     u_unlit = glGetUniformLocation(mesh_program, "u_unlit");
-    downsample_program = build_downsample_program();
-    u_source = glGetUniformLocation(downsample_program, "u_source");
-    u_height = glGetUniformLocation(downsample_program, "u_height");
     glGenVertexArrays(1, &mesh_vao);
     glGenBuffers(1, &mesh_vbo);
     glGenBuffers(1, &mesh_ebo);
@@ -387,21 +387,23 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
   gl.draw_translucent(cam);
   gl.translucent.clear();
 
-  // 2x2 box filter in a fragment shader, rows flipped there so that the pixels come back
-  // top-down, ready for PNG and ffmpeg. (glBlitFramebuffer at half size with linear filtering
-  // does the same average but cost llvmpipe four times as much: half the frame's time.)
+  // 2x2 box filter on the CPU (render/box_filter.hpp), rows flipped there so that the image is
+  // top-down, ready for PNG and ffmpeg: reading the 4x bigger frame back and averaging it here
+  // cost llvmpipe a fifth of the fragment shader that did it before, and that shader had
+  // replaced a glBlitFramebuffer at half size (the same average), four times slower still.
   const int ow = params_.width, oh = params_.height;
+  Image image;
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
   if (s != 1) {
-    glBindFramebuffer(GL_FRAMEBUFFER, gl.output.fbo);
-    glViewport(0, 0, ow, oh);
-    glDisable(GL_DEPTH_TEST);
-    glUseProgram(gl.downsample_program);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, gl.scene.color);
-    glUniform1i(gl.u_source, 0);
-    glUniform1i(gl.u_height, oh);
-    glBindVertexArray(gl.flat_vao);  // the core profile draws with some array bound
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    gl.supersampled.resize(static_cast<std::size_t>(w) * h * 4);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.scene.fbo);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, gl.supersampled.data());
+    box_filter_2x2(gl.supersampled.data(), ow, oh, image);
+    if (scene.labels.empty()) return image;
+    // The filtered frame goes back up, top row first as the shader wrote it, for the labels.
+    glBindTexture(GL_TEXTURE_2D, gl.output.color);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, ow, oh, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
   }
   // Labels at the output's size, over the filtered frame: text stays sharp at any supersample.
   if (!scene.labels.empty()) {
@@ -411,11 +413,9 @@ Image SceneRenderer::render(const Scene& scene, const Camera& cam) {
     gl.text->draw(scene.labels, ow, oh, s != 1);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.output.fbo);
-  Image image;
   image.width = ow;
   image.height = oh;
   image.rgb.resize(static_cast<std::size_t>(ow) * oh * 3);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, ow, oh, GL_RGB, GL_UNSIGNED_BYTE, image.rgb.data());
   if (s == 1) {
     // Not flipped by the box filter: flip here.

@@ -45,6 +45,8 @@ quadplan_test(tools_results_db_test tools/results_db_test.cpp quadplan_app)
 quadplan_test(tools_bench_page_test tools/bench_page_test.cpp quadplan_app PNG::PNG)
 quadplan_test(render_scene_renderer_test render/scene_renderer_test.cpp quadplan_render)
 quadplan_test(render_video_writer_test render/video_writer_test.cpp quadplan_render)
+quadplan_test(render_box_filter_test render/box_filter_test.cpp quadplan_render PkgConfig::OSMESA)
+target_compile_definitions(render_box_filter_test PRIVATE GL_GLEXT_PROTOTYPES)
 quadplan_test(render_text_overlay_test render/text_overlay_test.cpp quadplan_render)
 quadplan_test(tools_render_cli_test tools/render_cli_test.cpp quadplan_app PNG::PNG)
 # Replays the fuzz harnesses' corpora and saved findings (tests/fuzz/, tests/data/fuzz/).
