@@ -1,7 +1,11 @@
 #include "render/video_writer.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <fstream>
 #include <sstream>
@@ -53,16 +57,70 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
   cmd << quoted(temp_.string()) << " 2>" << quoted(log_.string());
   pipe_ = popen(cmd.str().c_str(), "w");
   if (pipe_ == nullptr) fail("cannot start ffmpeg");
+    // A whole frame fits in the pipe (Linux's default is 64 KiB; 1 MiB is the usual limit for
+    // users), so ffmpeg is woken once a frame, not fifteen times. Only a hint: ignored if refused.
+#ifdef F_SETPIPE_SZ
+  fcntl(fileno(pipe_), F_SETPIPE_SZ, 1 << 20);
+#endif
+  writer_ = std::thread([this] { write_frames(); });
 }
 
 VideoWriter::~VideoWriter() {
+  stop_writing();
   if (pipe_ != nullptr) pclose(pipe_);
   std::error_code ignored;
   fs::remove(temp_, ignored);
   fs::remove(log_, ignored);
 }
 
+void VideoWriter::write_frames() {
+  const int fd = fileno(pipe_);
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return !queue_.empty() || closing_; });
+    if (queue_.empty()) return;
+    std::vector<std::uint8_t> frame = std::move(queue_.front());
+    queue_.pop_front();
+    changed_.notify_all();  // room in the queue
+    lock.unlock();
+    // Straight from the frame's storage into the pipe: no stdio buffer in between.
+    const std::uint8_t* p = frame.data();
+    std::size_t left = frame.size();
+    bool ok = true;
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        ok = false;
+        break;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    lock.lock();
+    if (!ok) {
+      write_failed_ = true;
+      queue_.clear();
+      changed_.notify_all();
+      return;
+    }
+    if (spare_.size() < kQueuedFrames) spare_.push_back(std::move(frame));
+  }
+}
+
+bool VideoWriter::stop_writing() {
+  if (!writer_.joinable()) return !write_failed_;
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  writer_.join();
+  return !write_failed_;
+}
+
 void VideoWriter::fail(const std::string& what) {
+  stop_writing();
   // 127: the shell found no ffmpeg. Said plainly, whichever call noticed first.
   bool missing = false;
   if (pipe_ != nullptr) {
@@ -78,16 +136,39 @@ void VideoWriter::fail(const std::string& what) {
                            path_.string() + (detail.empty() ? "" : ": " + detail));
 }
 
-void VideoWriter::add_frame(const Image& frame) {
+void VideoWriter::add_frame(Image&& frame) {
   if (pipe_ == nullptr) fail("video already finished");
-  if (frame.width != width_ || frame.height != height_) fail("frame size changed");
-  if (std::fwrite(frame.rgb.data(), 1, frame.rgb.size(), pipe_) != frame.rgb.size()) {
+  if (frame.width != width_ || frame.height != height_ ||
+      frame.rgb.size() != static_cast<std::size_t>(width_) * height_ * 3) {
+    fail("frame size changed");
+  }
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [this] { return queue_.size() < kQueuedFrames || write_failed_; });
+  if (write_failed_) {
+    lock.unlock();
     fail("ffmpeg stopped taking frames");
   }
+  queue_.push_back(std::move(frame.rgb));
+  lock.unlock();
+  changed_.notify_all();
+}
+
+void VideoWriter::add_frame(const Image& frame) {
+  Image copy{frame.width, frame.height, {}};
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_.empty()) {
+      copy.rgb = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  copy.rgb.assign(frame.rgb.begin(), frame.rgb.end());
+  add_frame(std::move(copy));
 }
 
 void VideoWriter::finish() {
   if (pipe_ == nullptr) fail("video already finished");
+  if (!stop_writing()) fail("ffmpeg stopped taking frames");
   const int status = pclose(pipe_);
   pipe_ = nullptr;
   if (status == -1) fail("cannot wait for ffmpeg");

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "render/scene_renderer.hpp"
@@ -75,6 +76,47 @@ TEST(VideoWriterTest, FailedFfmpegIsAClearErrorAndLeavesNoFile) {
     EXPECT_NE(std::string(e.what()).find("ffmpeg"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(VideoWriterTest, MissingFfmpegIsSaidPlainlyAndLeavesNoFile) {
+  const fs::path dir = fresh_dir("video-missing");
+  const fs::path path = dir / "clip.mp4";
+  const std::string saved_path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  setenv("PATH", "/nonexistent", 1);
+  std::string error;
+  try {
+    // More frames than the writer queues: whichever call notices first says it.
+    VideoWriter writer(path, VideoFormat::kMp4, 32, 32, 10.0);
+    for (int k = 0; k < 10; ++k) writer.add_frame(Image{32, 32, std::vector<std::uint8_t>(3072)});
+    writer.finish();
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  setenv("PATH", saved_path.c_str(), 1);
+  EXPECT_NE(error.find("ffmpeg not found"), std::string::npos) << error;
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(VideoWriterTest, CopiedAndMovedFramesGiveTheSameVideo) {
+  const fs::path dir = fresh_dir("video-copy");
+  std::vector<Image> frames;
+  for (int k = 0; k < 8; ++k) {
+    frames.push_back(
+        Image{32, 32, std::vector<std::uint8_t>(3072, static_cast<std::uint8_t>(30 * k))});
+  }
+  VideoWriter copied(dir / "copied.mp4", VideoFormat::kMp4, 32, 32, 10.0);
+  for (const Image& f : frames) copied.add_frame(f);
+  copied.finish();
+  VideoWriter moved(dir / "moved.mp4", VideoFormat::kMp4, 32, 32, 10.0);
+  for (Image& f : frames) moved.add_frame(std::move(f));
+  moved.finish();
+  const auto hash = [](const fs::path& p) {
+    return output_of("ffmpeg -v error -i '" + p.string() + "' -f framemd5 -");
+  };
+  EXPECT_FALSE(hash(dir / "copied.mp4").empty());
+  EXPECT_EQ(hash(dir / "copied.mp4"), hash(dir / "moved.mp4"));
   fs::remove_all(dir);
 }
 
