@@ -2,6 +2,7 @@
 // what is measured is also what is tested and run. Report medians of repetitions:
 //   build/bin/quadplan_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -213,6 +214,15 @@ const EpisodeResult& render_episode(Scenario& scenario) {
 //   ffmpeg -f rawvideo -pix_fmt rgb24 -s 640x480 -r 30 -i DIR/frames-640x480-rgb24.raw
 //          -c:v ffv1 DIR/lossless.mkv
 //   ffmpeg -i DIR/render-video-2.mp4 -i DIR/lossless.mkv -lavfi psnr -f null -
+// CPU seconds of the child processes waited for so far (ffmpeg, once its pclose returned): the
+// benchmarks' CPU column counts this process only.
+double children_cpu_s() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 bool keep_bench_videos() {
   return std::getenv("QUADPLAN_BENCH_VIDEO_DIR") != nullptr;
 }
@@ -249,7 +259,7 @@ BENCHMARK(BM_RenderFrame)
 
 // A 20 s video at 30 fps (600 frames, 640x480) of that episode encoded to MP4 through ffmpeg,
 // start and finish of ffmpeg included: real time is 20 s, the target is <= 2 s. Arg: supersampling.
-// The CPU column leaves out ffmpeg's own CPU time (another process).
+// The CPU column leaves out ffmpeg's own CPU time (another process): that is ffmpeg_cpu_s.
 void BM_RenderVideo(benchmark::State& state) {
   Scenario s;
   const EpisodeResult& episode = render_episode(s);
@@ -258,6 +268,7 @@ void BM_RenderVideo(benchmark::State& state) {
   render::SceneRenderer renderer(params);
   const auto path = bench_video_path("render-video-" + std::to_string(state.range(0)) + ".mp4");
   constexpr int kFrames = 600;
+  const double ffmpeg_before = children_cpu_s();
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
     for (int i = 0; i < kFrames; ++i) {
@@ -265,9 +276,11 @@ void BM_RenderVideo(benchmark::State& state) {
     }
     writer.finish();
   }
-  if (!keep_bench_videos()) std::filesystem::remove(path);
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["ffmpeg_cpu_s"] = (children_cpu_s() - ffmpeg_before) / state.iterations();
+  state.counters["mp4_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  if (!keep_bench_videos()) std::filesystem::remove(path);
 }
 BENCHMARK(BM_RenderVideo)
     ->Arg(2)
@@ -289,11 +302,16 @@ void BM_VideoEncode(benchmark::State& state) {
   }
   const auto path = bench_video_path("encode.mp4");
   constexpr int kFrames = 600;
+  const double ffmpeg_before = children_cpu_s();
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
     for (int i = 0; i < kFrames; ++i) writer.add_frame(frames[i % frames.size()]);
     writer.finish();
   }
+  state.counters["frames_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["ffmpeg_cpu_s"] = (children_cpu_s() - ffmpeg_before) / state.iterations();
+  state.counters["mp4_bytes"] = static_cast<double>(std::filesystem::file_size(path));
   if (keep_bench_videos()) {
     // The frames as fed, for a lossless reference: see bench_video_path.
     std::ofstream raw(path.parent_path() / "frames-640x480-rgb24.raw", std::ios::binary);
@@ -305,8 +323,6 @@ void BM_VideoEncode(benchmark::State& state) {
   } else {
     std::filesystem::remove(path);
   }
-  state.counters["frames_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_VideoEncode)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
