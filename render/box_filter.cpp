@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstring>
 
 namespace quadplan::render {
 namespace {
@@ -37,6 +38,12 @@ void box_filter_2x2(const std::uint8_t* rgba, int width, int height, Image& out)
     for (int x = 0; x < width; ++x) {
       const std::uint8_t* a = lower + 8 * static_cast<std::size_t>(x);
       const std::uint8_t* b = upper + 8 * static_cast<std::size_t>(x);
+      // Four equal pixels (most of the sky and ground) average to themselves, in floats too.
+      if (std::memcmp(a, a + 4, 4) == 0 && std::memcmp(a, b, 4) == 0 &&
+          std::memcmp(a, b + 4, 4) == 0) {
+        std::memcpy(row + 3 * x, a, 3);
+        continue;
+      }
       for (int c = 0; c < 3; ++c) {
         // The shader's order: (s), (s + (1, 0)), (s + (0, 1)), (s + (1, 1)).
         const float sum = ((kUnorm[a[c]] + kUnorm[a[4 + c]]) + kUnorm[b[c]]) + kUnorm[b[4 + c]];

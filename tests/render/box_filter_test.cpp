@@ -64,6 +64,24 @@ TEST(BoxFilterTest, MatchesTheShaderBitForBitOnRandomPixels) {
   EXPECT_EQ(differ, 0u) << "of " << cpu.rgb.size();
 }
 
+TEST(BoxFilterTest, MatchesTheShaderOnUniformAndNearlyUniformBlocks) {
+  // Every byte value in uniform blocks (the filter's shortcut), and blocks one pixel off.
+  const int w = 256, h = 4;
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(4) * w * h * 4);
+  for (int y = 0; y < 2 * h; ++y) {
+    for (int x = 0; x < 2 * w; ++x) {
+      std::uint8_t* p = &rgba[(static_cast<std::size_t>(y) * 2 * w + x) * 4];
+      const int v = x / 2;
+      const bool off = y >= h && x % 2 == 1 && y % 2 == 1;  // the lower rows: one pixel differs
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(off ? (v + 1 + c) % 256 : v);
+      p[3] = 255;
+    }
+  }
+  Image cpu;
+  box_filter_2x2(rgba.data(), w, h, cpu);
+  EXPECT_EQ(cpu.rgb, shader_filter(rgba, w, h).rgb);
+}
+
 TEST(BoxFilterTest, FlipsRowsAndAveragesBlocks) {
   // 2x1 output from a 4x2 source: the left block all 10, the right block 0, 0, 200, 200.
   std::vector<std::uint8_t> rgba(4 * 2 * 4, 255);
