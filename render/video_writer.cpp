@@ -47,8 +47,12 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
       << "x" << height << " -r " << fps << " -i - ";
   if (format == VideoFormat::kMp4) {
     // yuv420p needs even sizes; H.264 in MP4 for players everywhere.
-    // veryfast: on rendered episodes x264's default (medium) was slower for files no smaller;
-    // ultrafast was ~1.4x faster for files 5-6x bigger.
+    // veryfast: on rendered episodes x264's default (medium) was slower for files no smaller.
+    // Against a lossless encode of BM_RenderVideo's 600 frames (PSNR Y, from a file):
+    // veryfast 1.32 MB 39.1 dB; superfast -crf 26 2.0 MB 39.4 dB, ~0.7x the CPU; ultrafast
+    // -crf 30 3.4 MB 39.2 dB, ~0.5x the CPU. Drawing takes as much CPU as encoding, so the
+    // faster presets saved 10-18% of a video's CPU for 1.5-2.6x the bytes: not taken. x264's
+    // own thread count (1.5 per core) used no more CPU than 1 or 2 threads.
     cmd << "-vf " << quoted("pad=ceil(iw/2)*2:ceil(ih/2)*2")
         << " -pix_fmt yuv420p -c:v libx264 -preset veryfast -f mp4 ";
   } else {
