@@ -2,9 +2,11 @@
 // what is measured is also what is tested and run. Report medians of repetitions:
 //   build/bin/quadplan_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
@@ -206,6 +208,32 @@ const EpisodeResult& render_episode(Scenario& scenario) {
   return episode;
 }
 
+// With QUADPLAN_BENCH_VIDEO_DIR set, the video benchmarks keep their MP4s there, and
+// BM_VideoEncode also writes the 600 frames it fed (frames-640x480-rgb24.raw), so that quality
+// can be measured against a lossless encode of the same frames:
+//   ffmpeg -f rawvideo -pix_fmt rgb24 -s 640x480 -r 30 -i DIR/frames-640x480-rgb24.raw
+//          -c:v ffv1 DIR/lossless.mkv
+//   ffmpeg -i DIR/render-video-2.mp4 -i DIR/lossless.mkv -lavfi psnr -f null -
+// CPU seconds of the child processes waited for so far (ffmpeg, once its pclose returned): the
+// benchmarks' CPU column counts this process only.
+double children_cpu_s() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+bool keep_bench_videos() {
+  return std::getenv("QUADPLAN_BENCH_VIDEO_DIR") != nullptr;
+}
+std::filesystem::path bench_video_path(const std::string& name) {
+  if (const char* dir = std::getenv("QUADPLAN_BENCH_VIDEO_DIR")) {
+    std::filesystem::create_directories(dir);
+    return std::filesystem::path(dir) / name;
+  }
+  return std::filesystem::temp_directory_path() / ("quadplan-bench-" + name);
+}
+
 // One 640x480 frame of that episode with its whole trajectory: drawing, anti-aliasing and
 // reading the pixels back, what a still or each video frame costs. Arg: supersampling per axis
 // (2, the default, anti-aliases; 1 shows what it costs). Real time, since llvmpipe draws on
@@ -231,15 +259,16 @@ BENCHMARK(BM_RenderFrame)
 
 // A 20 s video at 30 fps (600 frames, 640x480) of that episode encoded to MP4 through ffmpeg,
 // start and finish of ffmpeg included: real time is 20 s, the target is <= 2 s. Arg: supersampling.
-// The CPU column leaves out ffmpeg's own CPU time (another process).
+// The CPU column leaves out ffmpeg's own CPU time (another process): that is ffmpeg_cpu_s.
 void BM_RenderVideo(benchmark::State& state) {
   Scenario s;
   const EpisodeResult& episode = render_episode(s);
   render::RenderParams params;
   params.supersample = static_cast<int>(state.range(0));
   render::SceneRenderer renderer(params);
-  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-video.mp4";
+  const auto path = bench_video_path("render-video-" + std::to_string(state.range(0)) + ".mp4");
   constexpr int kFrames = 600;
+  const double ffmpeg_before = children_cpu_s();
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
     for (int i = 0; i < kFrames; ++i) {
@@ -247,9 +276,11 @@ void BM_RenderVideo(benchmark::State& state) {
     }
     writer.finish();
   }
-  std::filesystem::remove(path);
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["ffmpeg_cpu_s"] = (children_cpu_s() - ffmpeg_before) / state.iterations();
+  state.counters["mp4_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  if (!keep_bench_videos()) std::filesystem::remove(path);
 }
 BENCHMARK(BM_RenderVideo)
     ->Arg(2)
@@ -269,16 +300,29 @@ void BM_VideoEncode(benchmark::State& state) {
   for (int k = 0; k <= episode.steps; ++k) {
     frames.push_back(renderer.render(episode_scene(s, episode, k)));
   }
-  const auto path = std::filesystem::temp_directory_path() / "quadplan-bench-encode.mp4";
+  const auto path = bench_video_path("encode.mp4");
   constexpr int kFrames = 600;
+  const double ffmpeg_before = children_cpu_s();
   for (auto _ : state) {
     render::VideoWriter writer(path, render::VideoFormat::kMp4, 640, 480, 30.0);
     for (int i = 0; i < kFrames; ++i) writer.add_frame(frames[i % frames.size()]);
     writer.finish();
   }
-  std::filesystem::remove(path);
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kFrames, benchmark::Counter::kIsRate);
+  state.counters["ffmpeg_cpu_s"] = (children_cpu_s() - ffmpeg_before) / state.iterations();
+  state.counters["mp4_bytes"] = static_cast<double>(std::filesystem::file_size(path));
+  if (keep_bench_videos()) {
+    // The frames as fed, for a lossless reference: see bench_video_path.
+    std::ofstream raw(path.parent_path() / "frames-640x480-rgb24.raw", std::ios::binary);
+    for (int i = 0; i < kFrames; ++i) {
+      const auto& rgb = frames[i % frames.size()].rgb;
+      raw.write(reinterpret_cast<const char*>(rgb.data()),
+                static_cast<std::streamsize>(rgb.size()));
+    }
+  } else {
+    std::filesystem::remove(path);
+  }
 }
 BENCHMARK(BM_VideoEncode)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
