@@ -280,7 +280,7 @@ void check_resources(const Scenario& s, bool distance_map) {
       fail("world.map_resolution",
            "the distance map (a planner has clearance: map) would need " + pretty_number(voxels) +
                " voxels (limit " + pretty_number(limits::kMapVoxels) +
-               ", ~26 bytes each); raise world.map_resolution or shrink world.bounds");
+               ", ~7 bytes each); raise world.map_resolution or shrink world.bounds");
     }
   }
 

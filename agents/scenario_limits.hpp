@@ -58,9 +58,9 @@ inline constexpr double kEpisodeObstacleSteps = 1e9;
 // The explicit friction step v += dt (beta u - theta v) oscillates past theta dt = 1 and
 // diverges past 2: theta / physics_rate must stay at most this.
 inline constexpr double kFrictionStep = 1.0;
-// DynamicEDT3D's distance map: a 3-D array of 24-byte cells plus a 1-byte grid over the whole
-// box, ~26 bytes a voxel: 4e7 voxels ~ 1 GB, and a full build (each episode, and after large
-// changes) ~20 s. Counted only where a planner asks for the map (clearance: map).
+// The distance field (world/distance_field.hpp): a 6-byte offset and a 1-byte occupancy per voxel
+// over the whole box, ~7 bytes a voxel: 4e7 voxels ~ 300 MB, cleared and rebuilt once an
+// episode. Counted only where a planner asks for the map (clearance: map).
 inline constexpr double kMapVoxels = 4e7;
 // The occupancy tree holds the spheres' voxels (~40 bytes each, leaves and inner nodes) and
 // rewrites a moving sphere's voxels at every decision: 1e7 ~ 400 MB.

@@ -1,4 +1,5 @@
 add_library(quadplan_world
+  distance_field.cpp
   motion.cpp
   variates.cpp
   obstacles.cpp

@@ -1,11 +1,14 @@
 #include "world/occupancy_map.hpp"
 
-#include <dynamicEDT3D/dynamicEDTOctomap.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
+#include <optional>
+
+#include "world/distance_field.hpp"
 
 namespace quadplan {
 namespace {
@@ -27,14 +30,17 @@ struct OccupancyMap::Impl {
   explicit Impl(double resolution) : tree(resolution) {}
 
   octomap::OcTree tree;
-  std::unique_ptr<DynamicEDTOctomap> edt;
+  // Over the keys of the bounds, built on the first refresh after a reset; from then on every
+  // write into the tree is written into it too, and its update() propagates them.
+  std::optional<DistanceField> field;
+  bool field_built = false;
+  Key field_origin;  // the key of voxel (0, 0, 0)
   // Each sphere's voxels (sorted), and the centre and radius they were computed from. The
   // tree's occupied voxels are always the union of these lists.
   std::vector<std::vector<Key>> sphere_keys;
   std::vector<Eigen::Vector3d> sphere_centers;
   std::vector<double> sphere_radii;
   std::vector<Key> scratch;
-  std::size_t changed_since_refresh = 0;
 
   // The one test of "voxel k belongs to the sphere (c, r)": its centre lies inside.
   bool inside(const Key& k, const Eigen::Vector3d& c, double r) const {
@@ -78,9 +84,15 @@ struct OccupancyMap::Impl {
     return false;
   }
 
+  // Writes voxel k into the tree and, once it is built, into the distance field.
   void set(const Key& k, bool occupied) {
     tree.setNodeValue(k, occupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog(),
                       true);  // lazy: inner nodes are never read, every query goes to the leaves
+    if (field_built) set_field(k, occupied);
+  }
+  void set_field(const Key& k, bool occupied) {
+    const int x = k[0] - field_origin[0], y = k[1] - field_origin[1], z = k[2] - field_origin[2];
+    if (field->contains(x, y, z)) field->set(x, y, z, occupied);  // the box only, as DynamicEDT3D
   }
 
   // Moves sphere i's voxels from its old list to `now`; returns how many voxels changed.
@@ -111,13 +123,22 @@ struct OccupancyMap::Impl {
 };
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config)
-    : config_(config), impl_(std::make_unique<Impl>(config.resolution)) {}
+    : config_(config), impl_(std::make_unique<Impl>(config.resolution)) {
+  const std::int64_t cap = cap_voxels(config);
+  values_.resize(static_cast<std::size_t>(std::min<std::int64_t>(cap * cap, 65536)) + 1);
+  for (std::size_t d2 = 0; d2 < values_.size(); ++d2) {
+    values_[d2] = exact_value(static_cast<std::int32_t>(d2));
+  }
+}
 
 OccupancyMap::~OccupancyMap() = default;
 
 void OccupancyMap::reset(const std::vector<Obstacle>& obstacles) {
+  // The field is kept (a few MB, allocated once) and refilled at the next refresh.
+  std::optional<DistanceField> field = std::move(impl_->field);
   impl_ = std::make_unique<Impl>(config_.resolution);
   Impl& m = *impl_;
+  m.field = std::move(field);
   m.sphere_keys.resize(obstacles.size());
   m.sphere_centers.resize(obstacles.size());
   m.sphere_radii.resize(obstacles.size());
@@ -139,34 +160,64 @@ void OccupancyMap::update(const std::vector<Obstacle>& obstacles) {
     m.sphere_centers[i] = obstacles[i].center;
     changed += m.move(i, m.scratch);
   }
-  m.changed_since_refresh += changed;
   if (changed > 0) distances_fresh_ = false;
 }
 
 void OccupancyMap::refresh_distances() {
   if (distances_fresh_) return;
   Impl& m = *impl_;
-  // DynamicEDT3D repairs itself per changed voxel, at about 40 us each here (25 spheres moving
-  // 0.2 m change ~12k voxels: 0.5 s), while a fresh build costs ~45-120 ms whatever changed:
-  // past this many changes, building anew is the faster way to the same distances.
-  constexpr std::size_t kIncrementalLimit = 2000;
-  if (!m.edt || m.changed_since_refresh > kIncrementalLimit) {
-    m.edt.reset();
-    m.tree.resetChangeDetection();
-    m.edt = std::make_unique<DynamicEDTOctomap>(static_cast<float>(config_.max_distance), &m.tree,
-                                                to_point(config_.bounds.min),
-                                                to_point(config_.bounds.max), false);
+  if (!m.field_built) {
+    // DynamicEDT3D's box: the keys of the bounds' corners, both included.
+    m.field_origin = m.tree.coordToKey(to_point(config_.bounds.min));
+    const Key hi = m.tree.coordToKey(to_point(config_.bounds.max));
+    DistanceFieldConfig c;
+    c.size = Eigen::Vector3i(hi[0] - m.field_origin[0] + 1, hi[1] - m.field_origin[1] + 1,
+                             hi[2] - m.field_origin[2] + 1);
+    c.cap_voxels = cap_voxels(config_);
+    if (m.field && m.field->config().size == c.size &&
+        m.field->config().cap_voxels == c.cap_voxels) {
+      m.field->clear();
+    } else {
+      m.field.emplace(c);
+    }
+    m.field_built = true;
+    for (const auto& keys : m.sphere_keys) {
+      for (const Key& k : keys) m.set_field(k, true);
+    }
   }
-  m.edt->update();  // full after a build, else only from the tree's changed keys
-  m.changed_since_refresh = 0;
+  m.field->update();  // everything after a build, else only the changed voxels' surroundings
   distances_fresh_ = true;
 }
 
+int OccupancyMap::cap_voxels(const OccupancyMapConfig& config) {
+  // DynamicEDT3D's rounding, float cap over double resolution included: 1.5 m at 0.2 m is 8.
+  return std::clamp(
+      static_cast<int>(static_cast<float>(config.max_distance) / config.resolution + 1), 1, 16384);
+}
+
 double OccupancyMap::distance(const Eigen::Vector3d& p) const {
-  const float d = impl_->edt->getDistance(to_point(p));
-  if (d == DynamicEDTOctomap::distanceValue_Error) return 0.0;  // outside the mapped box
-  // The EDT measures between voxel centres; the obstacle's surface is about half a voxel nearer.
-  return std::clamp(static_cast<double>(d) - 0.5 * config_.resolution, 0.0, config_.max_distance);
+  const Impl& m = *impl_;
+  assert(m.field_built);                         // refresh_distances() first
+  const Key k = m.tree.coordToKey(to_point(p));  // DynamicEDT3D's lookup, unchecked like it
+  const int x = k[0] - m.field_origin[0], y = k[1] - m.field_origin[1],
+            z = k[2] - m.field_origin[2];
+  if (!m.field->contains(x, y, z)) return 0.0;  // outside the mapped box
+  return value_of(m.field->squared_distance(x, y, z));
+}
+
+double OccupancyMap::value_of(std::int32_t squared_voxels) const {
+  if (static_cast<std::size_t>(squared_voxels) < values_.size()) return values_[squared_voxels];
+  return exact_value(squared_voxels);
+}
+
+double OccupancyMap::exact_value(std::int32_t squared_voxels) const {
+  // DynamicEDT3D's arithmetic, to the bit: a float distance in voxels, times the resolution,
+  // returned as a float. The EDT measures between voxel centres; the obstacle's surface is about
+  // half a voxel nearer.
+  const float voxels = static_cast<float>(std::sqrt(static_cast<double>(squared_voxels)));
+  const float metres = static_cast<float>(voxels * config_.resolution);
+  return std::clamp(static_cast<double>(metres) - 0.5 * config_.resolution, 0.0,
+                    config_.max_distance);
 }
 
 double OccupancyMap::cast_ray(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

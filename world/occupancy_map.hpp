@@ -1,9 +1,11 @@
-// The obstacles as an OctoMap occupancy tree, with a DynamicEDT3D distance map over it and a
-// ray-casting range sensor. Updated at the decision rate: only the voxels a moved sphere gained
-// or lost are written, and the distance map repairs itself incrementally from those changes.
+// The obstacles as an OctoMap occupancy tree, with a distance map over it and a ray-casting range
+// sensor. Updated at the decision rate: only the voxels a moved sphere gained or lost are written,
+// into the tree and into the distance field (world/distance_field.hpp), which repairs itself
+// from those changes and gives the numbers DynamicEDT3D would give for the same tree.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -15,7 +17,7 @@ namespace quadplan {
 struct OccupancyMapConfig {
   Bounds bounds;
   double resolution = 0.2;    // m, voxel edge
-  double max_distance = 3.0;  // m, distances are capped here (cost grows fast with it)
+  double max_distance = 3.0;  // m, distances are capped here (cost grows with it)
 };
 
 class OccupancyMap {
@@ -32,8 +34,10 @@ class OccupancyMap {
   // Brings the distance map up to date with the tree (full build after reset, else incremental).
   void refresh_distances();
 
-  // Obstacle-free distance from `p` to the nearest occupied voxel's surface, m, capped at
-  // max_distance; 0 inside an obstacle. Needs refresh_distances() after the last change.
+  // Obstacle-free distance from `p` to the nearest occupied voxel's surface, m: DynamicEDT3D's
+  // distance between the centres of p's voxel and the nearest occupied one (as a float), less
+  // half a voxel, clamped to [0, max_distance]; 0 inside an obstacle and outside the bounds.
+  // Needs refresh_distances() after the last change.
   double distance(const Eigen::Vector3d& p) const;
   bool distances_fresh() const { return distances_fresh_; }
 
@@ -44,11 +48,17 @@ class OccupancyMap {
 
   std::size_t occupied_voxels() const;
   double resolution() const { return config_.resolution; }
+  // The distance cap in voxel edges as DynamicEDT3D rounds it: int(max_distance / resolution + 1).
+  static int cap_voxels(const OccupancyMapConfig& config);
 
  private:
   struct Impl;
+  double value_of(std::int32_t squared_voxels) const;
+  double exact_value(std::int32_t squared_voxels) const;
+
   OccupancyMapConfig config_;
   std::unique_ptr<Impl> impl_;
+  std::vector<double> values_;  // distance() by squared voxel distance, up to the cap
   bool distances_fresh_ = false;
 };
 

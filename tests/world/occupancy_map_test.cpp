@@ -1,7 +1,10 @@
 #include "world/occupancy_map.hpp"
 
+#include <dynamicEDT3D/dynamicEDTOctomap.h>
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace quadplan {
@@ -79,6 +82,75 @@ TEST(OccupancyMap, IncrementalUpdateEqualsRebuild) {
     const Eigen::Vector3d p(rng.uniform(-4, 4), rng.uniform(-4, 4), rng.uniform(-4, 4));
     ASSERT_FLOAT_EQ(incremental.distance(p), rebuilt.distance(p)) << p.transpose();
   }
+}
+
+// The distances are DynamicEDT3D's, to the bit: against a DynamicEDTOctomap built afresh over a
+// tree of the same voxels (centres inside a sphere) after every move, at random points and at
+// the box's corners, for two caps (DynamicEDT3D rounds 1.5 m to 8 voxels, 1.3 m to 7).
+TEST(OccupancyMap, DistancesAreDynamicEdt3dsForTheSameVoxels) {
+  for (const double cap : {1.5, 1.3}) {
+    OccupancyMapConfig config;
+    config.bounds.min = {-3, -3.1, -2};
+    config.bounds.max = {3, 2.9, 2.5};
+    config.resolution = 0.2;
+    config.max_distance = cap;
+    std::vector<Obstacle> obstacles = {sphere({-1, 0.2, 0}, 1.0), sphere({1.3, -0.4, 0.3}, 0.7),
+                                       sphere({0.2, 1.9, -1.5}, 0.55)};
+    OccupancyMap map(config);
+    map.reset(obstacles);
+    map.refresh_distances();
+    Rng rng(5);
+    for (int k = 0; k < 8; ++k) {
+      octomap::OcTree tree(config.resolution);
+      for (double x = -4.1; x <= 4.1; x += 0.2) {
+        for (double y = -4.1; y <= 4.1; y += 0.2) {
+          for (double z = -4.1; z <= 4.1; z += 0.2) {
+            const octomap::OcTreeKey key = tree.coordToKey(x, y, z);
+            const Eigen::Vector3d c(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]),
+                                    tree.keyToCoord(key[2]));
+            const bool inside = std::any_of(obstacles.begin(), obstacles.end(), [&](auto& o) {
+              return (c - o.center).squaredNorm() <= o.radius * o.radius;
+            });
+            if (inside) tree.updateNode(key, true);
+          }
+        }
+      }
+      const auto point = [](const Eigen::Vector3d& v) {
+        return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()),
+                                static_cast<float>(v.z()));
+      };
+      DynamicEDTOctomap edt(static_cast<float>(cap), &tree, point(config.bounds.min),
+                            point(config.bounds.max), false);
+      edt.update();
+      std::vector<Eigen::Vector3d> points = {config.bounds.min, config.bounds.max};
+      for (int i = 0; i < 3000; ++i) {
+        points.emplace_back(rng.uniform(-3, 3), rng.uniform(-3.1, 2.9), rng.uniform(-2, 2.5));
+      }
+      for (const Eigen::Vector3d& p : points) {
+        const float d = edt.getDistance(point(p));
+        ASSERT_NE(d, DynamicEDTOctomap::distanceValue_Error) << p.transpose();
+        const double want = std::clamp(static_cast<double>(d) - 0.1, 0.0, cap);
+        ASSERT_EQ(map.distance(p), want) << p.transpose() << " cap " << cap << " move " << k;
+      }
+      for (Obstacle& o : obstacles) {
+        o.center += Eigen::Vector3d(rng.uniform(-0.25, 0.25), rng.uniform(-0.25, 0.25),
+                                    rng.uniform(-0.25, 0.25));
+      }
+      map.update(obstacles);
+      map.refresh_distances();
+    }
+  }
+}
+
+TEST(OccupancyMap, CapIsDynamicEdt3dsRounding) {
+  OccupancyMapConfig c;
+  c.resolution = 0.2;
+  c.max_distance = 1.5;
+  EXPECT_EQ(OccupancyMap::cap_voxels(c), 8);  // 7.5 + 1, truncated
+  c.max_distance = 3.0;
+  EXPECT_EQ(OccupancyMap::cap_voxels(c), 16);
+  c.max_distance = 0.05;
+  EXPECT_EQ(OccupancyMap::cap_voxels(c), 1);
 }
 
 TEST(OccupancyMap, UpdateMarksDistancesStale) {
