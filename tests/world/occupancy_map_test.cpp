@@ -142,6 +142,21 @@ TEST(OccupancyMap, DistancesAreDynamicEdt3dsForTheSameVoxels) {
   }
 }
 
+// Exactly 7 voxels from the nearest occupied voxel: DynamicEDT3D's float 1.4f m less half a
+// voxel is 1.29999998 m, just under safety + radius = 1.3 m of the planners' tests (in double it
+// would be 1.3000000000000003 m, and those tests' map planners then hover: 515d178's field).
+TEST(OccupancyMap, SevenVoxelsReadAsDynamicEdt3dsFloat) {
+  OccupancyMapConfig config = small_box();
+  config.max_distance = 1.5;
+  OccupancyMap map(config);
+  map.reset({sphere({0.1, 0.1, 0.1}, 0.05)});  // one voxel
+  map.refresh_distances();
+  ASSERT_EQ(map.occupied_voxels(), 1u);
+  const double d = map.distance({1.5, 0.1, 0.1});
+  EXPECT_EQ(d, static_cast<double>(1.4f) - 0.1);
+  EXPECT_LT(d - 0.3, 1.0);
+}
+
 TEST(OccupancyMap, CapIsDynamicEdt3dsRounding) {
   OccupancyMapConfig c;
   c.resolution = 0.2;
