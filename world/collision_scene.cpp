@@ -12,6 +12,12 @@
 namespace quadplan {
 
 struct CollisionScene::Objects {
+  Objects() {
+    // FCL re-balances by reinserting this many leaves after every update() (default 10): with a
+    // few dozen spheres that was a third of a physics step. Queries stay exact whatever the
+    // tree's shape, and FCL still rebuilds it top-down once it grows 10 levels too deep.
+    manager.tree_incremental_balance_pass = 1;
+  }
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::unique_ptr<fcl::CollisionObjectd> vehicle;
   // The exact spheres (narrow phase) and their enlarged stand-ins in the manager (broad phase);
