@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -161,6 +162,18 @@ TEST_F(ScaleTest, BenchShardsMergedEqualTheWholeBench) {
   };
   EXPECT_EQ(success(want), success(got));
   EXPECT_FALSE(got.contains("shard"));
+
+  // A label that leaves the bench folder is refused, naming the file and the field.
+  const fs::path bad = dir_ / "s1" / "bench.json";
+  nlohmann::json edited = nlohmann::json::parse(text_of(bad));
+  edited["sweep"]["results"][0]["planners"][0]["label"] = "../elsewhere";
+  std::ofstream(bad) << edited.dump(2);
+  const auto refused = in_dir("merge --out refused s0 s1");
+  EXPECT_EQ(refused.status, 2) << refused.out;
+  EXPECT_NE(refused.out.find("bench.json: sweep.results[0].planners[0].label: '../elsewhere'"),
+            std::string::npos)
+      << refused.out;
+  EXPECT_FALSE(fs::exists(dir_ / "refused"));
 }
 
 // Killed at several moments (SIGKILL: nothing runs at the end), then resumed: the same folder.
