@@ -152,6 +152,12 @@ void visit_fields(FieldVisitor& v, WorldConfig& w) {
            "the occupancy map's voxel edge");
   v.number("map_max_distance", w.map_max_distance, limits::kMapMaxDistance,
            "the distance map's cap, at least task.safety_distance + vehicle.radius");
+  static const std::vector<std::pair<std::string, MapDistances>> distances = {
+      {"on_demand", MapDistances::kOnDemand}, {"field", MapDistances::kField}};
+  v.choice("map_distances", w.map_distances, distances,
+           "how the distance map answers, the same numbers either way: on_demand (each asked "
+           "voxel from the nearby spheres' voxels) or field (a whole field repaired at every "
+           "decision)");
 }
 
 void visit_fields(FieldVisitor& v, VehicleConfig& c) {

@@ -66,8 +66,13 @@ void BM_PlanningModelStep(benchmark::State& state) {
 BENCHMARK(BM_PlanningModelStep)->Arg(0)->Arg(25)->Arg(50);
 
 // The occupancy and distance map update at one decision, obstacles moving at up to 1 m/s.
+// The distance map's work at a decision: the moved spheres' voxels written, and the distances
+// brought up to date (on demand: nothing more; a field: repaired). Args: movers, and 1 for
+// world.map_distances: field.
 void BM_DistanceMapUpdate(benchmark::State& state) {
-  Scenario s = moving_scene(static_cast<int>(state.range(0)));
+  Scenario s = moving_scene(
+      static_cast<int>(state.range(0)),
+      {state.range(1) ? "world.map_distances=field" : "world.map_distances=on_demand"});
   World world(s.world, s.vehicle, s.sensor);
   world.enable_distance_map(true);
   world.reset(make_layout(s.world, s.vehicle, episode_seed(s.seed, 0)));
@@ -80,7 +85,41 @@ void BM_DistanceMapUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DistanceMapUpdate)->Arg(25)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DistanceMapUpdate)->Args({25, 0})->Args({25, 1})->Unit(benchmark::kMillisecond);
+
+// Whole decisions of an opd planner that reads the distance map (clearance: map) among 25
+// movers: its decision, then the environment's step with the map brought up to date, so what
+// the map costs is counted wherever it is paid (on demand: in the planner's queries). Args:
+// budget, and how clearance is had: 0 the map on demand, 1 the map as a field, 2 no map (the
+// spheres), the baseline.
+void BM_MapDecision(benchmark::State& state) {
+  const int how = static_cast<int>(state.range(1));
+  Scenario s =
+      moving_scene(25, {"task.max_steps=100000", "episodes=1",
+                        how == 1 ? "world.map_distances=field" : "world.map_distances=on_demand"});
+  Environment env(s);
+  auto planner = make_planner(
+      ConfigNode::root(YAML::Load("{kind: opd, budget: " + std::to_string(state.range(0)) +
+                                  (how == 2 ? "}" : ", clearance: map}")),
+                       "bench"));
+  env.set_clearance_source(planner->clearance_source());
+  planner->reset(1);
+  int episode = 0;
+  const Observation* obs = &env.reset(episode_seed(s.seed, episode));
+  for (auto _ : state) {
+    const StepResult r = env.step(planner->decide(*obs));
+    if (r.terminated) obs = &env.reset(episode_seed(s.seed, ++episode));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MapDecision)
+    ->Args({700, 0})
+    ->Args({700, 1})
+    ->Args({700, 2})
+    ->Args({7000, 0})
+    ->Args({7000, 1})
+    ->Args({7000, 2})
+    ->Unit(benchmark::kMicrosecond);
 
 // The first full distance-map build of an episode (static obstacles: paid once per episode).
 void BM_DistanceMapBuild(benchmark::State& state) {

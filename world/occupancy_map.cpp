@@ -27,20 +27,86 @@ bool key_less(const Key& a, const Key& b) {
 }  // namespace
 
 struct OccupancyMap::Impl {
-  explicit Impl(double resolution) : tree(resolution) {}
+  explicit Impl(const OccupancyMapConfig& config)
+      : tree(config.resolution), cap(cap_voxels(config)) {
+    box_origin = tree.coordToKey(to_point(config.bounds.min));
+    const Key hi = tree.coordToKey(to_point(config.bounds.max));
+    box_size = Eigen::Vector3i(hi[0] - box_origin[0] + 1, hi[1] - box_origin[1] + 1,
+                               hi[2] - box_origin[2] + 1);
+    box_corner = Eigen::Vector3d(tree.keyToCoord(box_origin[0]), tree.keyToCoord(box_origin[1]),
+                                 tree.keyToCoord(box_origin[2]));
+  }
 
   octomap::OcTree tree;
-  // Over the keys of the bounds, built on the first refresh after a reset; from then on every
+  // Distances are kept over DynamicEDT3D's box: the keys of the bounds' corners, both included.
+  Key box_origin;              // the key of voxel (0, 0, 0)
+  Eigen::Vector3i box_size;    // voxels per axis
+  Eigen::Vector3d box_corner;  // m, the centre of voxel (0, 0, 0)
+  int cap = 1;                 // voxel edges, DynamicEDT3D's rounding of max_distance
+  // For MapDistances::kField: built on the first refresh after a reset; from then on every
   // write into the tree is written into it too, and its update() propagates them.
   std::optional<DistanceField> field;
   bool field_built = false;
-  Key field_origin;  // the key of voxel (0, 0, 0)
   // Each sphere's voxels (sorted), and the centre and radius they were computed from. The
   // tree's occupied voxels are always the union of these lists.
   std::vector<std::vector<Key>> sphere_keys;
   std::vector<Eigen::Vector3d> sphere_centers;
   std::vector<double> sphere_radii;
   std::vector<Key> scratch;
+  // The same voxels inside the box, as z runs of (x, y) columns in box coordinates, with what
+  // rules a sphere out of a voxel's distance: what on-demand distances scan.
+  struct Columns {
+    std::vector<std::int32_t> x, y, z0, z1;
+    Eigen::Vector3d center;  // voxel edges, box coordinates
+    double reach2 = 0.0;     // voxel edges^2: farther from the centre, every voxel is past the cap
+  };
+  std::vector<Columns> sphere_columns;
+
+  void set_columns(std::size_t i) {
+    Columns& c = sphere_columns[i];
+    c.x.clear();
+    c.y.clear();
+    c.z0.clear();
+    c.z1.clear();
+    for (const Key& k : sphere_keys[i]) {
+      const int x = k[0] - box_origin[0], y = k[1] - box_origin[1], z = k[2] - box_origin[2];
+      if (x < 0 || y < 0 || z < 0 || x >= box_size.x() || y >= box_size.y() || z >= box_size.z()) {
+        continue;  // the box only, as DynamicEDT3D
+      }
+      if (!c.x.empty() && c.x.back() == x && c.y.back() == y && c.z1.back() + 1 == z) {
+        c.z1.back() = z;  // keys are sorted by x, y, z: the run goes on
+        continue;
+      }
+      c.x.push_back(x);
+      c.y.push_back(y);
+      c.z0.push_back(z);
+      c.z1.push_back(z);
+    }
+    const double resolution = tree.getResolution();
+    c.center = (sphere_centers[i] - box_corner) / resolution;
+    // Every voxel centre of the sphere lies within its radius of its centre; a hundredth of a
+    // voxel covers the rounding of these coordinates.
+    const double reach = sphere_radii[i] / resolution + cap + 0.01;
+    c.reach2 = reach * reach;
+  }
+
+  // The squared distance from voxel (x, y, z) to the nearest occupied voxel in the box, capped
+  // at cap^2: the exact Euclidean distance transform, which DynamicEDT3D's propagation gives
+  // over these voxels (the field's tests check both against each other).
+  std::int32_t squared_on_demand(int x, int y, int z) const {
+    std::int32_t best = cap * cap;
+    const Eigen::Vector3d q(x, y, z);
+    for (const Columns& c : sphere_columns) {
+      if ((q - c.center).squaredNorm() >= c.reach2) continue;
+      const std::size_t n = c.x.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::int32_t dx = c.x[k] - x, dy = c.y[k] - y;
+        const std::int32_t dz = std::max({c.z0[k] - z, z - c.z1[k], 0});
+        best = std::min(best, dx * dx + dy * dy + dz * dz);
+      }
+    }
+    return best;
+  }
 
   // The one test of "voxel k belongs to the sphere (c, r)": its centre lies inside.
   bool inside(const Key& k, const Eigen::Vector3d& c, double r) const {
@@ -91,7 +157,7 @@ struct OccupancyMap::Impl {
     if (field_built) set_field(k, occupied);
   }
   void set_field(const Key& k, bool occupied) {
-    const int x = k[0] - field_origin[0], y = k[1] - field_origin[1], z = k[2] - field_origin[2];
+    const int x = k[0] - box_origin[0], y = k[1] - box_origin[1], z = k[2] - box_origin[2];
     if (field->contains(x, y, z)) field->set(x, y, z, occupied);  // the box only, as DynamicEDT3D
   }
 
@@ -123,7 +189,7 @@ struct OccupancyMap::Impl {
 };
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config)
-    : config_(config), impl_(std::make_unique<Impl>(config.resolution)) {
+    : config_(config), impl_(std::make_unique<Impl>(config)) {
   const std::int64_t cap = cap_voxels(config);
   values_.resize(static_cast<std::size_t>(std::min<std::int64_t>(cap * cap, 65536)) + 1);
   for (std::size_t d2 = 0; d2 < values_.size(); ++d2) {
@@ -136,17 +202,19 @@ OccupancyMap::~OccupancyMap() = default;
 void OccupancyMap::reset(const std::vector<Obstacle>& obstacles) {
   // The field is kept (a few MB, allocated once) and refilled at the next refresh.
   std::optional<DistanceField> field = std::move(impl_->field);
-  impl_ = std::make_unique<Impl>(config_.resolution);
+  impl_ = std::make_unique<Impl>(config_);
   Impl& m = *impl_;
   m.field = std::move(field);
   m.sphere_keys.resize(obstacles.size());
   m.sphere_centers.resize(obstacles.size());
   m.sphere_radii.resize(obstacles.size());
+  m.sphere_columns.resize(obstacles.size());
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     m.voxelise(obstacles[i].center, obstacles[i].radius, m.sphere_keys[i]);
     m.sphere_centers[i] = obstacles[i].center;
     m.sphere_radii[i] = obstacles[i].radius;
     for (const Key& k : m.sphere_keys[i]) m.set(k, true);
+    m.set_columns(i);
   }
   distances_fresh_ = false;
 }
@@ -159,21 +227,20 @@ void OccupancyMap::update(const std::vector<Obstacle>& obstacles) {
     m.voxelise(obstacles[i].center, obstacles[i].radius, m.scratch);
     m.sphere_centers[i] = obstacles[i].center;
     changed += m.move(i, m.scratch);
+    m.set_columns(i);
   }
   if (changed > 0) distances_fresh_ = false;
 }
 
 void OccupancyMap::refresh_distances() {
   if (distances_fresh_) return;
+  distances_fresh_ = true;
+  if (config_.distances == MapDistances::kOnDemand) return;  // the columns are always current
   Impl& m = *impl_;
   if (!m.field_built) {
-    // DynamicEDT3D's box: the keys of the bounds' corners, both included.
-    m.field_origin = m.tree.coordToKey(to_point(config_.bounds.min));
-    const Key hi = m.tree.coordToKey(to_point(config_.bounds.max));
     DistanceFieldConfig c;
-    c.size = Eigen::Vector3i(hi[0] - m.field_origin[0] + 1, hi[1] - m.field_origin[1] + 1,
-                             hi[2] - m.field_origin[2] + 1);
-    c.cap_voxels = cap_voxels(config_);
+    c.size = m.box_size;
+    c.cap_voxels = m.cap;
     if (m.field && m.field->config().size == c.size &&
         m.field->config().cap_voxels == c.cap_voxels) {
       m.field->clear();
@@ -186,7 +253,6 @@ void OccupancyMap::refresh_distances() {
     }
   }
   m.field->update();  // everything after a build, else only the changed voxels' surroundings
-  distances_fresh_ = true;
 }
 
 int OccupancyMap::cap_voxels(const OccupancyMapConfig& config) {
@@ -197,12 +263,24 @@ int OccupancyMap::cap_voxels(const OccupancyMapConfig& config) {
 
 double OccupancyMap::distance(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
-  assert(m.field_built);                         // refresh_distances() first
+  assert(config_.distances == MapDistances::kOnDemand || m.field_built);  // refresh first
   const Key k = m.tree.coordToKey(to_point(p));  // DynamicEDT3D's lookup, unchecked like it
-  const int x = k[0] - m.field_origin[0], y = k[1] - m.field_origin[1],
-            z = k[2] - m.field_origin[2];
-  if (!m.field->contains(x, y, z)) return 0.0;  // outside the mapped box
-  return value_of(m.field->squared_distance(x, y, z));
+  const int x = k[0] - m.box_origin[0], y = k[1] - m.box_origin[1], z = k[2] - m.box_origin[2];
+  if (x < 0 || y < 0 || z < 0 || x >= m.box_size.x() || y >= m.box_size.y() ||
+      z >= m.box_size.z()) {
+    return 0.0;  // outside the mapped box
+  }
+  return value_of(squared_distance(x, y, z));
+}
+
+std::int32_t OccupancyMap::squared_distance(int x, int y, int z) const {
+  const Impl& m = *impl_;
+  if (config_.distances == MapDistances::kOnDemand) return m.squared_on_demand(x, y, z);
+  return m.field->squared_distance(x, y, z);
+}
+
+Eigen::Vector3i OccupancyMap::box_size() const {
+  return impl_->box_size;
 }
 
 double OccupancyMap::value_of(std::int32_t squared_voxels) const {

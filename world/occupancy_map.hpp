@@ -1,7 +1,10 @@
 // The obstacles as an OctoMap occupancy tree, with a distance map over it and a ray-casting range
-// sensor. Updated at the decision rate: only the voxels a moved sphere gained or lost are written,
-// into the tree and into the distance field (world/distance_field.hpp), which repairs itself
-// from those changes and gives the numbers DynamicEDT3D would give for the same tree.
+// sensor. Updated at the decision rate: only the voxels a moved sphere gained or lost are written.
+// Distances are DynamicEDT3D's numbers for the same tree, to the bit, answered one of two ways
+// (MapDistances): on demand, by scanning the voxel columns of the spheres near the asked voxel, or
+// from a distance field (world/distance_field.hpp) repaired from the changed voxels at every
+// refresh. A planner asks a few hundred to a few thousand voxels per decision, a field holds a
+// million, so on demand is the default.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,6 +21,7 @@ struct OccupancyMapConfig {
   Bounds bounds;
   double resolution = 0.2;    // m, voxel edge
   double max_distance = 3.0;  // m, distances are capped here (cost grows with it)
+  MapDistances distances = MapDistances::kOnDemand;
 };
 
 class OccupancyMap {
@@ -31,7 +35,8 @@ class OccupancyMap {
   void reset(const std::vector<Obstacle>& obstacles);
   // Writes the voxels that moved spheres gained or lost since the last call.
   void update(const std::vector<Obstacle>& obstacles);
-  // Brings the distance map up to date with the tree (full build after reset, else incremental).
+  // Brings the distance map up to date with the tree (a field: full build after reset, else
+  // incremental; on demand: nothing to do).
   void refresh_distances();
 
   // Obstacle-free distance from `p` to the nearest occupied voxel's surface, m: DynamicEDT3D's
@@ -39,6 +44,11 @@ class OccupancyMap {
   // half a voxel, clamped to [0, max_distance]; 0 inside an obstacle and outside the bounds.
   // Needs refresh_distances() after the last change.
   double distance(const Eigen::Vector3d& p) const;
+  // The same as a squared distance between voxel centres, voxel edges^2, capped at the cap
+  // squared; for the voxel of box coordinates (x, y, z), which must lie in the box.
+  std::int32_t squared_distance(int x, int y, int z) const;
+  // The distance box's voxels per axis: DynamicEDT3D's, the keys of the bounds' corners included.
+  Eigen::Vector3i box_size() const;
   bool distances_fresh() const { return distances_fresh_; }
 
   // Distance along the unit `direction` from `origin` to the first occupied voxel, or

@@ -27,7 +27,8 @@ World::World(const WorldConfig& world, const VehicleConfig& vehicle, const Senso
       vehicle_config_(vehicle),
       sensor_(sensor),
       physics_(world.physics_rate, vehicle.radius, vehicle.mass),
-      map_(OccupancyMapConfig{world.bounds, world.map_resolution, world.map_max_distance}),
+      map_(OccupancyMapConfig{world.bounds, world.map_resolution, world.map_max_distance,
+                              world.map_distances}),
       ray_directions_(sphere_directions(sensor.rays)) {}
 
 World::~World() = default;

@@ -46,11 +46,18 @@ struct ObstacleFieldConfig {
   std::vector<PlacedObstacle> placed;       // added to the random ones
 };
 
+// How the distance map answers. Both give the same numbers, DynamicEDT3D's, to the bit.
+enum class MapDistances {
+  kOnDemand,  // each asked voxel from the spheres' voxels when asked (planners ask hundreds)
+  kField,     // a whole capped field repaired at every decision (for reading most voxels)
+};
+
 struct WorldConfig {
   Bounds bounds;
   double physics_rate = 100.0;    // Hz
   double map_resolution = 0.2;    // m, OctoMap voxel edge
   double map_max_distance = 1.5;  // m, distance-map cap (>= safety + radius; cost grows fast)
+  MapDistances map_distances = MapDistances::kOnDemand;
   ObstacleFieldConfig obstacles;
 };
 

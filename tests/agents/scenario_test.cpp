@@ -345,7 +345,8 @@ const BadCase kBadCases[] = {
     {"map_max_distance_below_safety", "world:\n  map_max_distance: 1.0\n", 2,
      "world.map_max_distance", "must be at least task.safety_distance + vehicle.radius = 1.3 m"},
     {"world_unknown", "world:\n  physics: 100\n", 2, "world.physics",
-     "unknown key (known: bounds, obstacles, physics_rate, map_resolution, map_max_distance)"},
+     "unknown key (known: bounds, obstacles, physics_rate, map_resolution, map_max_distance, "
+     "map_distances)"},
     {"bounds_not_increasing", "world:\n  bounds:\n    min: [0, 0, 5]\n    max: [10, 10, 5]\n", 2,
      "world.bounds", "min must be < max on every axis; z: 5 >= 5"},
     {"bounds_min_short", "world:\n  bounds:\n    min: [0, 0]\n", 3, "world.bounds.min",
@@ -371,6 +372,8 @@ const BadCase kBadCases[] = {
      "world.obstacles.radius.1", "expected a number, got 'big'"},
     {"clearance_negative", "world:\n  obstacles:\n    clearance: -0.5\n", 3,
      "world.obstacles.clearance", "must be >= 0, got -0.5"},
+    {"map_distances_unknown", "world:\n  map_distances: lazy\n", 2, "world.map_distances",
+     "must be one of on_demand, field; got 'lazy'"},
     {"motion_unknown", "world:\n  obstacles:\n    motion: fly\n", 3, "world.obstacles.motion",
      "must be one of static, linear, orbit, random_walk; got 'fly'"},
     {"speed_negative", "world:\n  obstacles:\n    speed: -1\n", 3, "world.obstacles.speed",

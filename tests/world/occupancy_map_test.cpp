@@ -18,11 +18,12 @@ Obstacle sphere(const Eigen::Vector3d& c, double r) {
   return o;
 }
 
-OccupancyMapConfig small_box(double resolution = 0.2) {
+OccupancyMapConfig small_box(MapDistances distances = MapDistances::kOnDemand) {
   OccupancyMapConfig c;
+  c.distances = distances;
   c.bounds.min = {-5, -5, -5};
   c.bounds.max = {5, 5, 5};
-  c.resolution = resolution;
+  c.resolution = 0.2;
   c.max_distance = 3.0;
   return c;
 }
@@ -37,9 +38,17 @@ double analytic(const std::vector<Obstacle>& obstacles, const Eigen::Vector3d& p
 // centre each err by up to half a voxel, and the half-voxel correction in distance() centres it.
 constexpr double kOneVoxel = 0.2;
 
-TEST(OccupancyMap, DistanceMatchesAnalyticWithinOneVoxel) {
+// The distance tests run for both ways of answering (on demand, field).
+class OccupancyMapDistances : public ::testing::TestWithParam<MapDistances> {};
+INSTANTIATE_TEST_SUITE_P(BothWays, OccupancyMapDistances,
+                         ::testing::Values(MapDistances::kOnDemand, MapDistances::kField),
+                         [](const auto& info) {
+                           return info.param == MapDistances::kOnDemand ? "OnDemand" : "Field";
+                         });
+
+TEST_P(OccupancyMapDistances, DistanceMatchesAnalyticWithinOneVoxel) {
   const std::vector<Obstacle> obstacles = {sphere({1, 0, 0}, 1.0), sphere({-2.5, 2, 1}, 0.6)};
-  OccupancyMap map(small_box());
+  OccupancyMap map(small_box(GetParam()));
   map.reset(obstacles);
   map.refresh_distances();
   ASSERT_GT(map.occupied_voxels(), 100u);
@@ -55,16 +64,16 @@ TEST(OccupancyMap, DistanceMatchesAnalyticWithinOneVoxel) {
   EXPECT_GT(checked, 200);
 }
 
-TEST(OccupancyMap, DistancesAreCapped) {
-  OccupancyMap map(small_box());
+TEST_P(OccupancyMapDistances, DistancesAreCapped) {
+  OccupancyMap map(small_box(GetParam()));
   map.reset({sphere({4, 4, 4}, 0.5)});
   map.refresh_distances();
   EXPECT_DOUBLE_EQ(map.distance({-4, -4, -4}), 3.0);
 }
 
-TEST(OccupancyMap, IncrementalUpdateEqualsRebuild) {
+TEST_P(OccupancyMapDistances, IncrementalUpdateEqualsRebuild) {
   std::vector<Obstacle> obstacles = {sphere({1, 0, 0}, 1.0), sphere({-1.5, 0.5, 0}, 0.7)};
-  OccupancyMap incremental(small_box());
+  OccupancyMap incremental(small_box(GetParam()));
   incremental.reset(obstacles);
   incremental.refresh_distances();
   for (int k = 0; k < 10; ++k) {  // the spheres move through each other
@@ -73,7 +82,7 @@ TEST(OccupancyMap, IncrementalUpdateEqualsRebuild) {
     incremental.update(obstacles);
     incremental.refresh_distances();
   }
-  OccupancyMap rebuilt(small_box());
+  OccupancyMap rebuilt(small_box(GetParam()));
   rebuilt.reset(obstacles);
   rebuilt.refresh_distances();
   EXPECT_EQ(incremental.occupied_voxels(), rebuilt.occupied_voxels());
@@ -87,9 +96,10 @@ TEST(OccupancyMap, IncrementalUpdateEqualsRebuild) {
 // The distances are DynamicEDT3D's, to the bit: against a DynamicEDTOctomap built afresh over a
 // tree of the same voxels (centres inside a sphere) after every move, at random points and at
 // the box's corners, for two caps (DynamicEDT3D rounds 1.5 m to 8 voxels, 1.3 m to 7).
-TEST(OccupancyMap, DistancesAreDynamicEdt3dsForTheSameVoxels) {
+TEST_P(OccupancyMapDistances, DistancesAreDynamicEdt3dsForTheSameVoxels) {
   for (const double cap : {1.5, 1.3}) {
     OccupancyMapConfig config;
+    config.distances = GetParam();
     config.bounds.min = {-3, -3.1, -2};
     config.bounds.max = {3, 2.9, 2.5};
     config.resolution = 0.2;
@@ -145,8 +155,8 @@ TEST(OccupancyMap, DistancesAreDynamicEdt3dsForTheSameVoxels) {
 // Exactly 7 voxels from the nearest occupied voxel: DynamicEDT3D's float 1.4f m less half a
 // voxel is 1.29999998 m, just under safety + radius = 1.3 m of the planners' tests (in double it
 // would be 1.3000000000000003 m, and those tests' map planners then hover: 515d178's field).
-TEST(OccupancyMap, SevenVoxelsReadAsDynamicEdt3dsFloat) {
-  OccupancyMapConfig config = small_box();
+TEST_P(OccupancyMapDistances, SevenVoxelsReadAsDynamicEdt3dsFloat) {
+  OccupancyMapConfig config = small_box(GetParam());
   config.max_distance = 1.5;
   OccupancyMap map(config);
   map.reset({sphere({0.1, 0.1, 0.1}, 0.05)});  // one voxel
@@ -155,6 +165,55 @@ TEST(OccupancyMap, SevenVoxelsReadAsDynamicEdt3dsFloat) {
   const double d = map.distance({1.5, 0.1, 0.1});
   EXPECT_EQ(d, static_cast<double>(1.4f) - 0.1);
   EXPECT_LT(d - 0.3, 1.0);
+}
+
+// Both ways give the same number at every voxel of the box, through moves of a dozen spheres that
+// overlap and stick out of the box, and for a cap larger than any sphere's reach into the box.
+TEST(OccupancyMap, OnDemandIsTheFieldAtEveryVoxel) {
+  for (const double cap : {1.5, 3.0}) {
+    OccupancyMapConfig config = small_box(MapDistances::kOnDemand);
+    config.bounds.min = {-3, -2.5, -2};
+    config.bounds.max = {3, 2.5, 2.2};
+    config.max_distance = cap;
+    OccupancyMapConfig field_config = config;
+    field_config.distances = MapDistances::kField;
+    Rng rng(9);
+    std::vector<Obstacle> obstacles;
+    for (int i = 0; i < 12; ++i) {
+      obstacles.push_back(
+          sphere({rng.uniform(-3.5, 3.5), rng.uniform(-3, 3), rng.uniform(-2.5, 2.7)},
+                 rng.uniform(0.3, 1.2)));
+    }
+    OccupancyMap on_demand(config), field(field_config);
+    on_demand.reset(obstacles);
+    field.reset(obstacles);
+    const Eigen::Vector3i size = on_demand.box_size();
+    ASSERT_EQ(size, field.box_size());
+    ASSERT_EQ(size, Eigen::Vector3i(31, 26, 22));  // the keys of both corners included
+    for (int k = 0; k < 6; ++k) {
+      on_demand.refresh_distances();
+      field.refresh_distances();
+      int near = 0;
+      for (int z = 0; z < size.z(); ++z) {
+        for (int y = 0; y < size.y(); ++y) {
+          for (int x = 0; x < size.x(); ++x) {
+            const std::int32_t d2 = field.squared_distance(x, y, z);
+            ASSERT_EQ(on_demand.squared_distance(x, y, z), d2)
+                << x << " " << y << " " << z << " cap " << cap << " move " << k;
+            near +=
+                d2 > 0 && d2 < OccupancyMap::cap_voxels(config) * OccupancyMap::cap_voxels(config);
+          }
+        }
+      }
+      EXPECT_GT(near, size.prod() / 10);  // not a box of obstacles or of empty space
+      for (Obstacle& o : obstacles) {
+        o.center +=
+            Eigen::Vector3d(rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4), rng.uniform(-0.4, 0.4));
+      }
+      on_demand.update(obstacles);
+      field.update(obstacles);
+    }
+  }
 }
 
 TEST(OccupancyMap, CapIsDynamicEdt3dsRounding) {
@@ -168,9 +227,9 @@ TEST(OccupancyMap, CapIsDynamicEdt3dsRounding) {
   EXPECT_EQ(OccupancyMap::cap_voxels(c), 1);
 }
 
-TEST(OccupancyMap, UpdateMarksDistancesStale) {
+TEST_P(OccupancyMapDistances, UpdateMarksDistancesStale) {
   std::vector<Obstacle> obstacles = {sphere({1, 0, 0}, 1.0)};
-  OccupancyMap map(small_box());
+  OccupancyMap map(small_box(GetParam()));
   map.reset(obstacles);
   map.refresh_distances();
   EXPECT_TRUE(map.distances_fresh());
