@@ -270,7 +270,7 @@ void check_resources(const Scenario& s, bool distance_map) {
              " m or more, or bring world.bounds nearer the origin");
   }
 
-  if (distance_map) {
+  if (distance_map && w.map_distances == MapDistances::kField) {  // on demand holds no voxels
     double voxels = 1.0;
     for (int axis = 0; axis < 3; ++axis) {
       voxels *= std::floor(w.bounds.max[axis] / resolution) -
@@ -278,8 +278,9 @@ void check_resources(const Scenario& s, bool distance_map) {
     }
     if (voxels > limits::kMapVoxels) {
       fail("world.map_resolution",
-           "the distance map (a planner has clearance: map) would need " + pretty_number(voxels) +
-               " voxels (limit " + pretty_number(limits::kMapVoxels) +
+           "the distance field (world.map_distances: field, and a planner has clearance: map) "
+           "would need " +
+               pretty_number(voxels) + " voxels (limit " + pretty_number(limits::kMapVoxels) +
                ", ~7 bytes each); raise world.map_resolution or shrink world.bounds");
     }
   }

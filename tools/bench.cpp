@@ -121,16 +121,18 @@ BENCHMARK(BM_MapDecision)
     ->Args({7000, 2})
     ->Unit(benchmark::kMicrosecond);
 
-// The first full distance-map build of an episode (static obstacles: paid once per episode).
+// The map at an episode's start (static obstacles: paid once per episode): the tree written,
+// and the distances made ready. Arg: 1 for world.map_distances: field (a full build).
 void BM_DistanceMapBuild(benchmark::State& state) {
-  Scenario s = moving_scene(25);
+  Scenario s = moving_scene(
+      25, {state.range(0) ? "world.map_distances=field" : "world.map_distances=on_demand"});
   World world(s.world, s.vehicle, s.sensor);
   world.enable_distance_map(true);
   const EpisodeLayout layout = make_layout(s.world, s.vehicle, episode_seed(s.seed, 0));
   for (auto _ : state) world.reset(layout);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DistanceMapBuild)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DistanceMapBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One whole environment decision step: 20 physics steps, the map sync and the range scan.
 void BM_EnvironmentStep(benchmark::State& state) {

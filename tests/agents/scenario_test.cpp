@@ -533,11 +533,14 @@ const BadCase kBadCases[] = {
     {"map_resolution_tiny", "world:\n  map_resolution: 1e-4\n", 2, "world.map_resolution",
      "must be in [0.01, 10] m, got 1e-4"},
     {"distance_map_too_big",
-     "world:\n  map_resolution: 0.02\nplanner: {kind: uniform, clearance: map}\n", 2,
-     "world.map_resolution",
-     "the distance map (a planner has clearance: map) would need 5.02e8 voxels (limit 4e7"},
+     "world:\n  map_resolution: 0.02\n  map_distances: field\n"
+     "planner: {kind: uniform, clearance: map}\n",
+     2, "world.map_resolution",
+     "the distance field (world.map_distances: field, and a planner has clearance: map) would "
+     "need 5.02e8 voxels (limit 4e7"},
     {"distance_map_too_big_in_compare",
-     "world:\n  map_resolution: 0.02\ncompare:\n  - {label: a}\n  - {label: b, clearance: map}\n",
+     "world:\n  map_resolution: 0.02\n  map_distances: field\n"
+     "compare:\n  - {label: a}\n  - {label: b, clearance: map}\n",
      2, "world.map_resolution", "voxels (limit 4e7"},
     {"sphere_voxels_too_many",
      "world:\n  map_resolution: 0.01\n  obstacles: {count: 100, radius: 1}\n", 2,
@@ -750,13 +753,18 @@ TEST_F(ScenarioTest, NameFromTheFileFollowsTheNameRules) {
 }
 
 TEST_F(ScenarioTest, DistanceMapIsCountedOnlyWhereBuilt) {
-  // 5e8 voxels: fine for the occupancy tree alone, too many for a distance map.
+  // 5e8 voxels: fine for the occupancy tree alone, too many for a distance field.
   const std::string fine = write("fine.yaml", "world:\n  map_resolution: 0.02\n");
   EXPECT_EQ(load_scenario(fine).world.map_resolution, 0.02);
   const std::string map = write("map.yaml",
-                                "world:\n  map_resolution: 0.02\n"
+                                "world:\n  map_resolution: 0.02\n  map_distances: field\n"
                                 "planner: {kind: uniform, clearance: spheres}\n");
   EXPECT_EQ(load_scenario(map).world.map_resolution, 0.02);
+  // On demand, the distance map holds nothing per voxel of the box.
+  const std::string on_demand = write("on_demand.yaml",
+                                      "world:\n  map_resolution: 0.02\n"
+                                      "planner: {kind: uniform, clearance: map}\n");
+  EXPECT_EQ(load_scenario(on_demand).world.map_distances, MapDistances::kOnDemand);
 }
 
 TEST_F(ScenarioTest, EveryShippedScenarioIsWithinTheLimits) {
