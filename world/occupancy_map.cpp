@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -53,14 +54,23 @@ struct OccupancyMap::Impl {
   std::vector<Eigen::Vector3d> sphere_centers;
   std::vector<double> sphere_radii;
   std::vector<Key> scratch;
-  // The same voxels inside the box, as z runs of (x, y) columns in box coordinates, with what
-  // rules a sphere out of a voxel's distance: what on-demand distances scan.
+  // The same voxels inside the box, as z runs of (x, y) columns in box coordinates: what
+  // on-demand distances scan.
   struct Columns {
     std::vector<std::int32_t> x, y, z0, z1;
-    Eigen::Vector3d center;  // voxel edges, box coordinates
-    double reach2 = 0.0;     // voxel edges^2: farther from the centre, every voxel is past the cap
   };
   std::vector<Columns> sphere_columns;
+  // Per sphere, side by side so that the test vectorises: its centre (voxel edges, box
+  // coordinates) and its reach squared; farther from the centre, all its voxels are past the cap.
+  std::vector<float> reach_x, reach_y, reach_z, reach2;
+
+  void resize_spheres(std::size_t n) {
+    sphere_keys.resize(n);
+    sphere_centers.resize(n);
+    sphere_radii.resize(n);
+    sphere_columns.resize(n);
+    for (auto* v : {&reach_x, &reach_y, &reach_z, &reach2}) v->resize(n);
+  }
 
   void set_columns(std::size_t i) {
     Columns& c = sphere_columns[i];
@@ -83,11 +93,14 @@ struct OccupancyMap::Impl {
       c.z1.push_back(z);
     }
     const double resolution = tree.getResolution();
-    c.center = (sphere_centers[i] - box_corner) / resolution;
-    // Every voxel centre of the sphere lies within its radius of its centre; a hundredth of a
-    // voxel covers the rounding of these coordinates.
-    const double reach = sphere_radii[i] / resolution + cap + 0.01;
-    c.reach2 = reach * reach;
+    const Eigen::Vector3d center = (sphere_centers[i] - box_corner) / resolution;
+    reach_x[i] = static_cast<float>(center.x());
+    reach_y[i] = static_cast<float>(center.y());
+    reach_z[i] = static_cast<float>(center.z());
+    // Every voxel centre of the sphere lies within its radius of its centre; one more voxel
+    // covers the float rounding of the test (under 0.01 voxel at 65536 voxels).
+    const double reach = sphere_radii[i] / resolution + cap + 1.0;
+    reach2[i] = static_cast<float>(reach * reach);
   }
 
   // The squared distance from voxel (x, y, z) to the nearest occupied voxel in the box, capped
@@ -95,14 +108,29 @@ struct OccupancyMap::Impl {
   // over these voxels (the field's tests check both against each other).
   std::int32_t squared_on_demand(int x, int y, int z) const {
     std::int32_t best = cap * cap;
-    const Eigen::Vector3d q(x, y, z);
-    for (const Columns& c : sphere_columns) {
-      if ((q - c.center).squaredNorm() >= c.reach2) continue;
-      const std::size_t n = c.x.size();
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::int32_t dx = c.x[k] - x, dy = c.y[k] - y;
-        const std::int32_t dz = std::max({c.z0[k] - z, z - c.z1[k], 0});
-        best = std::min(best, dx * dx + dy * dy + dz * dz);
+    const float qx = static_cast<float>(x), qy = static_cast<float>(y), qz = static_cast<float>(z);
+    constexpr std::size_t kChunk = 64;
+    std::array<std::int32_t, kChunk> near;  // ints, not bools: the loop vectorises
+    const std::size_t n = reach2.size();
+    for (std::size_t first = 0; first < n; first += kChunk) {
+      const std::size_t count = std::min(kChunk, n - first);
+      const float* cx = reach_x.data() + first;
+      const float* cy = reach_y.data() + first;
+      const float* cz = reach_z.data() + first;
+      const float* r2 = reach2.data() + first;
+      for (std::size_t i = 0; i < count; ++i) {
+        const float dx = qx - cx[i], dy = qy - cy[i], dz = qz - cz[i];
+        near[i] = dx * dx + dy * dy + dz * dz < r2[i];
+      }
+      for (std::size_t i = 0; i < count; ++i) {
+        if (near[i] == 0) continue;
+        const Columns& c = sphere_columns[first + i];
+        const std::size_t columns = c.x.size();
+        for (std::size_t k = 0; k < columns; ++k) {
+          const std::int32_t dx = c.x[k] - x, dy = c.y[k] - y;
+          const std::int32_t dz = std::max({c.z0[k] - z, z - c.z1[k], 0});
+          best = std::min(best, dx * dx + dy * dy + dz * dz);
+        }
       }
     }
     return best;
@@ -205,10 +233,7 @@ void OccupancyMap::reset(const std::vector<Obstacle>& obstacles) {
   impl_ = std::make_unique<Impl>(config_);
   Impl& m = *impl_;
   m.field = std::move(field);
-  m.sphere_keys.resize(obstacles.size());
-  m.sphere_centers.resize(obstacles.size());
-  m.sphere_radii.resize(obstacles.size());
-  m.sphere_columns.resize(obstacles.size());
+  m.resize_spheres(obstacles.size());
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     m.voxelise(obstacles[i].center, obstacles[i].radius, m.sphere_keys[i]);
     m.sphere_centers[i] = obstacles[i].center;
