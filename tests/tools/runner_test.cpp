@@ -53,6 +53,31 @@ TEST(Runner, GoldenHashForOneAndTwoThreads) {
   EXPECT_EQ(hex(combined_hash(b)), kGoldenMovingHash);
 }
 
+// Planners on the distance map fly the same episodes whichever way it answers, and the episodes
+// are pinned like the golden hash above (the distances are DynamicEDT3D's either way).
+constexpr const char* kGoldenMapHash = "1f3c856988ca87e5";
+
+TEST(Runner, MapPlannersFlyTheSameOnDemandAndFromTheField) {
+  for (const char* planner : {"planner={kind: uniform, depth: 2, clearance: map}",
+                              "planner={kind: robust, budget: 700, clearance: map}"}) {
+    SCOPED_TRACE(planner);
+    std::vector<std::vector<EpisodeResult>> runs;
+    for (const char* way : {"world.map_distances=on_demand", "world.map_distances=field"}) {
+      const Scenario s = load_scenario(std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/moving.yaml",
+                                       {"episodes=3", "task.max_steps=40", planner, way});
+      runs.push_back(run_episodes(s, RunOptions{}));
+    }
+    ASSERT_EQ(runs[0].size(), 3u);
+    for (std::size_t i = 0; i < runs[0].size(); ++i) {
+      EXPECT_EQ(runs[0][i].trajectory_hash, runs[1][i].trajectory_hash) << "episode " << i;
+      EXPECT_GT(runs[0][i].steps, 5) << "episode " << i;  // flown, not ended at once
+    }
+    if (std::string(planner).find("uniform") != std::string::npos) {
+      EXPECT_EQ(hex(combined_hash(runs[0])), kGoldenMapHash);
+    }
+  }
+}
+
 TEST(Runner, EpisodesDoNotDependOnTheirNeighbours) {
   const auto four = run_episodes(moving(4), RunOptions{});
   const auto two = run_episodes(moving(2), RunOptions{});
