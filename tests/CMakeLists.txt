@@ -37,8 +37,8 @@ quadplan_test(tools_stress_test tools/stress_test.cpp quadplan_app)
 quadplan_test(tools_run_folder_test tools/run_folder_test.cpp quadplan_app)
 quadplan_test(tools_bench_test tools/bench_test.cpp quadplan_app)
 quadplan_test(tools_scale_test tools/scale_test.cpp quadplan_app)
-# mpirun's ranks; not under the sanitizers, where OpenMPI's own allocations at exit read as leaks.
-if(QUADPLAN_HAVE_MPI AND NOT QUADPLAN_SANITIZE)
+# mpirun's ranks (under the sanitizers without the leak check: see the test).
+if(QUADPLAN_HAVE_MPI)
   quadplan_test(tools_mpi_test tools/mpi_test.cpp quadplan_app)
 endif()
 quadplan_test(tools_plot_command_test tools/plot_command_test.cpp quadplan_app PNG::PNG)

@@ -20,11 +20,20 @@ using testing::text_of;
 const std::string kDefault = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/default.yaml";
 const std::string kTiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
 const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
+// Under AddressSanitizer the ranks skip only the leak check: OpenMPI's components, unloaded at
+// MPI_Finalize, leave allocations that LeakSanitizer cannot trace (one frame, "<unknown
+// module>"), so no suppression can name them. Memory errors and undefined behaviour still stop a
+// rank.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kRankSanitizers = "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 ";
+#else
+constexpr const char* kRankSanitizers = "";
+#endif
 // As root mpirun needs --allow-run-as-root; 3 ranks on 2 cores need --oversubscribe. A timeout
 // turns a hang into a failure.
-const std::string kMpirun =
-    "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun --allow-run-as-root "
-    "--oversubscribe -np 3 ";
+const std::string kMpirun = std::string(kRankSanitizers) +
+                            "OMPI_MCA_btl_vader_single_copy_mechanism=none timeout 120 mpirun "
+                            "--allow-run-as-root --oversubscribe -np 3 ";
 
 std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
   return testing::episodes_without_times(dir);
