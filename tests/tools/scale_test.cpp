@@ -229,16 +229,23 @@ TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
   expect_same_run(dir_ / "whole", dir_ / "i");
 }
 
-// The exit status of a stopped run: 128 + the signal.
+// The exit status of a stopped run: 128 + the signal. The signal is sent once the run's
+// temporary folder exists (at most 20 s), so after quadplan has taken the signals over: a
+// background job starts with SIGINT ignored, and one sent earlier (a slow start under the
+// sanitizers and a loaded machine) would be lost.
 TEST_F(ScaleTest, SigintAndSigtermExitWith130And143) {
   for (const auto& [signal, expected] :
        std::vector<std::pair<std::string, int>>{{"INT", 130}, {"TERM", 143}}) {
     SCOPED_TRACE(signal);
-    const auto r = run_command("cd '" + dir_.string() + "' && " + QUADPLAN_BINARY + " run " +
-                               kDefault + " --quiet --episodes 3000 --out s" + signal +
-                               " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -" + signal +
+    const std::string out = "s" + signal;
+    // `cd` on its own: `cd && run &` would put the cd into the background job too.
+    const auto r = run_command("cd '" + dir_.string() + "' || exit 1; " + QUADPLAN_BINARY +
+                               " run " + kDefault + " --quiet --episodes 3000 --out " + out +
+                               " >/dev/null 2>&1 & pid=$!; for i in $(seq 200); do [ -d " + out +
+                               ".partial ] && break; sleep 0.1; done; kill -" + signal +
                                " $pid; wait $pid; echo $?");
     EXPECT_EQ(std::stoi(r.out), expected);
+    EXPECT_FALSE(fs::exists(dir_ / out));  // stopped, not finished
   }
 }
 
