@@ -44,6 +44,14 @@ struct OccupancyMap::Impl {
   Eigen::Vector3i box_size;    // voxels per axis
   Eigen::Vector3d box_corner;  // m, the centre of voxel (0, 0, 0)
   int cap = 1;                 // voxel edges, DynamicEDT3D's rounding of max_distance
+
+  // Key k's voxel in box coordinates, and whether it lies in the box.
+  Eigen::Vector3i box_voxel(const Key& k) const {
+    return Eigen::Vector3i(k[0] - box_origin[0], k[1] - box_origin[1], k[2] - box_origin[2]);
+  }
+  bool in_box(const Eigen::Vector3i& v) const {
+    return (v.array() >= 0).all() && (v.array() < box_size.array()).all();
+  }
   // For MapDistances::kField: built on the first refresh after a reset; from then on every
   // write into the tree is written into it too, and its update() propagates them.
   std::optional<DistanceField> field;
@@ -79,10 +87,9 @@ struct OccupancyMap::Impl {
     c.z0.clear();
     c.z1.clear();
     for (const Key& k : sphere_keys[i]) {
-      const int x = k[0] - box_origin[0], y = k[1] - box_origin[1], z = k[2] - box_origin[2];
-      if (x < 0 || y < 0 || z < 0 || x >= box_size.x() || y >= box_size.y() || z >= box_size.z()) {
-        continue;  // the box only, as DynamicEDT3D
-      }
+      const Eigen::Vector3i v = box_voxel(k);
+      if (!in_box(v)) continue;  // the box only, as DynamicEDT3D
+      const int x = v.x(), y = v.y(), z = v.z();
       if (!c.x.empty() && c.x.back() == x && c.y.back() == y && c.z1.back() + 1 == z) {
         c.z1.back() = z;  // keys are sorted by x, y, z: the run goes on
         continue;
@@ -185,8 +192,8 @@ struct OccupancyMap::Impl {
     if (field_built) set_field(k, occupied);
   }
   void set_field(const Key& k, bool occupied) {
-    const int x = k[0] - box_origin[0], y = k[1] - box_origin[1], z = k[2] - box_origin[2];
-    if (field->contains(x, y, z)) field->set(x, y, z, occupied);  // the box only, as DynamicEDT3D
+    const Eigen::Vector3i v = box_voxel(k);
+    if (in_box(v)) field->set(v.x(), v.y(), v.z(), occupied);  // the box only, as DynamicEDT3D
   }
 
   // Moves sphere i's voxels from its old list to `now`; returns how many voxels changed.
@@ -290,12 +297,9 @@ double OccupancyMap::distance(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
   assert(config_.distances == MapDistances::kOnDemand || m.field_built);  // refresh first
   const Key k = m.tree.coordToKey(to_point(p));  // DynamicEDT3D's lookup, unchecked like it
-  const int x = k[0] - m.box_origin[0], y = k[1] - m.box_origin[1], z = k[2] - m.box_origin[2];
-  if (x < 0 || y < 0 || z < 0 || x >= m.box_size.x() || y >= m.box_size.y() ||
-      z >= m.box_size.z()) {
-    return 0.0;  // outside the mapped box
-  }
-  return value_of(squared_distance(x, y, z));
+  const Eigen::Vector3i v = m.box_voxel(k);
+  if (!m.in_box(v)) return 0.0;  // outside the mapped box
+  return value_of(squared_distance(v.x(), v.y(), v.z()));
 }
 
 std::int32_t OccupancyMap::squared_distance(int x, int y, int z) const {
