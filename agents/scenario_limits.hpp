@@ -67,6 +67,15 @@ inline constexpr double kMapVoxels = 4e7;
 inline constexpr double kSphereVoxels = 1e7;
 // Voxels one range scan steps through (rays * range / resolution), at every decision.
 inline constexpr double kScanVoxels = 1e7;
+// Search trees (planners/opd_tree.hpp, mcts_tree.hpp): nodes * sizeof(node), the model's state
+// included (on the planning model 112 bytes an OPD node, 128 an MCTS one; 160 an OPD node on
+// robust's interval model), over every worker thread of a run, each flying its own planner: OPD's
+// budget up to ~9.6e6 alone, 37000 with 256 threads (the shipped ones use 700-21000). Checked by
+// the planner registry (make_planner), with --threads where a command knows it.
+inline constexpr double kTreeBytes = 1024.0 * 1024.0 * 1024.0;
+// Planning-model steps per episode (task.max_steps * a decision's steps: opd and mcts their
+// budget, uniform 7 + 49 + ... + 7^depth): 15-30 M steps/s, so about a minute per episode.
+inline constexpr double kEpisodeModelSteps = 1e9;
 // Spheres laid out before the first episode: check_layouts builds the layouts of the first
 // episodes up front (at ~25 us a random sphere), at most this many spheres and 1000 episodes;
 // a later episode whose layout cannot be built stops the run with its message then.

@@ -30,13 +30,20 @@ class GreedyPlanner final : public Planner {
   ModelView view_;
 };
 
+struct GreedyParams {
+  ModelOptions options;  // clearance source, friction knowledge
+
+  void visit(FieldVisitor& v) { options.visit(v); }
+  PlannerCost cost() const { return {static_cast<double>(kActionCount), 0.0, 0.0, ""}; }
+};
+
 }  // namespace
 
 PlannerKind greedy_planner() {
-  return declared_planner<ModelOptions>(
+  return declared_planner<GreedyParams>(
       "greedy", "one-step look-ahead: the action with the best immediate reward",
-      [](const ModelOptions& options) -> std::unique_ptr<Planner> {
-        return std::make_unique<GreedyPlanner>(options);
+      [](const GreedyParams& params) -> std::unique_ptr<Planner> {
+        return std::make_unique<GreedyPlanner>(params.options);
       });
 }
 

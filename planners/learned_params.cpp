@@ -27,6 +27,10 @@ void HybridParams::visit(FieldVisitor& v) {
   options.visit(v);
 }
 
+PlannerCost HybridParams::cost() const {
+  return {look_ahead_steps(depth), 0.0, 0.0, "depth"};
+}
+
 namespace {
 
 ModelFile read_model_file(const ConfigNode& section) {
@@ -76,6 +80,14 @@ PlannerKind learned_row(const char* kind, const char* doc, const char* model_doc
     WriteFields writer(map);
     params.visit(writer);
     return map;
+  };
+  row.cost = [](const ConfigNode& section) {
+    if constexpr (requires(const Params& p) { p.cost(); }) {
+      return read_learned<Params>(section).cost();
+    } else {
+      read_learned<Params>(section);
+      return PlannerCost{};  // one network evaluation a decision, no model steps
+    }
   };
   row.parameters = [model_doc] {
     std::vector<FieldDoc> rows = {{"", "model", "(required)", "", "a file path", model_doc}};

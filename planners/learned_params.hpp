@@ -9,6 +9,7 @@
 #include "agents/config_node.hpp"
 #include "agents/fields.hpp"
 #include "planners/model_view.hpp"
+#include "planners/registry.hpp"
 
 namespace quadplan {
 
@@ -42,6 +43,8 @@ struct HybridParams {
   ModelOptions options;  // clearance source, friction knowledge
 
   void visit(FieldVisitor& v);
+  // The look-ahead's model steps (uniform's); the network values at most 7^depth leaves a decision.
+  PlannerCost cost() const;
 };
 
 // Read and checked (InputError naming the field); the caller rejects the section's other keys.

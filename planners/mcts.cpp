@@ -45,6 +45,11 @@ struct MctsParams {
              "wall-clock limit per decision; 0: none (the budget alone). Not reproducible");
     model.visit(v);
   }
+  // Every model step counts against the budget, rollouts included.
+  PlannerCost cost() const {
+    return {static_cast<double>(limits.budget), MctsTree<PlanningModel>::max_nodes(limits.budget),
+            sizeof(MctsTree<PlanningModel>::Node), "budget"};
+  }
 };
 
 }  // namespace

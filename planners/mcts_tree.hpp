@@ -107,6 +107,10 @@ class MctsTree {
   std::int64_t model_steps() const { return steps_; }
   const std::vector<Node>& nodes() const { return nodes_; }
 
+  // The most nodes it holds, for the memory limit: the root and one per iteration, which are at
+  // most `budget` (plan() reserves exactly that).
+  static double max_nodes(std::int64_t budget) { return static_cast<double>(budget) + 1.0; }
+
  private:
   static Node make_node(const Model& state, int parent) {
     Node n{state, parent, {}, 0, 0.0, 0.0};

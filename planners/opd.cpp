@@ -17,6 +17,11 @@ struct OpdParams {
               "keep the chosen action's subtree for the next decision");
     model.visit(v);
   }
+  PlannerCost cost() const {
+    return {static_cast<double>(limits.budget),
+            OpdTree<PlanningModel>::max_nodes(limits.budget, reuse_subtree),
+            sizeof(OpdTree<PlanningModel>::Node), "budget"};
+  }
 };
 
 class OpdPlanner final : public Planner {

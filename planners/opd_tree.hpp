@@ -50,7 +50,9 @@ class OpdTree {
       nodes_[0].state = root;  // the observed state replaces the predicted one
     }
     rerooted_ = false;
-    nodes_.reserve(static_cast<std::size_t>(limits.budget) + 1);
+    budget_ = limits.budget;
+    // Exactly what this search may add: push_back never doubles the vector past max_nodes().
+    nodes_.reserve(nodes_.size() + static_cast<std::size_t>(limits.budget));
     while (search.allows(steps_, kActionCount)) {
       const int leaf = optimistic_leaf();
       if (leaf < 0) break;  // the best path is exactly known: nothing left to learn
@@ -75,19 +77,26 @@ class OpdTree {
   }
 
   // Keeps the subtree under `action` as the next decision's tree: values re-based on the new
-  // root, states moved one period back in time (`period` s) to match the next snapshot.
+  // root, states moved one period back in time (`period` s) to match the next snapshot. At most
+  // the last budget + 1 nodes are kept, the shallowest (breadth first): a node whose children do
+  // not fit becomes a leaf that keeps its backed-up bounds (still bounds on its paths' values).
+  // Untrimmed, the kept part could grow by up to a budget at every decision.
   void reuse(int action, double period) {
     const Node& root = nodes_[0];
     if (root.first_child < 0) return;
     const int keep = root.first_child + action;
     const double offset = nodes_[keep].path;  // the reward of the step taken
+    const std::size_t most = static_cast<std::size_t>(budget_) + 1;
     spare_.clear();
+    spare_.reserve(most);
     // Breadth-first copy keeps each node's children contiguous in the new vector.
     spare_.push_back(nodes_[keep]);
     spare_[0].parent = -1;
     for (std::size_t i = 0; i < spare_.size(); ++i) {
       const int old_first = spare_[i].first_child;
-      if (old_first >= 0) {
+      if (old_first >= 0 && spare_.size() + kActionCount > most) {
+        spare_[i].first_child = -1;
+      } else if (old_first >= 0) {
         spare_[i].first_child = static_cast<int>(spare_.size());
         for (int a = 0; a < kActionCount; ++a) {
           Node child = nodes_[old_first + a];
@@ -109,6 +118,14 @@ class OpdTree {
 
   std::int64_t model_steps() const { return steps_; }
   const std::vector<Node>& nodes() const { return nodes_; }
+  std::size_t capacity() const { return nodes_.capacity() + spare_.capacity(); }  // nodes
+
+  // The most nodes its two vectors hold at once (their capacity), for the memory limit: a fresh
+  // search's budget + 1; with reuse, each vector up to a kept part (budget + 1) and a budget more.
+  static double max_nodes(std::int64_t budget, bool reuse) {
+    const double fresh = static_cast<double>(budget) + 1.0;
+    return reuse ? 2.0 * (fresh + static_cast<double>(budget)) : fresh;
+  }
 
  private:
   // A terminal node's future is known: its bounds meet.
@@ -164,6 +181,7 @@ class OpdTree {
   std::vector<Node> nodes_, spare_;
   double gamma_ = 0.9;
   std::int64_t steps_ = 0;
+  std::int64_t budget_ = 0;  // the last search's, for reuse()
   bool rerooted_ = false;
 };
 

@@ -1,6 +1,9 @@
 #include "planners/registry.hpp"
 
+#include <cmath>
 #include <set>
+
+#include "agents/scenario_limits.hpp"
 
 namespace quadplan {
 
@@ -45,11 +48,72 @@ std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& given) {
   return planner;
 }
 
+namespace {
+
+std::string gib(double bytes) {
+  return pretty_number(std::round(bytes / (1024.0 * 1024.0 * 1024.0) * 100.0) / 100.0) + " GiB";
+}
+
+// The cost's checks against the limits; `section` holds the planner's parameters.
+void check_cost(const PlannerCost& cost, const ConfigNode& section, const Scenario& scenario,
+                int threads) {
+  // The parameter that sets the cost, else the section (its defaults): where the message points.
+  const bool given = !cost.field.empty() && section.has(cost.field);
+  const auto fail = [&](const std::string& message) {
+    if (given) section.child(cost.field).fail(message);
+    section.fail(message);
+  };
+  const std::string named = cost.field.empty() ? "its parameters" : "its " + cost.field;
+  const std::string parameter =
+      section.path().empty() ? cost.field : section.path() + "." + cost.field;
+  const double bytes = threads * cost.tree_bytes();
+  if (bytes > limits::kTreeBytes) {
+    const std::string trees =
+        threads == 1 ? "its search tree"
+                     : std::to_string(threads) + " worker threads (--threads), a search tree each,";
+    fail(trees + " may hold " + pretty_number(threads * cost.tree_nodes) + " nodes of " +
+         pretty_number(cost.node_bytes) + " bytes: that needs " + gib(bytes) +
+         ", more than the limit of " + gib(limits::kTreeBytes) + "; lower " + parameter +
+         (threads == 1 ? "" : " or --threads"));
+  }
+  const double episode = cost.model_steps * scenario.task.max_steps;
+  if (episode > limits::kEpisodeModelSteps) {
+    const std::string message =
+        "an episode would take up to " + pretty_number(episode) +
+        " planning-model steps (task.max_steps " + std::to_string(scenario.task.max_steps) +
+        " decisions * " + pretty_number(cost.model_steps) + " steps a decision, from " + named +
+        "; limit " + pretty_number(limits::kEpisodeModelSteps) + "); lower task.max_steps" +
+        (cost.field.empty() ? "" : " or " + parameter);
+    if (given) section.child(cost.field).fail(message);
+    throw InputError(scenario.error_at("task.max_steps", message));
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
-                                      const Scenario& scenario) {
+                                      const Scenario& scenario, int threads) {
   std::unique_ptr<Planner> planner = make_planner(section);
+  check_planner_cost(section, scenario, threads);
   planner->check_scenario(scenario);
   return planner;
+}
+
+void check_planner_cost(const std::optional<ConfigNode>& given, const Scenario& scenario,
+                        int threads) {
+  const ConfigNode section = given ? *given : default_section();
+  check_cost(row_of(section).cost(section), section, scenario, threads);
+}
+
+PlannerCost planner_cost(const std::optional<ConfigNode>& given) {
+  const ConfigNode section = given ? *given : default_section();
+  return row_of(section).cost(section);
+}
+
+double look_ahead_steps(int depth) {
+  double steps = 0.0, level = 1.0;
+  for (int d = 0; d < depth; ++d) steps += level *= kActionCount;
+  return steps;
 }
 
 YAML::Node resolved_planner_section(const std::optional<ConfigNode>& given) {

@@ -15,6 +15,17 @@
 
 namespace quadplan {
 
+// What one planner may cost, from its parameters alone: checked against limits::kTreeBytes and
+// limits::kEpisodeModelSteps (agents/scenario_limits.hpp) before anything runs.
+struct PlannerCost {
+  double model_steps = 0;  // planning-model steps one decision may simulate
+  double tree_nodes = 0;   // search-tree nodes it may hold at once (its vectors' capacity)
+  double node_bytes = 0;   // sizeof one node, the model's state included
+  std::string field;       // the parameter that sets both ("budget", "depth"); empty: none
+
+  double tree_bytes() const { return tree_nodes * node_bytes; }
+};
+
 struct PlannerKind {
   std::string kind;
   std::string doc;  // one line
@@ -23,6 +34,8 @@ struct PlannerKind {
   std::function<std::unique_ptr<Planner>(const ConfigNode& section)> make;
   // Every parameter with its value, defaults filled in (`kind` and `label` not included).
   std::function<YAML::Node(const ConfigNode& section)> resolve;
+  // Its cost at these parameters (read and checked as make does).
+  std::function<PlannerCost(const ConfigNode& section)> cost;
   // The declared parameters, for the reference tables.
   std::function<std::vector<FieldDoc>()> parameters;
   bool needs_learning_module = false;  // built by planners/learning (libtorch), loaded at run time
@@ -34,17 +47,28 @@ std::vector<std::string> planner_kinds();
 // Reads, checks and consumes the section (unknown fields throw InputError). Without a section
 // the default planner is `uniform` with its defaults.
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section);
-// The same, checked against the scenario it will drive (Planner::check_scenario).
+// The same, checked against the scenario it will drive (Planner::check_scenario) and against the
+// limits on its cost: the search trees of `threads` workers flying at once (one planner each)
+// within limits::kTreeBytes, an episode's model steps (task.max_steps decisions) within
+// limits::kEpisodeModelSteps. InputError names the parameter (or task.max_steps).
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
-                                      const Scenario& scenario);
+                                      const Scenario& scenario, int threads = 1);
+// The section's cost (the default planner's without one). Throws InputError as make_planner does.
+PlannerCost planner_cost(const std::optional<ConfigNode>& section);
+// make_planner's checks of that cost against the limits, without building the planner.
+void check_planner_cost(const std::optional<ConfigNode>& section, const Scenario& scenario,
+                        int threads = 1);
 // The section as it runs: label (when given), kind and every parameter at its value. Throws
 // InputError as make_planner does.
 YAML::Node resolved_planner_section(const std::optional<ConfigNode>& section);
+// Model steps of a full look-ahead to `depth` decisions (uniform, hybrid): 7 + 49 + ... + 7^depth.
+double look_ahead_steps(int depth);
 // The name a planner goes by in tables: its section's `label`, else its kind.
 std::string planner_label(const std::optional<ConfigNode>& section);
 
-// A row for a planner whose parameters are the struct `Params` (with `void visit(FieldVisitor&)`
-// and, where fields depend on each other, `void check(const ConfigNode& section) const`).
+// A row for a planner whose parameters are the struct `Params` (with `void visit(FieldVisitor&)`,
+// where fields depend on each other `void check(const ConfigNode& section) const`, and where it
+// simulates or stores anything `PlannerCost cost() const`; without it the cost is nothing).
 template <class Params>
 PlannerKind declared_planner(std::string kind, std::string doc,
                              std::unique_ptr<Planner> (*build)(const Params&));
@@ -82,6 +106,14 @@ PlannerKind declared_planner(std::string kind, std::string doc,
   row.make = [build](const ConfigNode& section) { return build(read_params<Params>(section)); };
   row.resolve = [](const ConfigNode& section) {
     return written_params(read_params<Params>(section));
+  };
+  row.cost = [](const ConfigNode& section) {
+    if constexpr (requires(const Params& p) { p.cost(); }) {
+      return read_params<Params>(section).cost();
+    } else {
+      read_params<Params>(section);
+      return PlannerCost{};
+    }
   };
   row.parameters = documented_params<Params>;
   return row;

@@ -34,6 +34,13 @@ struct RobustParams {
              "plan on the confidence box's worst case, or on the point estimate");
     visit_clearance(v, clearance);
   }
+  // One of its two trees is used (by mode), without reuse; a box step is an interval model's.
+  PlannerCost cost() const {
+    const double node_bytes =
+        nominal ? sizeof(OpdTree<PlanningModel>::Node) : sizeof(OpdTree<IntervalModel>::Node);
+    return {static_cast<double>(limits.budget),
+            OpdTree<PlanningModel>::max_nodes(limits.budget, false), node_bytes, "budget"};
+  }
   void check(const ConfigNode& section) const {
     if ((theta_min.array() > theta_max.array()).any()) {
       // Blame the one given: theta_max, or theta_min above theta_max's default.

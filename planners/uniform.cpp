@@ -17,6 +17,8 @@ struct UniformParams {
     v.number("gamma", gamma, "", above(0, 1), "discount per decision");
     model.visit(v);
   }
+  // Every sequence, depth first: no tree, a copy of the model per level on the stack.
+  PlannerCost cost() const { return {look_ahead_steps(depth), 0.0, 0.0, "depth"}; }
 };
 
 class UniformPlanner final : public Planner {

@@ -173,7 +173,9 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
   const int threads = std::max(1, std::min(options.threads, count));
   // Planners are built here, on one thread: reading the section is not thread-safe.
   std::vector<std::unique_ptr<Planner>> planners;
-  for (int t = 0; t < threads; ++t) planners.push_back(make_planner(scenario.planner, scenario));
+  for (int t = 0; t < threads; ++t) {
+    planners.push_back(make_planner(scenario.planner, scenario, threads));  // their trees in all
+  }
   check_resources(scenario, planners[0]->clearance_source() == ClearanceSource::kMap);
 
   // Finished episodes wait here until every one before them is handed over.

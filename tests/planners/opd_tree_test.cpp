@@ -92,5 +92,29 @@ TEST(OpdTree, ReuseRebasesTheKeptSubtree) {
   EXPECT_DOUBLE_EQ(n[1].upper, 2.0);  // 1 + gamma / (1 - gamma)
 }
 
+// A model whose first action always pays and the others never do: every expansion goes down
+// that one branch (a chain), so the subtree kept under it is all but the root and its siblings.
+// Untrimmed, the kept tree grew by the budget at every decision; trimmed, the two vectors stay
+// within max_nodes() (what the memory limit counts) and the plan keeps taking that action.
+TEST(OpdTree, ReuseStaysWithinMaxNodes) {
+  ToyModel m;
+  m.reward = [](int, int, int action) { return action == 0 ? 1.0 : 0.0; };
+  constexpr std::int64_t kBudget = 70;
+  OpdTree<ToyModel> tree;
+  for (int decision = 0; decision < 30; ++decision) {
+    tree.plan(m, OpdLimits{kBudget, 0.9, 0.0});
+    ASSERT_EQ(tree.best_action(), 0) << decision;
+    ASSERT_LE(tree.nodes().size(), static_cast<std::size_t>(2 * kBudget + 1)) << decision;
+    ASSERT_LE(tree.capacity(), OpdTree<ToyModel>::max_nodes(kBudget, true)) << decision;
+    tree.reuse(0, 0.2);
+    ASSERT_LE(tree.nodes().size(), static_cast<std::size_t>(kBudget + 1)) << decision;
+  }
+  // The first decision's tree, untrimmed: the chain of 10 expansions, 7 nodes each, and the root.
+  OpdTree<ToyModel> fresh;
+  fresh.plan(m, OpdLimits{kBudget, 0.9, 0.0});
+  EXPECT_EQ(fresh.nodes().size(), 71u);
+  EXPECT_LE(fresh.capacity(), OpdTree<ToyModel>::max_nodes(kBudget, false));
+}
+
 }  // namespace
 }  // namespace quadplan
