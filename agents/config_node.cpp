@@ -51,8 +51,16 @@ std::string one_line(std::string text) {
   return out;
 }
 
-bool is_plain_scalar(const YAML::Node& node) {
-  return node.IsScalar() && node.Tag() != "!";
+// Written without quotes or a tag ("?"; "" for a scalar made in code): only such a scalar is a
+// number, an integer or a boolean. `!!str 5` is a string, as YAML means it.
+bool plain_scalar(const YAML::Node& node) {
+  return node.IsScalar() && (node.Tag() == "?" || node.Tag().empty());
+}
+
+// A tag as written: "tag:yaml.org,2002:str" is "!!str".
+std::string tag_text(const std::string& tag) {
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.rfind(core, 0) == 0 ? "!!" + tag.substr(core.size()) : tag;
 }
 
 // Parses a whole plain scalar as a double. Returns false when it is not a number at all;
@@ -193,7 +201,11 @@ std::string ConfigNode::describe() const {
   std::string text = node_.Scalar();
   if (text.size() > 40) text = text.substr(0, 37) + "...";
   text = "'" + one_line(text) + "'";
-  if (!is_plain_scalar(node_)) text += " (quoted, so a string)";
+  if (node_.Tag() == "!") {
+    text += " (quoted, so a string)";
+  } else if (!plain_scalar(node_)) {
+    text += " (tagged " + one_line(tag_text(node_.Tag())) + ", so not a plain value)";
+  }
   return text;
 }
 
@@ -201,6 +213,10 @@ void ConfigNode::fail(const std::string& message) const {
   std::string text = location() + ": ";
   if (!path_.empty()) text += path_ + ": ";
   throw InputError(one_line(text + message));
+}
+
+bool ConfigNode::is_plain_scalar() const {
+  return plain_scalar(node_);
 }
 
 bool ConfigNode::has(const std::string& key) const {
@@ -239,7 +255,7 @@ ConfigNode ConfigNode::element(std::size_t index) const {
 
 double ConfigNode::as_number() const {
   double value = 0.0;
-  if (!is_plain_scalar(node_) || !parse_double(node_.Scalar(), value)) {
+  if (!plain_scalar(node_) || !parse_double(node_.Scalar(), value)) {
     fail("expected a number, got " + describe());
   }
   if (!std::isfinite(value)) fail("must be finite, got " + describe());
@@ -249,7 +265,7 @@ double ConfigNode::as_number() const {
 int ConfigNode::as_int() const {
   long long value = 0;
   const IntParse parsed =
-      is_plain_scalar(node_) ? parse_int(node_.Scalar(), value) : IntParse::kNotInteger;
+      plain_scalar(node_) ? parse_int(node_.Scalar(), value) : IntParse::kNotInteger;
   if (parsed == IntParse::kNotInteger) fail("expected an integer, got " + describe());
   if (parsed == IntParse::kOutOfRange || value < std::numeric_limits<int>::min() ||
       value > std::numeric_limits<int>::max()) {
@@ -260,7 +276,7 @@ int ConfigNode::as_int() const {
 
 bool ConfigNode::as_bool() const {
   bool value = false;
-  if (!is_plain_scalar(node_) || !YAML::convert<bool>::decode(node_, value)) {
+  if (!plain_scalar(node_) || !YAML::convert<bool>::decode(node_, value)) {
     fail("expected true or false, got " + describe());
   }
   return value;
@@ -399,6 +415,27 @@ void ConfigNode::finish(const std::string& context) const {
     }
     entry.fail(message);
   }
+}
+
+std::string seed_problem(const std::string& written, std::uint64_t& value) {
+  const std::string expected = "expected a non-negative integer, got '" + written + "'";
+  std::string text = written;
+  if (!text.empty() && text[0] == '+') {
+    text.erase(0, 1);
+    if (text.empty() || text[0] == '-' || text[0] == '+') return expected;
+  }
+  const char* end = text.data() + text.size();
+  const auto parsed = std::from_chars(text.data(), end, value);
+  if (!text.empty() && parsed.ptr == end && parsed.ec == std::errc()) return "";
+  if (!text.empty() && parsed.ptr == end && parsed.ec == std::errc::result_out_of_range) {
+    return "must be at most " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+           ", got " + written;
+  }
+  long long negative = 0;
+  if (!text.empty() && text[0] == '-' && std::from_chars(text.data(), end, negative).ptr == end) {
+    return "must be >= 0, got " + written;
+  }
+  return expected;
 }
 
 ConfigNode key_value_section(const std::vector<std::string>& texts, const std::string& option) {

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -44,6 +45,8 @@ class ConfigNode {
   bool is_map() const { return node_.IsMap(); }
   bool is_sequence() const { return node_.IsSequence(); }
   bool is_scalar() const { return node_.IsScalar(); }
+  // A scalar written without quotes or a tag: the only kind read as a number or a boolean.
+  bool is_plain_scalar() const;
   std::size_t size() const { return node_.size(); }
 
   ConfigNode child(const std::string& key) const;  // required key
@@ -100,5 +103,9 @@ class ConfigNode {
 // messages about a value name its `option key=value`. Throws InputError for a text without `=`
 // or a value that is not YAML.
 ConfigNode key_value_section(const std::vector<std::string>& texts, const std::string& option);
+
+// What is wrong with `text` as a seed (digits, 0 to 2^64 - 1, as the `seed` fields and --seed
+// read it): empty when nothing, `value` then set. "must be >= 0, got -1".
+std::string seed_problem(const std::string& text, std::uint64_t& value);
 
 }  // namespace quadplan

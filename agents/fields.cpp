@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace quadplan {
 
@@ -76,28 +77,14 @@ std::string written(const ConfigNode& node, const Range& value) {
 }
 
 std::uint64_t read_unsigned(const ConfigNode& node) {
-  const YAML::Node& yaml = node.yaml();
-  const auto fail = [&] { node.fail("expected a non-negative integer, got " + node.describe()); };
-  if (!yaml.IsScalar() || yaml.Tag() == "!") fail();
-  std::string text = yaml.Scalar();
-  if (!text.empty() && text[0] == '+') {
-    text.erase(0, 1);
-    if (text.empty() || text[0] == '-' || text[0] == '+') fail();
+  if (!node.is_plain_scalar()) {
+    node.fail("expected a non-negative integer, got " + node.describe());
   }
-  const char* end = text.data() + text.size();
   std::uint64_t value = 0;
-  const auto parsed = std::from_chars(text.data(), end, value);
-  if (parsed.ptr == end && parsed.ec == std::errc()) return value;
-  if (parsed.ptr == end && parsed.ec == std::errc::result_out_of_range) {
-    node.fail("must be at most " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
-              ", got " + yaml.Scalar());
+  if (const std::string problem = seed_problem(node.yaml().Scalar(), value); !problem.empty()) {
+    node.fail(problem);
   }
-  long long negative = 0;
-  if (std::from_chars(text.data(), end, negative).ptr == end && !text.empty() && text[0] == '-') {
-    node.fail("must be >= 0, got " + yaml.Scalar());
-  }
-  fail();
-  return 0;
+  return value;
 }
 
 }  // namespace
@@ -130,17 +117,34 @@ void ReadFields::integer(const char* name, std::int64_t& value, const char* unit
                          const char*) {
   const auto node = field(name);
   if (!node) return;
-  // Read as a number (so 1e6 is a million); the limits keep it well inside 2^53.
-  double read = 0;
-  try {
-    read = node->as_number();
-  } catch (const InputError&) {
-    if (!node->is_scalar()) throw;
-    node->fail("expected an integer, got " + node->describe());
+  if (!node->is_scalar()) node->as_number();  // "expected a number, got a map"
+  // Digits, as scenarios/README.md says: 5.0, 5e0 and 1e9 are refused (a decimal point or an
+  // exponent says a measurement, not a count). The limits keep it well inside 2^53.
+  const auto not_integer = [&] {
+    double number = 0;
+    const std::string& written = node->yaml().Scalar();
+    const auto as_double = std::from_chars(written.data(), written.data() + written.size(), number);
+    const bool numeric = !written.empty() && as_double.ptr == written.data() + written.size();
+    node->fail(
+        "expected an integer, got " + node->describe() +
+        (numeric && node->is_plain_scalar() ? " (digits only: no decimal point or exponent)" : ""));
+  };
+  if (!node->is_plain_scalar()) not_integer();
+  const std::string& text = node->yaml().Scalar();
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  if (begin == end || *begin == '+' || (*begin == '-' && begin != text.data())) not_integer();
+  std::int64_t read = 0;
+  const auto parsed = std::from_chars(begin, end, read);
+  if (parsed.ptr != end) not_integer();
+  if (parsed.ec == std::errc::result_out_of_range) {
+    check(*node, *begin == '-' ? -HUGE_VAL : HUGE_VAL, limits, unit);
+  } else if (parsed.ec != std::errc()) {
+    not_integer();
   }
-  if (read != std::floor(read)) node->fail("expected an integer, got " + node->describe());
-  check(*node, read, limits, unit);
-  value = static_cast<std::int64_t>(read);
+  check(*node, static_cast<double>(read), limits, unit);
+  value = read;
 }
 
 void ReadFields::seed(const char* name, std::uint64_t& value, const char*) {

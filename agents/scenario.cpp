@@ -27,6 +27,11 @@ std::string bounds_text(const Bounds& bounds) {
 std::string label_problem(const std::string& label, const std::string& shown) {
   if (label.empty()) return "must not be empty";
   if (label == "." || label == "..") return "must not be '.' or '..' (it names a folder)";
+  if (label.size() > limits::kNameBytes) {
+    return "must be at most " + std::to_string(limits::kNameBytes) + " bytes, got " +
+           std::to_string(label.size()) + " (it names folders such as out/<name>" +
+           std::string(limits::kLongestNameSuffix) + ", and a file name holds 255)";
+  }
   if (invalid_utf8_at(label) != std::string::npos) {
     return "must be UTF-8 text (it names a folder), got " + shown;
   }
@@ -202,10 +207,8 @@ Scenario load_scenario(const std::string& file, const std::vector<std::string>& 
   }
   std::map<std::string, std::string> override_paths;
   for (const auto& text : overrides) apply_override(document, text, override_paths);
-  if (int line = 0; nesting_depth(document, line) > limits::kNesting) {
-    throw InputError(file + ":" + std::to_string(line) + ": " +
-                     nesting_message(limits::kNesting + 1));
-  }
+  // A value set where the file aliases a section appears under every alias.
+  if (!overrides.empty()) check_shape(document, file, " (with the --set values in place)");
   const ConfigNode root = ConfigNode::root(document, file, override_paths);
 
   Scenario s;

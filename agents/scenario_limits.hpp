@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <string_view>
 
 #include "agents/config_node.hpp"
 
@@ -94,5 +96,15 @@ inline constexpr double kMapKeyReach = 32767;
 inline constexpr std::size_t kFileBytes = 1 << 20;
 // Scenarios nest a few levels (planner sections five or so).
 inline constexpr int kNesting = 32;
+// The document with every alias (*name) written out, in nodes plus scalar characters: a file
+// without aliases holds at most about twice its bytes, so only aliases come near this. It bounds
+// every walk over the document (unknown keys, --set, the YAML of the run record); without it 600
+// bytes of nested aliases expand to 10^12 nodes.
+inline constexpr std::uint64_t kExpandedSize = 4 * kFileBytes;
+// A name (and a compare label) names folders and files with quadplan's suffixes after it; the
+// longest, a sharded bench's staging folder set aside, must fit NAME_MAX (255 bytes).
+inline constexpr std::string_view kLongestNameSuffix =
+    "-bench-shard-2147483647-of-2147483647.partial-old";
+inline constexpr std::size_t kNameBytes = 255 - kLongestNameSuffix.size();
 
 }  // namespace quadplan::limits

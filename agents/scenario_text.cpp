@@ -5,9 +5,13 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <unordered_map>
+#include <vector>
 
 #include "agents/config_node.hpp"
 #include "agents/scenario_limits.hpp"
@@ -99,31 +103,120 @@ std::string syntax_message(const YAML::Exception& e, const std::string& text) {
 
 }  // namespace
 
-// How deep `node` nests (a scalar is 0), and the line of its deepest node. Iterative, so that a
-// deep document cannot overflow the stack here.
-int nesting_depth(const YAML::Node& root, int& deepest_line) {
-  int deepest = 0;
-  deepest_line = 1;
-  std::vector<std::pair<YAML::Node, int>> stack{{root, 0}};
-  while (!stack.empty()) {
-    auto [node, depth] = stack.back();
-    stack.pop_back();
-    if (!node.IsMap() && !node.IsSequence()) continue;
-    if (depth + 1 > deepest) {
-      deepest = depth + 1;
-      deepest_line = node.Mark().is_null() ? deepest_line : node.Mark().line + 1;
+namespace {
+
+// A map or list as the shape check saw it: how many levels it nests, the line of its deepest
+// container, and its size with every alias written out.
+struct Shape {
+  int height = 0;
+  int deepest_line = 1;
+  std::uint64_t expanded = 0;
+};
+
+int line_of(const YAML::Node& node, int fallback) {
+  return node.Mark().is_null() ? fallback : node.Mark().line + 1;
+}
+
+// Nodes already measured. yaml-cpp gives every alias of an anchor the anchor's own node, so a
+// node met again is looked up (bucketed by where it was parsed, told apart by Node::is) instead
+// of being walked again: the work is one visit per written node and per reference, not per
+// expanded node.
+class ShapeMemo {
+ public:
+  const Shape* find(const YAML::Node& node) const {
+    const auto bucket = memo_.find(node.Mark().pos);
+    if (bucket == memo_.end()) return nullptr;
+    for (const auto& [seen, shape] : bucket->second) {
+      if (seen.is(node)) return &shape;
     }
-    if (deepest > limits::kNesting) break;
+    return nullptr;
+  }
+  void add(const YAML::Node& node, const Shape& shape) {
+    memo_[node.Mark().pos].emplace_back(node, shape);
+  }
+
+ private:
+  std::unordered_map<int, std::vector<std::pair<YAML::Node, Shape>>> memo_;
+};
+
+}  // namespace
+
+// Depth first over the containers, children before parents, each container measured once. The
+// path held is at most limits::kNesting + 1 deep (deeper is refused at once), so neither a
+// deep document nor an alias cycle (`&a [*a]`) can overflow the stack or loop.
+std::string shape_problem(const YAML::Node& root, int& line) {
+  line = 1;
+  if (!root.IsMap() && !root.IsSequence()) return "";
+  struct Frame {
+    YAML::Node node;
+    std::vector<YAML::Node> children;
+    std::size_t next = 0;
+    Shape shape;
+  };
+  const auto too_deep = [&](int at) {
+    line = at;
+    return nesting_message(limits::kNesting + 1);
+  };
+  const auto too_big = [&](const YAML::Node& node, int fallback) {
+    line = line_of(node, fallback);
+    return "with its aliases (*name) written out the document would hold more than " +
+           std::to_string(limits::kExpandedSize) +
+           " nodes and characters (limit; a file without aliases holds at most about twice its "
+           "bytes): alias less, or write the repeated part out";
+  };
+  const auto open = [](const YAML::Node& node, int fallback) {
+    Frame frame{node, {}, 0, {1, line_of(node, fallback), 1}};
     for (auto it = node.begin(); it != node.end(); ++it) {
       if (node.IsMap()) {
-        stack.emplace_back(it->first, depth + 1);
-        stack.emplace_back(it->second, depth + 1);
+        frame.children.push_back(it->first);
+        frame.children.push_back(it->second);
       } else {
-        stack.emplace_back(*it, depth + 1);
+        frame.children.push_back(*it);
       }
     }
+    return frame;
+  };
+  ShapeMemo memo;
+  std::vector<Frame> path;
+  path.push_back(open(root, 1));
+  while (true) {
+    Frame& top = path.back();
+    const int depth = static_cast<int>(path.size());
+    if (top.next == top.children.size()) {
+      const Shape done = top.shape;
+      memo.add(top.node, done);
+      const YAML::Node node = top.node;
+      path.pop_back();
+      if (path.empty()) return "";
+      Shape& parent = path.back().shape;
+      parent.expanded += done.expanded;
+      if (parent.expanded > limits::kExpandedSize) return too_big(path.back().node, 1);
+      if (done.height + 1 > parent.height) {
+        parent.height = done.height + 1;
+        parent.deepest_line = done.deepest_line;
+      }
+      continue;
+    }
+    const YAML::Node child = top.children[top.next++];
+    if (!child.IsMap() && !child.IsSequence()) {
+      top.shape.expanded += 1 + (child.IsScalar() ? child.Scalar().size() : 0);
+      if (top.shape.expanded > limits::kExpandedSize) return too_big(top.node, 1);
+      continue;
+    }
+    if (const Shape* seen = memo.find(child)) {
+      if (depth + seen->height > limits::kNesting) return too_deep(seen->deepest_line);
+      top.shape.expanded += seen->expanded;
+      if (top.shape.expanded > limits::kExpandedSize) return too_big(top.node, 1);
+      if (seen->height + 1 > top.shape.height) {
+        top.shape.height = seen->height + 1;
+        top.shape.deepest_line = seen->deepest_line;
+      }
+      continue;
+    }
+    const int parent_line = line_of(top.node, 1);
+    if (depth + 1 > limits::kNesting) return too_deep(line_of(child, parent_line));
+    path.push_back(open(child, parent_line));
   }
-  return deepest;
 }
 
 std::string nesting_message(int depth) {
@@ -193,9 +286,19 @@ class DocumentStarts final : public YAML::EventHandler {
 
 }  // namespace
 
-YAML::Node read_document(const std::string& file) {
-  const std::string text = read_text(file);
-  YAML::Node document;
+namespace {
+
+// The one document of `text` (null when it is empty) and how many documents it holds; parse
+// errors go to `fail(line, message)`, which throws.
+struct Parsed {
+  YAML::Node node;
+  std::size_t documents = 0;
+  int second_line = 1;  // where the second document starts
+};
+
+Parsed parse_text(const std::string& text,
+                  const std::function<void(int line, const std::string& message)>& fail) {
+  Parsed parsed;
   DocumentStarts counter;
   try {
     std::istringstream stream(text);
@@ -205,31 +308,50 @@ YAML::Node read_document(const std::string& file) {
       const std::size_t n = starts.size();
       if (n >= 2 && starts[n - 1].pos == starts[n - 2].pos) {  // no progress: it would loop
         const std::size_t at = static_cast<std::size_t>(std::max(starts[n - 1].pos, 0));
-        throw InputError(file + ":" + std::to_string(starts[n - 1].line + 1) +
-                         ": syntax error: a document cannot start with '" +
-                         printable(text.substr(at, 1)) + "'");
+        fail(starts[n - 1].line + 1,
+             "syntax error: a document cannot start with '" + printable(text.substr(at, 1)) + "'");
       }
     }
-    if (starts.size() < 2) document = YAML::Load(text);
+    if (starts.size() < 2) parsed.node = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
-    const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
-    throw InputError(file + ":" + std::to_string(line) + ": " + nesting_message(e.depth()));
+    fail(e.mark.is_null() ? 1 : e.mark.line + 1, nesting_message(e.depth()));
   } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
-    throw InputError(file + ":" + std::to_string(line) +
-                     ": syntax error: " + syntax_message(e, text));
+    fail(e.mark.is_null() ? 1 : e.mark.line + 1, "syntax error: " + syntax_message(e, text));
   }
-  if (counter.starts.size() > 1) {
-    throw InputError(file + ":" + std::to_string(counter.starts[1].line + 1) +
-                     ": expected one YAML document, found " +
-                     std::to_string(counter.starts.size()));
+  parsed.documents = counter.starts.size();
+  if (parsed.documents > 1) parsed.second_line = counter.starts[1].line + 1;
+  return parsed;
+}
+
+}  // namespace
+
+YAML::Node read_document(const std::string& file) {
+  const std::string text = read_text(file);
+  const auto fail = [&](int line, const std::string& message) {
+    throw InputError(file + ":" + std::to_string(line) + ": " + message);
+  };
+  const Parsed parsed = parse_text(text, fail);
+  if (parsed.documents > 1) {
+    fail(parsed.second_line,
+         "expected one YAML document, found " + std::to_string(parsed.documents));
   }
+  const YAML::Node& document = parsed.node;
   if (!document.IsDefined() || document.IsNull()) {
     throw InputError(file +
                      ":1: the file is empty; expected a map of sections (world, vehicle, "
                      "task, sensor, planner, ...)");
   }
+  // Before anything reads it: every later walk (the unknown-key checks, the YAML written for the
+  // run record) is then bounded by the limits.
+  check_shape(document, file);
   return document;
+}
+
+void check_shape(const YAML::Node& document, const std::string& file, const std::string& note) {
+  int line = 1;
+  if (const std::string problem = shape_problem(document, line); !problem.empty()) {
+    throw InputError(file + ":" + std::to_string(line) + ": " + problem + note);
+  }
 }
 
 // Sets "key.path=value" into `document`; records key.path -> text in `paths`.
@@ -265,17 +387,19 @@ void apply_override(YAML::Node& document, const std::string& text,
     if (segment.empty()) bad("empty segment in key '" + key + "'");
   }
 
-  YAML::Node value;
-  try {
-    value = YAML::Load(value_text);
-  } catch (const YAML::DeepRecursion& e) {
-    bad(nesting_message(e.depth()));
-  } catch (const YAML::Exception& e) {
-    bad("cannot parse the value: " + e.msg);
+  const Parsed parsed = parse_text(value_text, [&](int, const std::string& message) {
+    const std::string syntax = "syntax error: ";
+    bad(message.rfind(syntax, 0) == 0 ? "cannot parse the value: " + message.substr(syntax.size())
+                                      : message);
+  });
+  if (parsed.documents > 1) {
+    // YAML::Load would keep the first and drop the rest without a word.
+    bad("the value holds " + std::to_string(parsed.documents) +
+        " YAML documents (a line '---' or '...' starts another); give one value");
   }
-  if (int line = 0; nesting_depth(value, line) > limits::kNesting) {
-    bad(nesting_message(limits::kNesting + 1));
-  }
+  const YAML::Node value = parsed.node;
+  int line = 1;
+  if (const std::string problem = shape_problem(value, line); !problem.empty()) bad(problem);
 
   YAML::Node current = document;  // shares the document's node
   std::string walked;

@@ -19,8 +19,14 @@ void apply_override(YAML::Node& document, const std::string& text,
 // `text` without its leading and trailing spaces and tabs.
 std::string trim(const std::string& text);
 
-// The nesting depth of `root` (maps and lists), and the line where it is deepest.
-int nesting_depth(const YAML::Node& root, int& deepest_line);
+// What is wrong with the shape of `root`, empty when nothing: nested deeper than
+// limits::kNesting (maps and lists; an alias cycle is infinitely deep), or larger than
+// limits::kExpandedSize with every alias written out. `line` gets the line to name. Visits each
+// parsed node once, however often it is aliased.
+std::string shape_problem(const YAML::Node& root, int& line);
+// Throws InputError("FILE:LINE: ...") for a shape_problem of `document`, read from `file`;
+// `note` ends the message.
+void check_shape(const YAML::Node& document, const std::string& file, const std::string& note = "");
 // The message for a document nested deeper than the limit.
 std::string nesting_message(int depth);
 

@@ -732,6 +732,118 @@ TEST_F(ScenarioTest, NestingIsCapped) {
             0u);
 }
 
+// 12 levels of 10 aliases each, about 600 bytes: 10^12 nodes written out. Walking every alias
+// path (as the nesting check once did) never ends; it must be refused from the written nodes.
+std::string alias_bomb(int levels, const std::string& first = "a0: &a0 [x]\n",
+                       const std::string& separator = "\n") {
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "a" + std::to_string(...).
+  std::string text = first;
+  for (int level = 1; level <= levels; ++level) {
+    text += 'a';
+    text += std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int i = 0; i < 10; ++i) {
+      text += i ? ",*a" : "*a";
+      text += std::to_string(level - 1);
+    }
+    text += ']';
+    text += separator;
+  }
+  return text;
+}
+
+TEST_F(ScenarioTest, AliasesCannotExpandTheDocument) {
+  const std::string text = alias_bomb(12);
+  ASSERT_LT(text.size(), 700u);
+  const std::string bomb = write("bomb.yaml", text);
+  // Refused where the expansion passes the limit: a7 holds 10^7 written-out nodes.
+  EXPECT_EQ(load_error(bomb).rfind(bomb + ":8: with its aliases (*name) written out", 0), 0u)
+      << load_error(bomb);
+  // The same anchors as a --set value (a flow map), or set where the file aliases a section.
+  std::string flow = alias_bomb(12, "{a0: &a0 [x], ", ", ");
+  flow.resize(flow.size() - 2);
+  flow += '}';
+  const std::string set = load_error(source_path("scenarios/default.yaml"), {"planner.x=" + flow});
+  EXPECT_EQ(set.rfind("--set planner.x={a0: &a0 [x], ", 0), 0u) << set.substr(0, 200);
+  EXPECT_NE(set.find(": with its aliases (*name) written out"), std::string::npos) << set;
+  // 10^6 aliases of an empty map fit; a --set into the anchored map lands under every alias.
+  const std::string hollow = write("hollow.yaml", alias_bomb(6, "a0: &a0 {}\n"));
+  EXPECT_NE(load_error(hollow).find("a0: unknown key"), std::string::npos) << load_error(hollow);
+  const std::string filled = load_error(hollow, {"a0.k=0123456789"});
+  EXPECT_EQ(filled.rfind(hollow + ":", 0), 0u) << filled;
+  EXPECT_NE(filled.find("(with the --set values in place)"), std::string::npos) << filled;
+  // An alias inside its own anchor is a cycle: infinitely deep, refused as too deep.
+  const std::string cycle = write("cycle.yaml", "name: x\nplanner: &p {kind: hover, a: [*p]}\n");
+  EXPECT_NE(load_error(cycle).find(":2: nested more than 32 levels deep"), std::string::npos)
+      << load_error(cycle);
+  // Aliases in moderation are still YAML.
+  const Scenario shared =
+      load_scenario(write("shared.yaml", "name: x\nseed: &s 7\nepisodes: *s\n"));
+  EXPECT_EQ(shared.episodes, 7);
+}
+
+TEST_F(ScenarioTest, IntegerFieldsTakeDigitsOnly) {
+  for (const std::string written : {"5.0", "5e0", "1e9", "5.", "0x10"}) {
+    for (const std::string field : {"episodes", "world.obstacles.count", "task.max_steps"}) {
+      const std::string message =
+          load_error(source_path("tests/data/tiny.yaml"), {field + "=" + written});
+      EXPECT_EQ(message,
+                "--set " + field + "=" + written + ": " + field + ": expected an integer, got '" +
+                    written + "'" +
+                    (written == "0x10" ? "" : " (digits only: no decimal point or exponent)"))
+          << message;
+    }
+  }
+  const std::string file = write("float.yaml", "name: x\nepisodes: 5.0\n");
+  EXPECT_EQ(load_error(file).rfind(file + ":2: episodes: expected an integer, got '5.0'", 0), 0u)
+      << load_error(file);
+  EXPECT_EQ(load_scenario(source_path("tests/data/tiny.yaml"), {"episodes=+5"}).episodes, 5);
+  EXPECT_NE(load_error(source_path("tests/data/tiny.yaml"), {"episodes=99999999999999999999"})
+                .find("episodes: must be in [1, 1e9], got 99999999999999999999"),
+            std::string::npos);
+}
+
+TEST_F(ScenarioTest, TaggedScalarsAreNotNumbers) {
+  const std::string tiny = source_path("tests/data/tiny.yaml");
+  EXPECT_EQ(load_error(tiny, {"seed=!!str 5"}),
+            "--set seed=!!str 5: seed: expected a non-negative integer, got '5' (tagged !!str, so "
+            "not a plain value)");
+  EXPECT_EQ(
+      load_error(tiny, {"episodes=!!str 5"})
+          .rfind("--set episodes=!!str 5: episodes: expected an integer, got '5' (tagged !!str", 0),
+      0u)
+      << load_error(tiny, {"episodes=!!str 5"});
+  EXPECT_NE(load_error(tiny, {"world.physics_rate=!!str 100"})
+                .find("world.physics_rate: expected a number, got '100' (tagged !!str"),
+            std::string::npos);
+  const std::string file = write("tag.yaml", "name: x\nsensor:\n  rays: !!float 8\n");
+  EXPECT_EQ(load_error(file).rfind(file + ":3: sensor.rays: expected an integer, got '8' (tagged "
+                                          "!!float",
+                                   0),
+            0u)
+      << load_error(file);
+}
+
+TEST(Overrides, OneDocumentPerValue) {
+  const std::string tiny = source_path("tests/data/tiny.yaml");
+  for (const std::string text : {"seed=1\n---\n2", "seed=1\n...\n---\n2", "seed=---\n1\n---\n"}) {
+    const std::string message = load_error(tiny, {text});
+    EXPECT_NE(message.find("YAML documents"), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("--set seed=", 0), 0u) << message;
+  }
+  EXPECT_EQ(load_scenario(tiny, {"seed=---\n3"}).seed, 3u);
+}
+
+TEST_F(ScenarioTest, NamesFitAFileName) {
+  const std::string longest(206, 'n');
+  EXPECT_EQ(load_scenario(write("n.yaml", "name: " + longest + "\n")).name, longest);
+  const std::string file = write("long.yaml", "seed: 1\nname: " + std::string(300, 'n') + "\n");
+  EXPECT_EQ(load_error(file).rfind(file + ":2: name: must be at most 206 bytes, got 300", 0), 0u)
+      << load_error(file);
+  const std::string stem = write(std::string(220, 's') + ".yaml", "seed: 1\n");
+  EXPECT_NE(load_error(stem).find("name: must be at most 206 bytes, got 220"), std::string::npos)
+      << load_error(stem);
+}
+
 TEST_F(ScenarioTest, FilesAreCapped) {
   const std::string big = write("big.yaml", "name: x\n" + std::string(1 << 20, '#') + "\n");
   EXPECT_EQ(load_error(big),
