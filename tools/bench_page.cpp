@@ -190,7 +190,9 @@ std::string bench_page_html(const BenchData& bench, const std::vector<BenchStill
         << "</figcaption></figure>\n";
     }
   }
-  const std::string command = bench.record.value("command", "");
+  const auto found = bench.record.find("command");
+  const std::string command =
+      found != bench.record.end() && found->is_string() ? found->get<std::string>() : "";
   if (!command.empty()) h << "<p>Command: <code>" << html_escaped(command) << "</code></p>\n";
   h << "</body>\n</html>\n";
   return h.str();

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "agents/config_node.hpp"
+#include "agents/message_text.hpp"
 #include "tools/plot.hpp"
 #include "tools/run_folder.hpp"
 
@@ -51,10 +52,60 @@ int whole(const nlohmann::json& o, const char* key, const fs::path& file, int li
   return static_cast<int>(n);
 }
 
+// Text from the file reaches gnuplot, HTML and SQL as data; a control character or a byte of
+// invalid UTF-8 in it is no text quadplan writes, so the file is refused.
+std::string checked_text(std::string value, const std::string& name, const fs::path& file,
+                         int line) {
+  for (const char c : value) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      bad(file, line, name + ": holds a control character: '" + printable(value) + "'");
+    }
+  }
+  if (invalid_utf8_at(value) != std::string::npos) {
+    bad(file, line, name + ": not UTF-8: '" + printable(value) + "'");
+  }
+  return value;
+}
+
 std::string text(const nlohmann::json& o, const char* key, const fs::path& file, int line,
                  const std::string& where = "") {
-  return field(o, key, file, line, &nlohmann::json::is_string, "a string", where)
-      .get<std::string>();
+  return checked_text(
+      field(o, key, file, line, &nlohmann::json::is_string, "a string", where).get<std::string>(),
+      where.empty() ? key : where + "." + key, file, line);
+}
+
+// The run record (revision, machine, date, command), shown to people and written into OMPL's
+// logs: an object whose text is made printable (control characters as \xNN), so no line of it
+// can start a line of another format.
+nlohmann::json checked_record(const nlohmann::json& json, const fs::path& file) {
+  if (!json.contains("record")) return nlohmann::json::object();
+  nlohmann::json record = json["record"];
+  if (!record.is_object()) bad(file, 0, "record: expected an object");
+  for (auto& [key, value] : record.items()) {
+    if (value.is_string()) value = printable(value.get<std::string>());
+  }
+  return record;
+}
+
+// A planner's resolved section: an object whose names and text values become lines of OMPL's
+// logs and cells of its database, so they are checked as text.
+nlohmann::json checked_parameters(const nlohmann::json& planner, const fs::path& file,
+                                  const std::string& where) {
+  if (!planner.contains("parameters")) return nlohmann::json::object();
+  const nlohmann::json& parameters = planner["parameters"];
+  const std::string at = where + ".parameters";
+  if (!parameters.is_object()) bad(file, 0, at + ": expected an object");
+  for (const auto& [key, value] : parameters.items()) {
+    checked_text(key, at, file, 0);
+    if (value.is_string()) checked_text(value.get<std::string>(), at + "." + key, file, 0);
+  }
+  return parameters;
+}
+
+// An optional string field: `fallback` when absent.
+std::string optional_text(const nlohmann::json& o, const char* key, const fs::path& file,
+                          const std::string& fallback) {
+  return o.contains(key) ? text(o, key, file, 0) : fallback;
 }
 
 nlohmann::json read_json_file(const fs::path& file, const std::string& missing_hint) {
@@ -86,7 +137,7 @@ std::vector<BenchPlanner> read_planners(const nlohmann::json& list, const fs::pa
     BenchPlanner planner;
     planner.label = p["label"].get<std::string>();  // checked by read_bench_layout
     planner.kind = text(p, "kind", file, 0, at);
-    planner.parameters = p.value("parameters", nlohmann::json::object());
+    planner.parameters = checked_parameters(p, file, at);
     planner.episodes = whole(p, "episodes", file, 0, at);
     planner.successes = whole(p, "successes", file, 0, at);
     planner.success_fraction = number(p, "success_fraction", file, 0, at);
@@ -184,8 +235,9 @@ BenchLayout read_bench_layout(const fs::path& dir) {
       const nlohmann::json& value = results[i]["value"];
       const std::string folder = text(results[i], "folder", file, 0, at);
       check_relative(folder, file, at + ".folder");
-      add(value.is_string() ? value.get<std::string>() : value.dump(), folder,
-          results[i].value("planners", nlohmann::json()), at + ".planners");
+      add(value.is_string() ? checked_text(value.get<std::string>(), at + ".value", file, 0)
+                            : value.dump(),
+          folder, results[i].value("planners", nlohmann::json()), at + ".planners");
     }
   } else {
     if (!json.contains("planners")) bad(file, 0, "planners: missing");
@@ -213,10 +265,13 @@ BenchData read_bench(const fs::path& given) {
   const BenchLayout layout = read_bench_layout(bench.dir);
   const nlohmann::json& json = layout.json;
   bench.scenario = text(json, "scenario", file, 0);
-  bench.scenario_file = json.value("scenario_file", "");
-  bench.seed = static_cast<long long>(number(json, "seed", file, 0));
+  bench.scenario_file = optional_text(json, "scenario_file", file, "");
+  // Seeds are unsigned 64-bit; kept in SQLite's signed integer by the results database.
+  bench.seed = static_cast<long long>(
+      field(json, "seed", file, 0, &nlohmann::json::is_number_unsigned, "a whole number >= 0")
+          .get<std::uint64_t>());
   bench.episodes = whole(json, "episodes", file, 0);
-  bench.record = json.value("record", nlohmann::json::object());
+  bench.record = checked_record(json, file);
   if (json.contains("sweep")) bench.sweep_key = text(json["sweep"], "key", file, 0, "sweep");
   for (std::size_t i = 0; i < layout.points.size(); ++i) {
     const BenchLayout::Point& point = layout.points[i];

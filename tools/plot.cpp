@@ -1,36 +1,78 @@
 #include "tools/plot.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
-#include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
+
+#include "agents/message_text.hpp"
+
+extern char** environ;
 
 namespace quadplan {
 namespace fs = std::filesystem;
 namespace {
 
-// `text` in single quotes for sh (which expands nothing inside them).
-std::string shell_quoted(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    if (c == '\'') {
-      out.append("'\\''");
-    } else {
-      out.push_back(c);
-    }
+// Closes a file descriptor when it leaves scope.
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  explicit Fd(int f) : fd(f) {}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() { reset(); }
+  void reset() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
   }
-  out.push_back('\'');
-  return out;
+};
+
+bool write_all(int fd, const std::string& text) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+std::string read_all(int fd) {
+  std::string text;
+  char buffer[4096];
+  ::lseek(fd, 0, SEEK_SET);
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    if (text.size() > 4096) break;  // enough for a message
+  }
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  throw std::runtime_error("gnuplot failed for " + file.string() + ": " + what);
 }
 
 }  // namespace
 
 std::string gnuplot_quoted(const std::string& text) {
+  // Inside '...' gnuplot expands nothing (no backquotes, no macros); only a line break could end
+  // the command, so control characters are shown as \xNN (printable) instead.
   std::string out = "'";
-  for (char c : text) {
+  for (char c : printable(text)) {
     if (c == '\'') out.push_back('\'');  // '' is a quote inside a gnuplot '...' string
     out.push_back(c);
   }
@@ -42,45 +84,67 @@ void plot_png(const fs::path& png, const std::string& script, int width, int hei
   plot_file(png, script, width, height);
 }
 
-void plot_file(const fs::path& png, const std::string& script, int width, int height) {
-  // Hidden siblings; appended piece by piece (GCC 12 warns falsely on "." + std::string).
-  std::string hidden = ".";
-  hidden += png.filename().string();
-  const fs::path temp = png.parent_path() / (hidden + ".tmp");
-  const fs::path log = png.parent_path() / (hidden + ".log");
+void plot_file(const fs::path& file, const std::string& script, int width, int height) {
+  // gnuplot runs without a shell and is given no path: it writes the image to its standard
+  // output (`set output` with no name), which is a hidden sibling opened here, renamed when whole.
+  std::string hidden = ".";  // appended piece by piece (GCC 12 warns falsely on "." + string)
+  hidden += file.filename().string();
+  const fs::path temp = file.parent_path() / (hidden + ".tmp");
   std::ostringstream full;
-  if (png.extension() == ".svg") {
+  if (file.extension() == ".svg") {
     // A fixed size (not `dynamic`): pages and tests know it; white, as the PNGs are.
     full << "set terminal svg size " << width << "," << height
          << " font 'sans,10' background '#ffffff'\n";
   } else {
     full << "set terminal pngcairo size " << width << "," << height << " font 'sans,10'\n";
   }
-  full << "set output " << gnuplot_quoted(temp.string()) << "\n" << script << "\nset output\n";
-  signal(SIGPIPE, SIG_IGN);  // a dead gnuplot must give an error from fwrite, not kill us
-  const std::string command = "gnuplot 2>" + shell_quoted(log.string());
-  FILE* pipe = popen(command.c_str(), "w");
-  if (pipe == nullptr) throw std::runtime_error("cannot start gnuplot for " + png.string());
-  const std::string text = full.str();
-  const bool written = std::fwrite(text.data(), 1, text.size(), pipe) == text.size();
-  const int status = pclose(pipe);
-  std::string detail;
-  {
-    std::ifstream in(log);
-    std::getline(in, detail, '\0');
-  }
+  full << "set output\n" << script << "\nset output\n";
+
+  Fd out(::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644));
+  if (out.fd < 0) fail(file, "cannot write " + temp.string() + ": " + std::strerror(errno));
+  Fd log(::memfd_create("gnuplot-stderr", MFD_CLOEXEC));
+  int script_pipe[2];
+  if (log.fd < 0 || ::pipe2(script_pipe, O_CLOEXEC) != 0) fail(file, std::strerror(errno));
+  Fd read_end(script_pipe[0]), write_end(script_pipe[1]);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, read_end.fd, 0);
+  posix_spawn_file_actions_adddup2(&actions, out.fd, 1);
+  posix_spawn_file_actions_adddup2(&actions, log.fd, 2);
+  char name[] = "gnuplot";
+  char* argv[] = {name, nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
   std::error_code ignored;
-  fs::remove(log, ignored);
-  const bool ok = written && status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-                  detail.find("rror") == std::string::npos && fs::exists(temp, ignored);
+  if (spawned != 0) {
+    fs::remove(temp, ignored);
+    if (spawned == ENOENT) {
+      throw std::runtime_error("gnuplot not found (install gnuplot-nox) for " + file.string());
+    }
+    fail(file, std::strerror(spawned));
+  }
+  read_end.reset();
+  signal(SIGPIPE, SIG_IGN);  // a dead gnuplot must give an error from write, not kill us
+  const bool written = write_all(write_end.fd, full.str());
+  write_end.reset();  // end of the script
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  // The image's bytes reached the disk only if closing reports no error (a full disk may).
+  const bool closed = ::fsync(out.fd) == 0;
+  const bool drawn = ::lseek(out.fd, 0, SEEK_END) > 0;
+  out.reset();
+  const std::string detail = read_all(log.fd);
+  const bool ok = written && closed && WIFEXITED(status) && WEXITSTATUS(status) == 0 && drawn &&
+                  detail.find("rror") == std::string::npos;
   if (!ok) {
     fs::remove(temp, ignored);
-    const bool missing = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 127;
-    throw std::runtime_error(
-        (missing ? std::string("gnuplot not found (install gnuplot-nox)") : "gnuplot failed") +
-        " for " + png.string() + (detail.empty() ? "" : ": " + detail));
+    if (!closed) fail(file, "cannot write " + temp.string() + ": " + std::strerror(errno));
+    fail(file, detail.empty() ? "exit status " + std::to_string(WEXITSTATUS(status)) : detail);
   }
-  fs::rename(temp, png);
+  fs::rename(temp, file);
 }
 
 }  // namespace quadplan

@@ -156,6 +156,17 @@ double ProposalVariates::tilted(const DrawSite& site, double z) {
   } else if (!tilt.is_prior()) {
     sites_log_ratio_ += log_ratio(tilt, x);
   }
+  // Only the accepted draw of each site is kept (what a refit reads): a placement try that is
+  // refused draws its sphere's sites again, and an episode may make millions of tries. The tries
+  // of one sphere come one after another, so the site is found among the last few draws. The
+  // weight above already counts every draw made.
+  for (auto d = draws_.rbegin();
+       d != draws_.rend() && d->site.stream == site.stream && d->site.slot == site.slot; ++d) {
+    if (d->site.quantity == site.quantity) {
+      d->x = x;
+      return x;
+    }
+  }
   draws_.push_back({site, x});
   return x;
 }

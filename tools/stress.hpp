@@ -99,6 +99,7 @@ class ProposalVariates final : public Variates {
   double normal(const DrawSite& site) override;
 
   double log_weight() const;
+  // One per site drawn: a refused placement try's draws are replaced by the next try's.
   std::vector<SiteDraw>& draws() { return draws_; }
 
  private:
@@ -111,7 +112,7 @@ class ProposalVariates final : public Variates {
   int culprit_ = -1;                       // the random sphere the culprit tilt draws this episode
   double sites_log_ratio_ = 0.0;           // log tilt / prior of the per-site tilted draws
   std::vector<double> culprit_log_ratio_;  // per random sphere: log tilt / prior of its draws
-  std::vector<SiteDraw> draws_;
+  std::vector<SiteDraw> draws_;  // the last (accepted) draw of each site, in first-drawn order
 };
 
 // One episode flown by the search.
@@ -134,8 +135,9 @@ struct FailureEstimate {
   double estimate = 0.0;
   double ci_low = 0.0;  // 95% interval
   double ci_high = 1.0;
-  std::string estimator = "monte_carlo";              // or importance_sampling
-  int episodes = 0;                                   // the estimate is over
+  std::string estimator = "monte_carlo";  // or importance_sampling
+  int episodes = 0;                       // the estimate is over
+  int failures = 0;  // among those episodes; none: ci_high is Monte Carlo's bound at the budget
   nlohmann::json details = nlohmann::json::object();  // the method's extras
 };
 

@@ -92,34 +92,39 @@ std::string progress_csv(const std::vector<ProgressRow>& rows) {
   return out.str();
 }
 
-// Failures found against episodes flown, and the best robustness so far on a second axis.
-void plot_progress(const fs::path& dir, const std::string& title) {
-  const std::string csv = gnuplot_quoted(fs::absolute(dir / "progress.csv").string());
+// Failures found against episodes flown, and the best robustness so far on a second axis. The
+// rows go into the script as data (a datablock), never a path.
+void plot_progress(const fs::path& dir, const std::vector<ProgressRow>& rows,
+                   const std::string& title) {
   std::ostringstream script;
-  script << "set datafile separator ','\n"
-         << "set title " << gnuplot_quoted(title) << " noenhanced\n"
+  script << "set title " << gnuplot_quoted(title) << " noenhanced\n"
          << "set xlabel 'episodes flown'\nset ylabel 'failures found'\n"
          << "set y2label 'best robustness (m)'\nset y2tics\nset ytics nomirror\n"
          << "set key top left\nset grid\nset xrange [0:*]\nset yrange [0:*]\n"
-         << "plot " << csv
-         << " using 1:2 skip 1 with linespoints lw 2 pt 7 title 'failures found', " << csv
-         << " using 1:3 skip 1 axes x1y2 with lines lw 2 dt 2 title 'best robustness'\n";
+         << "$progress << EOD\n";
+  for (const ProgressRow& r : rows) {
+    script << r.episodes << ' ' << r.failures << ' ' << format_number(r.best_robustness) << '\n';
+  }
+  script << "EOD\n"
+         << "plot $progress using 1:2 with linespoints lw 2 pt 7 title 'failures found', "
+         << "$progress using 1:3 axes x1y2 with lines lw 2 dt 2 title 'best robustness'\n";
   plot_png(dir / "failures.png", script.str());
 }
 
 nlohmann::json estimate_json(const FailureEstimate& e) {
-  return {{"estimate", e.estimate},
-          {"ci95", {e.ci_low, e.ci_high}},
-          {"estimator", e.estimator},
-          {"episodes", e.episodes},
-          {"details", e.details}};
+  return {{"estimate", e.estimate}, {"ci95", {e.ci_low, e.ci_high}}, {"estimator", e.estimator},
+          {"episodes", e.episodes}, {"failures", e.failures},        {"details", e.details}};
 }
 
 std::string table(const std::string& method, const StressResult& r, double wall) {
   std::ostringstream out;
   char p[96];
-  std::snprintf(p, sizeof p, "%.3g (%.3g-%.3g)", r.estimate.estimate, r.estimate.ci_low,
-                r.estimate.ci_high);
+  if (r.estimate.failures == 0) {
+    std::snprintf(p, sizeof p, "none found (< %.3g)", r.estimate.ci_high);
+  } else {
+    std::snprintf(p, sizeof p, "%.3g (%.3g-%.3g)", r.estimate.estimate, r.estimate.ci_low,
+                  r.estimate.ci_high);
+  }
   out << "| method | episodes | failures | first failure at | P(failure) (95% CI) | estimator | "
          "wall (s) |\n|---|---|---|---|---|---|---|\n"
       << "| " << method << " | " << r.episodes_simulated << " | " << r.failures_found << " | "
@@ -220,14 +225,36 @@ int command_stress(const StressArgs& args) {
   }
   Progress shrink_progress(!args.quiet && args.shrink, "failures replayed and shrunk");
   std::atomic<int> done{0};
+  std::mutex text_mutex;
   auto work = [&](int t) {
     try {
       for (std::size_t k = next++; k < saved.size(); k = next++) {
         SavedFailure& f = saved[k];
         f.replayed = replay(dir / f.file);
         if (args.shrink) {
+          // A candidate is what its file would load as: written and read back, as replay does.
+          const fs::path scratch =
+              dir / ("failures/." + number_name(static_cast<int>(k)) + ".yaml");
+          const auto loadable = [&](const Scenario& candidate) {
+            std::string text;
+            {
+              // The planner section is shared by every thread's scenario: reading it is not
+              // thread-safe.
+              std::lock_guard<std::mutex> lock(text_mutex);
+              text = scenario_text(candidate, "");
+            }
+            fs::remove(scratch);  // write_file creates, never replaces
+            write_file(scratch, text);
+            try {
+              load_scenario(scratch.string());
+              return true;
+            } catch (const InputError&) {
+              return false;
+            }
+          };
           f.shrunk = shrink_failure(f.scenario, f.episode->outcome, args.shrink_episodes, *envs[t],
-                                    *planners[t]);
+                                    *planners[t], loadable);
+          fs::remove(scratch);
         }
         shrink_progress.update(++done, static_cast<int>(saved.size()));
       }
@@ -260,7 +287,8 @@ int command_stress(const StressArgs& args) {
   }
 
   write_file(dir / "progress.csv", progress_csv(result.progress));
-  plot_progress(dir, scenario.name + ": " + planner_label(scenario.planner) + ", " + args.method);
+  plot_progress(dir, result.progress,
+                scenario.name + ": " + planner_label(scenario.planner) + ", " + args.method);
 
   if (args.render > 0) {
     EpisodeVideo how;
@@ -304,7 +332,9 @@ int command_stress(const StressArgs& args) {
       {"episodes_simulated", result.episodes_simulated},
       {"shrink_episodes", shrink_episodes},
       {"failures_found", result.failures_found},
-      {"episodes_to_first_failure", result.episodes_to_first_failure},
+      {"episodes_to_first_failure", result.episodes_to_first_failure > 0
+                                        ? nlohmann::json(result.episodes_to_first_failure)
+                                        : nlohmann::json(nullptr)},
       {"layouts_refused", result.layouts_refused},
       {"failure_probability", estimate_json(result.estimate)},
       {"failures", failures},

@@ -35,6 +35,7 @@ FailureEstimate monte_carlo(int failures, int episodes) {
   FailureEstimate e;
   e.estimator = "monte_carlo";
   e.episodes = episodes;
+  e.failures = failures;
   e.estimate = episodes > 0 ? static_cast<double>(failures) / episodes : 0.0;
   std::tie(e.ci_low, e.ci_high) = wilson_interval(failures, episodes);
   return e;
@@ -174,10 +175,15 @@ class CemMethod final : public StressMethod {
     e.episodes = n;
     e.estimate = sum / n;
     const double variance = std::max(0.0, sum_sq / n - e.estimate * e.estimate) / (n - 1);
+    e.failures = failures;
     e.ci_low = std::max(0.0, e.estimate - kZ95 * std::sqrt(variance));
     e.ci_high = std::min(1.0, e.estimate + kZ95 * std::sqrt(variance));
     const auto [mc_low, mc_high] =
         wilson_interval(static_cast<int>(std::lround(e.estimate * budget)), budget);
+    // No failure gives a zero sample variance, an interval [0, 0] that would claim certainty.
+    // The search may simply have missed the failure region, so the bound is the one Monte Carlo
+    // would give with no failure in the whole budget: weaker than any importance-sampling claim.
+    if (failures == 0) e.ci_high = mc_high;
     e.details = {
         {"self_normalised", false},
         {"iterations", iterations},

@@ -9,23 +9,26 @@
 namespace quadplan {
 namespace {
 
-double round_to(double value, double step) {
-  return std::round(value / step) * step;
+// `value` rounded to a whole number of 1 / `per_unit` steps, as the double nearest that decimal:
+// n / 10 is correctly rounded where n * 0.1 is not (97 * 0.1 = 9.700000000000001), so the scenario
+// file shows 9.7.
+double round_to(double value, double per_unit) {
+  return std::round(value * per_unit) / per_unit;
 }
 
-Eigen::Vector3d round_to(const Eigen::Vector3d& v, double step) {
-  return {round_to(v.x(), step), round_to(v.y(), step), round_to(v.z(), step)};
+Eigen::Vector3d round_to(const Eigen::Vector3d& v, double per_unit) {
+  return {round_to(v.x(), per_unit), round_to(v.y(), per_unit), round_to(v.z(), per_unit)};
 }
 
-// The sphere with its numbers rounded; radii never to 0.
+// The sphere with its numbers rounded (0.1 m, radii 0.05 m, 0.1 m/s); radii never to 0.
 PlacedObstacle rounded(PlacedObstacle o) {
-  o.center = round_to(o.center, 0.1);
-  o.radius = std::max(0.05, round_to(o.radius, 0.05));
+  o.center = round_to(o.center, 10);
+  o.radius = std::max(0.05, round_to(o.radius, 20));
   std::visit(
       [](auto& m) {
-        if constexpr (requires { m.speed; }) m.speed = round_to(m.speed, 0.1);
+        if constexpr (requires { m.speed; }) m.speed = round_to(m.speed, 10);
         if constexpr (requires { m.velocity; }) {
-          if (m.velocity) m.velocity = round_to(*m.velocity, 0.1);
+          if (m.velocity) m.velocity = round_to(*m.velocity, 10);
         }
       },
       o.motion);
@@ -34,12 +37,19 @@ PlacedObstacle rounded(PlacedObstacle o) {
 
 class Shrinker {
  public:
-  Shrinker(Outcome outcome, int max_episodes, Environment& env, Planner& planner)
-      : outcome_(outcome), max_episodes_(max_episodes), env_(env), planner_(planner) {}
+  Shrinker(Outcome outcome, int max_episodes, Environment& env, Planner& planner,
+           const std::function<bool(const Scenario&)>& loadable)
+      : outcome_(outcome),
+        max_episodes_(max_episodes),
+        env_(env),
+        planner_(planner),
+        loadable_(loadable) {}
 
-  // Whether `candidate` still ends in the outcome; the last one that did is best().
+  // Whether `candidate` is a scenario and still ends in the outcome; the last one that did is
+  // best().
   bool fails(const Scenario& candidate) {
     if (episodes_ >= max_episodes_) return false;
+    if (!loadable_(candidate)) return false;
     ++episodes_;
     EpisodeLayout layout;
     try {
@@ -66,6 +76,7 @@ class Shrinker {
   int max_episodes_;
   Environment& env_;
   Planner& planner_;
+  const std::function<bool(const Scenario&)>& loadable_;
   int episodes_ = 0;
   ShrinkResult best_;
 };
@@ -108,8 +119,9 @@ Scenario drop_spheres(Scenario s, Shrinker& shrinker) {
 }  // namespace
 
 ShrinkResult shrink_failure(const Scenario& failing, Outcome outcome, int max_episodes,
-                            Environment& env, Planner& planner) {
-  Shrinker shrinker(outcome, max_episodes, env, planner);
+                            Environment& env, Planner& planner,
+                            const std::function<bool(const Scenario&)>& loadable) {
+  Shrinker shrinker(outcome, max_episodes, env, planner, loadable);
   shrinker.start(failing, 0);
   if (!shrinker.fails(failing)) return shrinker.result();  // does not replay: nothing to shrink
   Scenario s = drop_spheres(failing, shrinker);
@@ -126,7 +138,7 @@ ShrinkResult shrink_failure(const Scenario& failing, Outcome outcome, int max_ep
   // Round numbers: all at once, else sphere by sphere, and the goal.
   Scenario all = s;
   for (PlacedObstacle& o : all.world.obstacles.placed) o = rounded(o);
-  if (all.vehicle.goal) all.vehicle.goal = round_to(*all.vehicle.goal, 0.1);
+  if (all.vehicle.goal) all.vehicle.goal = round_to(*all.vehicle.goal, 10);
   if (shrinker.fails(all)) {
     s = all;
   } else {
@@ -136,7 +148,7 @@ ShrinkResult shrink_failure(const Scenario& failing, Outcome outcome, int max_ep
       if (shrinker.fails(c)) s = c;
     }
     Scenario c = s;
-    if (c.vehicle.goal) c.vehicle.goal = round_to(*c.vehicle.goal, 0.1);
+    if (c.vehicle.goal) c.vehicle.goal = round_to(*c.vehicle.goal, 10);
     if (shrinker.fails(c)) s = c;
   }
   return shrinker.result();

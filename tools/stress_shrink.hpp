@@ -2,6 +2,8 @@
 // (Zeller and Hildebrandt 2002) reduces: fewer spheres, then still ones, then round numbers.
 #pragma once
 
+#include <functional>
+
 #include "agents/environment.hpp"
 #include "agents/scenario.hpp"
 #include "planners/planner.hpp"
@@ -19,9 +21,11 @@ struct ShrinkResult {
 // `outcome`. Drops spheres (delta debugging: halves first, then quarters, ... down to single
 // spheres), then stops each remaining moving sphere, then rounds the numbers (centres and goal to
 // 0.1 m, radii to 0.05 m, speeds and velocities to 0.1 m/s), keeping each step only where the
-// episode still ends in `outcome`. Flies at most `max_episodes`. `env` and `planner` are built
-// for the scenario `failing` came from.
+// episode still ends in `outcome`. A step whose scenario `loadable` refuses (a rounded goal just
+// outside the bounds, say) is a step not taken. Flies at most `max_episodes`. `env` and `planner`
+// are built for the scenario `failing` came from.
 ShrinkResult shrink_failure(const Scenario& failing, Outcome outcome, int max_episodes,
-                            Environment& env, Planner& planner);
+                            Environment& env, Planner& planner,
+                            const std::function<bool(const Scenario&)>& loadable);
 
 }  // namespace quadplan

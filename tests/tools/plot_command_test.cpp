@@ -8,6 +8,7 @@
 
 #include "tests/tools/image_check.hpp"
 #include "tests/tools/run_quadplan.hpp"
+#include "tools/plot.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -154,6 +155,79 @@ TEST_F(Plot, MissingOrMalformedFoldersExitTwoNamingTheFile) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("exactly as quadplan wrote it"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out / "success.png"));
+}
+
+// Text reaches gnuplot as data: a line break in a title or label cannot end gnuplot's command
+// and start another (before, `system "..."` on the next line ran as a command).
+TEST_F(Plot, GnuplotRunsNoCommandFromText) {
+  const std::string hostile = "x'\nsystem \"touch " + (dir_ / "PWNED").string() + "\"\n#";
+  const std::string quoted = quadplan::gnuplot_quoted(hostile);
+  EXPECT_EQ(quoted.find('\n'), std::string::npos) << quoted;
+  EXPECT_EQ(quadplan::gnuplot_quoted("it's"), "'it''s'");
+  quadplan::plot_png(dir_ / "p.png", "set title " + quoted + " noenhanced\nplot x\n");
+  EXPECT_TRUE(read_png_info(dir_ / "p.png").ok);
+  EXPECT_FALSE(fs::exists(dir_ / "PWNED"));
+  // A folder name with a line break is no path in the script: gnuplot writes to its stdout.
+  const fs::path odd = dir_ / "a\nset output 'stray.png'";
+  fs::create_directories(odd);
+  quadplan::plot_file(odd / "q.svg", "plot x\n");
+  EXPECT_TRUE(quadplan::testing::is_svg(odd / "q.svg", 900, 600));
+  EXPECT_FALSE(fs::exists(dir_ / "stray.png"));
+  EXPECT_FALSE(fs::exists("stray.png"));
+}
+
+// An output path with a line break is refused before anything runs, as names are: nothing is
+// written, inside or outside the working folder.
+TEST_F(Plot, OutputPathsWithControlCharactersAreRefused) {
+  for (const std::string command :
+       {"bench " + data("tiny-bench.yaml") + " --plot",
+        "stress " + data("cone.yaml") + " --episodes 10", "run " + data("tiny.yaml")}) {
+    const auto r = quadplan::testing::run_command(
+        "cd " + dir_.string() + " && " + QUADPLAN_BINARY + " " + command +
+        " --quiet --out 'b\nsystem \"touch PWNED\"\n#' 2>&1");  // real line breaks in '...'
+    EXPECT_EQ(r.status, 2) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find("holds a control character"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::is_empty(dir_)) << command;
+  }
+}
+
+// bench.json is input: a tampered one whose text holds a control character is refused before
+// anything reaches gnuplot, in every text field that reaches a plot, a page, a log or a database.
+TEST_F(Plot, TamperedBenchTextIsRefusedAndRunsNothing) {
+  const fs::path out = dir_ / "sweep";
+  ASSERT_EQ(quadplan("bench " + data("tiny-bench.yaml") +
+                     " --quiet --sweep task.max_steps=5,10 --out " + out.string())
+                .status,
+            0);
+  const std::string bench = text_of(out / "bench.json");
+  const std::string payload = "\\nsystem \\\"touch PWNED\\\"\\n#";  // JSON: \n, \"
+  struct Case {
+    std::string from, to, message;
+  };
+  const Case cases[] = {
+      {"\"scenario\": \"tiny-bench\"", "\"scenario\": \"tiny-bench" + payload + "\"",
+       "bench.json: scenario: holds a control character"},
+      {"\"key\": \"task.max_steps\"", "\"key\": \"task.max_steps" + payload + "\"",
+       "bench.json: sweep.key: holds a control character"},
+      {"\"kind\": \"hover\"", "\"kind\": \"hover" + payload + "\"",
+       "bench.json: sweep.results[0].planners[0].kind: holds a control character"},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const auto at = bench.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from << "\n" << bench;
+    const fs::path copy = dir_ / ("copy" + std::to_string(k++));
+    fs::copy(out, copy, fs::copy_options::recursive);
+    std::string tampered = bench;
+    tampered.replace(at, c.from.size(), c.to);
+    std::ofstream(copy / "bench.json") << tampered;
+    const auto r = quadplan::testing::run_command("cd " + dir_.string() + " && " + QUADPLAN_BINARY +
+                                                  " plot " + copy.string() + " 2>&1");
+    EXPECT_EQ(r.status, 2) << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(dir_ / "PWNED")) << c.from;
+    EXPECT_FALSE(fs::exists(copy / "success.png")) << c.from;
+  }
 }
 
 }  // namespace

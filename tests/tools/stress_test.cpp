@@ -138,6 +138,49 @@ TEST(Stress, WeightedProposalLayoutsEstimateThePriorsProbabilities) {
   EXPECT_NEAR(weighted_far_goal / n, static_cast<double>(prior_far_goal) / n, 0.08);
 }
 
+// Counts the draws make_layout asks for, placement tries refused included.
+class CountingVariates final : public Variates {
+ public:
+  explicit CountingVariates(Variates& inner) : inner_(inner) {}
+  double uniform(const DrawSite& site) override {
+    ++count;
+    return inner_.uniform(site);
+  }
+  double normal(const DrawSite& site) override {
+    ++count;
+    return inner_.normal(site);
+  }
+  int count = 0;
+
+ private:
+  Variates& inner_;
+};
+
+// An episode keeps one draw per site, the accepted one, however many placement tries were
+// refused: memory per episode is bounded by its spheres, not by the tries (which can be
+// millions). Before, every try's draws were kept.
+TEST(Stress, AnEpisodeKeepsOneDrawPerSite) {
+  const Scenario s =
+      load_scenario(kSource + "/tests/data/tiny.yaml",
+                    {"world.obstacles.count=40", "world.obstacles.radius=[0.8, 1.2]"});
+  const std::uint64_t seed = s.seed_of_episode(0);
+  Proposal prior;
+  ProposalVariates variates(seed, prior);
+  CountingVariates counting(variates);
+  const EpisodeLayout layout = make_layout(s.world, s.vehicle, seed, counting);
+  std::set<std::uint64_t> sites;
+  for (const SiteDraw& d : variates.draws()) sites.insert(d.site.key());
+  EXPECT_EQ(sites.size(), variates.draws().size()) << "a site kept twice";
+  EXPECT_GT(counting.count, static_cast<int>(sites.size()) + 50) << "few tries refused: no test";
+  // The kept draws are the layout's: the last sphere's radius is the accepted one.
+  const DrawSite last{kLayoutStream, 39, DrawQuantity::kRadius};
+  const auto found = std::find_if(variates.draws().begin(), variates.draws().end(),
+                                  [&](const SiteDraw& d) { return d.site.key() == last.key(); });
+  ASSERT_NE(found, variates.draws().end());
+  const double u = 0.5 * std::erfc(-found->x / std::sqrt(2.0));  // x = Phi^-1(u) under the prior
+  EXPECT_NEAR(layout.obstacles.back().radius, 0.8 + 0.4 * u, 1e-6);
+}
+
 TEST(Stress, ImportanceSamplingCoversAKnownProbability) {
   // 20 seeded repetitions of 500 episodes each; a 95% interval should miss about once.
   int covered = 0, cem_failures = 0;
@@ -188,7 +231,8 @@ TEST(Stress, ShrinkingKeepsTheFailureAndDropsWhatDoesNotMatter) {
   const Scenario failing = layout_scenario(s, failure.index, *failure.layout, "failing");
   const auto planner = make_planner(s.planner, s);
   Environment env(s);
-  const ShrinkResult shrunk = shrink_failure(failing, failure.outcome, 100, env, *planner);
+  const ShrinkResult shrunk = shrink_failure(failing, failure.outcome, 100, env, *planner,
+                                             [](const Scenario&) { return true; });
   EXPECT_EQ(shrunk.obstacles, 1);
   ASSERT_EQ(shrunk.scenario.world.obstacles.placed.size(), 1u);
   EXPECT_NEAR(shrunk.scenario.world.obstacles.placed[0].radius, 0.8, 0.05);
@@ -251,6 +295,49 @@ TEST_F(StressCli, HandsBackFailuresThatReplayAndAPlot) {
   EXPECT_EQ(csv_header, "episodes,failures,best_robustness_m,elite_level_m");
   EXPECT_GT(colours_in(out / "failures.png"), 8);
   EXPECT_TRUE(fs::exists(out / ".quadplan-output"));
+}
+
+// A shrink step whose rounded numbers leave the limits is a step not taken, never an error: here
+// the goal (unused by a hovering vehicle) rounds from z 29.66 to 29.7, past the 29.68 that the
+// bounds and the vehicle radius allow. Before, the search flew and then exited 2, its folder gone.
+TEST_F(StressCli, ShrinkingNeverLeavesTheLimits) {
+  const fs::path out = dir_ / "stress";
+  const auto r = quadplan("stress " + kSource +
+                          "/tests/data/cone.yaml --method cem --episodes 300 --keep 1 --shrink "
+                          "--set 'world.bounds={min: [-30, -30, -30], max: [30, 30, 29.98]}' "
+                          "--set 'vehicle.goal=[0.04, 0, 29.66]' --quiet --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string shrunk = testing::text_of(out / "failures/0000-min.yaml");
+  EXPECT_NE(shrunk.find("goal: [0.04, 0, 29.66]"), std::string::npos) << shrunk;
+  // The spheres' numbers were rounded, and written as the shortest text that reads back.
+  EXPECT_NE(shrunk.find("center: [8, 0, 0]"), std::string::npos) << shrunk;
+  EXPECT_EQ(shrunk.find("00000000"), std::string::npos) << shrunk;
+  for (const auto& entry : fs::directory_iterator(out / "failures")) {
+    EXPECT_NE(entry.path().filename().string().front(), '.') << "scratch file left";
+  }
+}
+
+// With no failure the importance-sampling interval is not [0, 0] (certainty): its upper bound is
+// the one Monte Carlo gives for no failure in the whole budget, and summary.json says none.
+TEST_F(StressCli, NoFailureGivesAnHonestUpperBound) {
+  const fs::path out = dir_ / "stress";
+  // The sphere is too far to reach the vehicle within the episode: no failure is possible.
+  const auto r = quadplan("stress " + kSource +
+                          "/tests/data/cone.yaml --method cem --episodes 300 --set "
+                          "'world.obstacles.placed=[{center: [25, 0, 0], radius: 0.8, motion: "
+                          "linear, speed: 2.0}]' --quiet --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("none found (< 0.0126)"), std::string::npos) << r.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_TRUE(summary["episodes_to_first_failure"].is_null()) << summary;
+  const nlohmann::json& p = summary["failure_probability"];
+  EXPECT_EQ(p["failures"], 0);
+  EXPECT_EQ(p["estimate"], 0.0);
+  const double z2 = 1.959963984540054 * 1.959963984540054;
+  EXPECT_NEAR(p["ci95"][1].get<double>(), z2 / (300 + z2), 1e-12) << p;  // Wilson at 0 of 300
 }
 
 TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
