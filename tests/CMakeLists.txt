@@ -38,6 +38,7 @@ quadplan_test(tools_stress_test tools/stress_test.cpp quadplan_app)
 quadplan_test(tools_run_folder_test tools/run_folder_test.cpp quadplan_app)
 quadplan_test(tools_bench_test tools/bench_test.cpp quadplan_app)
 quadplan_test(tools_scale_test tools/scale_test.cpp quadplan_app)
+quadplan_test(tools_read_back_test tools/read_back_test.cpp quadplan_app)
 # mpirun's ranks (under the sanitizers without the leak check: see the test).
 if(QUADPLAN_HAVE_MPI)
   quadplan_test(tools_mpi_test tools/mpi_test.cpp quadplan_app)

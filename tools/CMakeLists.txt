@@ -11,6 +11,7 @@ add_library(quadplan_app
   render_command.cpp
   run_folder.cpp
   run_folder_reader.cpp
+  run_folder_input.cpp
   run_writer.cpp
   merge_command.cpp
   schema_command.cpp

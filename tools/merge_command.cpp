@@ -17,6 +17,7 @@
 #include "tools/outputs.hpp"
 #include "tools/result_table.hpp"
 #include "tools/run_folder.hpp"
+#include "tools/run_folder_input.hpp"
 #include "tools/run_record.hpp"
 #include "tools/run_writer.hpp"
 
@@ -25,61 +26,30 @@ namespace fs = std::filesystem;
 using namespace run_folder;
 namespace {
 
-constexpr std::uintmax_t kMaxSmallFile = 16u << 20;  // bytes of a summary, bench.json or scenario
+constexpr std::uintmax_t kMaxScenarioText = 16u << 20;  // bytes of a scenario.yaml
 
 [[noreturn]] void refuse(const fs::path& shard, const std::string& why) {
   throw InputError(display_path(shard) + ": " + why + "; nothing was merged");
 }
 
-std::string small_file(const fs::path& shard, const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) refuse(shard, file.filename().string() + " is missing");
-  if (fs::file_size(file, ec) > kMaxSmallFile) refuse(shard, file.string() + " is too large");
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-nlohmann::json json_file(const fs::path& shard, const fs::path& file) {
-  nlohmann::json json = nlohmann::json::parse(small_file(shard, file), nullptr, false);
-  if (!json.is_object()) refuse(shard, file.string() + " is not a JSON object");
-  return json;
-}
-
-// One shard's run folder, as its summary.json describes it.
+// One shard's run folder, as its summary.json describes it. Every file is read as input
+// (tools/run_folder_input.hpp): regular files inside the shard, each field checked.
 struct RunShard {
   fs::path shard;  // the folder given on the command line (for messages)
   fs::path dir;    // the run folder inside it
   std::string scenario_text;
-  nlohmann::json summary;
+  SummaryFile summary;
   int index = 0, count = 1, first = 0, end = 0;
 };
 
 RunShard read_run_shard(const fs::path& shard, const fs::path& dir) {
-  RunShard s{shard, dir, small_file(shard, dir / kScenarioFile),
-             json_file(shard, dir / kSummaryFile)};
-  if (s.summary.contains("shard")) {
-    const nlohmann::json& k = s.summary["shard"];
-    for (const char* key : {"index", "count", "first_episode", "end_episode"}) {
-      if (!k.is_object() || !k.value(key, nlohmann::json()).is_number_integer()) {
-        refuse(shard, (dir / kSummaryFile).string() + ": shard." + key + ": expected a number");
-      }
-    }
-    s.index = k["index"];
-    s.count = k["count"];
-    s.first = k["first_episode"];
-    s.end = k["end_episode"];
-  } else {
-    s.end = s.summary.value("episodes", 0);
-  }
+  RunShard s{shard, dir, read_input_file(dir, kScenarioFile, kMaxScenarioText, "a scenario"),
+             read_summary_file(dir)};
+  s.index = s.summary.shard.index;
+  s.count = s.summary.shard.count;
+  s.first = s.summary.first_episode;
+  s.end = s.summary.end_episode;
   return s;
-}
-
-std::string revision_of(const nlohmann::json& summary) {
-  const nlohmann::json record = summary.value("record", nlohmann::json::object());
-  return record.value("quadplan_version", std::string("?")) + " " +
-         record.value("git_revision", std::string("?"));
 }
 
 // Checks that `shards` (one run folder each) are shards of one run and cover it exactly once;
@@ -91,11 +61,11 @@ std::vector<RunShard> checked_cover(std::vector<RunShard> shards, const Scenario
       refuse(s.shard, std::string(kScenarioFile) + " differs from " + display_path(model.shard) +
                           "'s: the shards come from different scenarios, planners or overrides");
     }
-    if (revision_of(s.summary) != revision_of(model.summary)) {
-      refuse(s.shard, "written by quadplan " + revision_of(s.summary) + ", " +
-                          display_path(model.shard) + " by " + revision_of(model.summary));
+    if (s.summary.revision() != model.summary.revision()) {
+      refuse(s.shard, "written by quadplan " + s.summary.revision() + ", " +
+                          display_path(model.shard) + " by " + model.summary.revision());
     }
-    if (s.summary.value("trajectories", "all") != model.summary.value("trajectories", "all")) {
+    if (s.summary.trajectories != model.summary.trajectories) {
       refuse(s.shard, "--trajectories differs from " + display_path(model.shard) + "'s");
     }
     if (s.count != model.count) {
@@ -138,8 +108,7 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
   fs::create_directory(out);
   fs::create_directory(out / kTrajectoriesFolder);
   write_file(out / kScenarioFile, shards.front().scenario_text);
-  const KeptTrajectories kept =
-      parse_kept_trajectories(shards.front().summary.value("trajectories", "all"));
+  const KeptTrajectories kept = shards.front().summary.trajectories;
   std::ofstream lines(out / kEpisodesFile, std::ios::binary);
   SummaryBuilder builder;
   double wall = 0.0;
@@ -154,16 +123,16 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
                             " belongs");
       }
       if (keeps_trajectory(kept, line.episode)) {
-        for (const fs::path& file : {trajectory_file(next), obstacles_file(next)}) {
-          if (next / 1000 != group) {
-            fs::create_directory(out / file.parent_path());
-            group = next / 1000;
-          }
-          std::error_code ec;
-          if (!fs::copy_file(s.dir / file, out / file, ec)) {
-            refuse(s.shard, (s.dir / file).string() + ": cannot copy: " + ec.message());
-          }
+        // Checked against the line as render --from checks them, then copied as read.
+        EpisodeResult episode = line.episode;
+        EpisodeFileTexts texts;
+        read_episode_files(s.dir, scenario, episode, line.line, &texts);
+        if (next / 1000 != group) {
+          fs::create_directory(out / trajectory_file(next).parent_path());
+          group = next / 1000;
         }
+        write_file(out / trajectory_file(next), texts.trajectory);
+        write_file(out / obstacles_file(next), texts.obstacles);
       }
       lines << line.text << '\n';
       builder.add(line.episode);
@@ -173,7 +142,7 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
       refuse(s.shard, jsonl.string() + " holds episodes up to " + std::to_string(next) +
                           ", the shard up to " + std::to_string(s.end));
     }
-    wall = std::max(wall, s.summary.value("wall_time_s", 0.0));
+    wall = std::max(wall, s.summary.wall_time_s);
   }
   lines.close();
   if (!lines) {
@@ -181,7 +150,7 @@ Summary merge_run(const std::vector<RunShard>& shards, const Scenario& scenario,
                              ": cannot write: " + std::strerror(errno));
   }
   RunWriterOptions options;
-  options.threads = shards.front().summary.value("threads", 1);
+  options.threads = shards.front().summary.threads;
   options.trajectories = kept;
   const Summary summary = builder.summary(wall);
   write_file(out / kSummaryFile, json_text(run_summary_file(scenario, summary, options), 2) + "\n");
@@ -247,7 +216,7 @@ int command_merge(const MergeArgs& args) {
     for (const fs::path& shard : shards) parts.push_back(read_run_shard(shard, shard / folder));
     scenarios.push_back(load_run_scenario(shards.front() / folder));
     // The file the shards were run from, not the copy in the shard folder.
-    scenarios.back().file = parts.front().summary.value("scenario_file", scenarios.back().file);
+    scenarios.back().file = parts.front().summary.scenario_file;
     covers.push_back(checked_cover(std::move(parts), scenarios.back()));
   }
 

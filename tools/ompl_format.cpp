@@ -9,6 +9,7 @@
 
 #include "agents/config_node.hpp"
 #include "tools/run_folder.hpp"
+#include "tools/run_folder_input.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -25,8 +26,8 @@ int outcome_index(const std::string& outcome) {
 }
 
 std::string file_text(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  constexpr std::uintmax_t kMaxText = 16u << 20;  // bytes: scenario.yaml's limit
+  return read_input_file(file.parent_path(), file.filename(), kMaxText, "a run's scenario");
 }
 
 std::string experiment_name(const BenchData& bench, const BenchPointData& point) {
@@ -121,43 +122,32 @@ BenchData read_run_as_bench(const fs::path& given) {
   bench.dir = fs::absolute(given).lexically_normal();
   const fs::path file = bench.dir / run_folder::kSummaryFile;
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
+  if (!fs::exists(fs::symlink_status(file, ec))) {
     bad(file, "missing (neither a run folder nor a bench folder: no summary.json, no bench.json)");
   }
-  if (fs::file_size(file, ec) > (1u << 20)) bad(file, "larger than 1 MiB");
-  std::ifstream in(file);
-  const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) bad(file, "not a JSON object");
+  // Every field checked (tools/run_folder_input.hpp): "FILE: field: what is wrong".
+  const SummaryFile summary = read_summary_file(bench.dir);
   const Scenario scenario = load_run_scenario(bench.dir);
-  auto need = [&](const char* key, bool ok) {
-    if (!json.contains(key)) bad(file, std::string(key) + ": missing");
-    if (!ok) bad(file, std::string(key) + ": malformed");
-  };
-  need("episodes", json.contains("episodes") && json["episodes"].is_number_integer() &&
-                       json["episodes"].get<long long>() == scenario.episodes);
-  need("planner", json.contains("planner") && json["planner"].is_string());
-  need("wall_time_s", json.contains("wall_time_s") && json["wall_time_s"].is_number());
-  need("success_ci95", json.contains("success_ci95") && json["success_ci95"].is_array() &&
-                           json["success_ci95"].size() == 2 &&
-                           json["success_ci95"][0].is_number() &&
-                           json["success_ci95"][1].is_number());
+  if (summary.episodes != scenario.episodes) {
+    bad(file, "episodes: " + std::to_string(summary.episodes) + ", but scenario.yaml has " +
+                  std::to_string(scenario.episodes));
+  }
   bench.scenario = scenario.name;
-  bench.scenario_file = json.value("scenario_file", "");
+  bench.scenario_file = summary.scenario_file;
   bench.seed = scenario.seed;
   bench.episodes = scenario.episodes;
   bench.time_limit = scenario.task.max_steps / scenario.task.decision_rate;
-  bench.record = json.value("record", nlohmann::json::object());
+  bench.record = summary.record;
   BenchPlanner p;
-  p.kind = json["planner"].get<std::string>();
-  p.parameters = json.value("planner_config", nlohmann::json::object());
-  p.label = p.parameters.is_object() && p.parameters.contains("label") &&
-                    p.parameters["label"].is_string()
+  p.kind = summary.planner;
+  p.parameters = summary.planner_config;
+  p.label = p.parameters.contains("label") && p.parameters["label"].is_string()
                 ? p.parameters["label"].get<std::string>()
                 : p.kind;
   p.episodes = scenario.episodes;
-  p.wall_time = json["wall_time_s"].get<double>();
-  p.ci_low = json["success_ci95"][0].get<double>();
-  p.ci_high = json["success_ci95"][1].get<double>();
+  p.wall_time = summary.wall_time_s;
+  p.ci_low = summary.ci_low;
+  p.ci_high = summary.ci_high;
   p.run_dir = bench.dir;
   p.runs = read_episode_records(bench.dir / run_folder::kEpisodesFile, scenario.episodes);
   for (const EpisodeRecord& r : p.runs) p.successes += r.success();

@@ -87,6 +87,17 @@ Scenario load_run_scenario(const std::filesystem::path& dir);
 std::vector<EpisodeResult> load_run_episodes(const std::filesystem::path& dir,
                                              const std::vector<int>& indices = {});
 
+// Episode `e`'s two trajectory files in `dir` (what its episodes.jsonl line `line` says: index,
+// steps), read and checked against it: steps + 1 trajectory rows, a row for each obstacle of
+// scenario.yaml at each of them, regular files inside `dir` only (tools/run_folder_input.hpp).
+// Fills e.trajectory and the obstacles; `texts`, when given, gets the two files' bytes as read.
+// Every reader of a run folder's episodes (render --from, merge, --resume) checks them here.
+struct EpisodeFileTexts {
+  std::string trajectory, obstacles;
+};
+void read_episode_files(const std::filesystem::path& dir, const Scenario& scenario,
+                        EpisodeResult& e, int line, EpisodeFileTexts* texts = nullptr);
+
 // One line of episodes.jsonl as read by for_each_episode_line.
 struct EpisodeLine {
   std::string text;       // as in the file, without the newline

@@ -15,6 +15,7 @@
 
 #include "agents/config_node.hpp"
 #include "agents/quadrotor.hpp"
+#include "tools/run_folder_input.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -46,21 +47,20 @@ struct LineLimit {
   }
 };
 
-// The file's lines, empty ones included (line i + 1 is element i). Refuses a file larger than
-// the limit allows before reading it, and stops at the first line too long or too many.
-std::vector<std::string> lines_of(const fs::path& file, const LineLimit& limit) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing (is this a quadplan run folder?)");
-  const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec) bad(file, 0, "cannot read: " + ec.message());
-  if (size > limit.bytes()) {
+// The file's lines, empty ones included (line i + 1 is element i), from the regular file
+// `relative` inside `dir` (tools/run_folder_input.hpp). Refuses a file larger than the limit allows
+// before reading it, and stops at the first line too long or too many.
+// With `raw`, the bytes read are appended there too.
+std::vector<std::string> lines_of(const fs::path& dir, const fs::path& relative,
+                                  const LineLimit& limit, std::string* raw = nullptr) {
+  InputFile in(dir, relative);
+  const fs::path& file = in.path();
+  if (in.size() > limit.bytes()) {
     bad(file, 0,
-        "too large: " + std::to_string(size) + " bytes; it should hold " + limit.expected +
+        "too large: " + std::to_string(in.size()) + " bytes; it should hold " + limit.expected +
             ", lines of at most " + std::to_string(limit.length) + " characters (at most " +
             std::to_string(limit.bytes()) + " bytes)");
   }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) bad(file, 0, std::string("cannot read: ") + std::strerror(errno));
   std::vector<std::string> lines;
   std::uintmax_t filled = 0;
   std::string line;
@@ -72,54 +72,37 @@ std::vector<std::string> lines_of(const fs::path& file, const LineLimit& limit) 
     lines.push_back(std::move(line));
     line.clear();
   };
-  std::streambuf* buffer = in.rdbuf();
   // The size was checked above, but the file may still grow while it is read.
   std::uintmax_t read = 0;
-  for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
-    if (++read > limit.bytes()) bad(file, 0, "too large: it grew while being read");
-    if (c == '\n') {
-      end_line();
-    } else if (line.size() >= limit.length) {
-      bad(file, static_cast<int>(lines.size()) + 1,
-          "line longer than " + std::to_string(limit.length) + " characters");
-    } else {
-      line.push_back(static_cast<char>(c));
+  char buffer[1 << 16];
+  while (const std::size_t got = in.read(buffer, sizeof buffer)) {
+    read += got;
+    if (read > limit.bytes()) bad(file, 0, "too large: it grew while being read");
+    if (raw != nullptr) raw->append(buffer, got);
+    for (std::size_t i = 0; i < got; ++i) {
+      const char c = buffer[i];
+      if (c == '\n') {
+        end_line();
+      } else if (line.size() >= limit.length) {
+        bad(file, static_cast<int>(lines.size()) + 1,
+            "line longer than " + std::to_string(limit.length) + " characters");
+      } else {
+        line.push_back(c);
+      }
     }
   }
-  if (in.bad()) bad(file, 0, std::string("cannot read: ") + std::strerror(errno));
   if (!line.empty()) end_line();
   return lines;
 }
 
-const nlohmann::json& field(const nlohmann::json& j, const char* key, const fs::path& file,
-                            int line) {
-  if (!j.contains(key)) bad(file, line, std::string(key) + ": missing");
-  return j[key];
-}
-
-Eigen::Vector3d vector_field(const nlohmann::json& j, const char* key, const fs::path& file,
-                             int line) {
-  const nlohmann::json& v = field(j, key, file, line);
-  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-      !v[2].is_number()) {
-    bad(file, line, std::string(key) + ": expected [x, y, z], got " + v.dump());
-  }
-  const Eigen::Vector3d x(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-  if (!x.allFinite()) bad(file, line, std::string(key) + ": expected finite numbers");
-  return x;
-}
-
-double number_field(const nlohmann::json& j, const char* key, const fs::path& file, int line) {
-  const nlohmann::json& v = field(j, key, file, line);
-  if (!v.is_number()) bad(file, line, std::string(key) + ": expected a number, got " + v.dump());
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) bad(file, line, std::string(key) + ": expected a finite number");
-  return x;
+Eigen::Vector3d vector_field(const JsonFields& f, const char* key) {
+  const std::vector<double> x = f.numbers(key, 3);
+  return {x[0], x[1], x[2]};
 }
 
 // The writer's 16 hex digits.
-std::uint64_t hash_field(const nlohmann::json& j, const char* key, const fs::path& file, int line) {
-  const nlohmann::json& v = field(j, key, file, line);
+std::uint64_t hash_field(const JsonFields& f, const char* key) {
+  const nlohmann::json& v = f.get(key);
   const std::string* text = v.is_string() ? v.get_ptr<const std::string*>() : nullptr;
   std::uint64_t x = 0;
   if (text != nullptr && text->size() == 16) {
@@ -127,36 +110,7 @@ std::uint64_t hash_field(const nlohmann::json& j, const char* key, const fs::pat
     const auto [stop, error] = std::from_chars(text->data(), end, x, 16);
     if (error == std::errc() && stop == end) return x;
   }
-  bad(file, line, std::string(key) + ": expected 16 hexadecimal digits, got " + v.dump());
-}
-
-// A whole number in [lo, hi]; `hi_is` says where the upper bound comes from.
-long long integer_field(const nlohmann::json& j, const char* key, const fs::path& file, int line,
-                        long long lo, long long hi, const std::string& hi_is) {
-  const nlohmann::json& v = field(j, key, file, line);
-  if (!v.is_number_integer()) {
-    bad(file, line, std::string(key) + ": expected a whole number, got " + v.dump());
-  }
-  const bool above =
-      v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(hi);
-  const long long x = above ? hi : v.get<long long>();
-  if (x < lo) {
-    bad(file, line, std::string(key) + ": must be >= " + std::to_string(lo) + ", got " + v.dump());
-  }
-  if (above || x > hi) {
-    bad(file, line,
-        std::string(key) + ": must be at most " + std::to_string(hi) + " (" + hi_is + "), got " +
-            v.dump());
-  }
-  return x;
-}
-
-std::uint64_t seed_field(const nlohmann::json& j, const fs::path& file, int line) {
-  const nlohmann::json& v = field(j, episode_key::kSeed, file, line);
-  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0)) {
-    bad(file, line, "seed: expected a whole number >= 0, got " + v.dump());
-  }
-  return v.get<std::uint64_t>();
+  f.bad(key, "expected 16 hexadecimal digits, got " + v.dump());
 }
 
 // One CSV file with an exact header; every row has that many fields. At most `rows` rows.
@@ -165,11 +119,12 @@ struct Csv {
   std::vector<std::vector<std::string>> rows;  // row i is on line lines_[i]
   std::vector<std::string> header;
 
-  Csv(const fs::path& f, const std::string& expected_header, std::uintmax_t max_rows,
-      const std::string& rows_are)
-      : file(f) {
+  Csv(const fs::path& dir, const fs::path& relative, const std::string& expected_header,
+      std::uintmax_t max_rows, const std::string& rows_are, std::string* raw)
+      : file(dir / relative) {
+    const fs::path& f = file;
     const std::vector<std::string> lines =
-        lines_of(f, {max_rows + 1, kMaxCsvLine, "a header and " + rows_are});
+        lines_of(dir, relative, {max_rows + 1, kMaxCsvLine, "a header and " + rows_are}, raw);
     if (lines.empty() || lines[0] != expected_header) {
       bad(f, 1, "header: expected '" + expected_header + "'");
     }
@@ -223,56 +178,51 @@ int action_index(const std::string& name) {
 EpisodeResult read_episode_line(const fs::path& jsonl, const Scenario& s, const nlohmann::json& j,
                                 int line) {
   namespace key = episode_key;
+  const JsonFields f(j, jsonl.string() + ":" + std::to_string(line));
   EpisodeResult e;
-  e.index = static_cast<int>(integer_field(
-      j, key::kIndex, jsonl, line, 0, s.episodes - 1,
-      std::string("episodes in ") + kScenarioFile + " is " + std::to_string(s.episodes)));
-  e.seed = seed_field(j, jsonl, line);
-  e.steps = static_cast<int>(integer_field(j, key::kSteps, jsonl, line, 0, s.task.max_steps,
-                                           std::string("task.max_steps in ") + kScenarioFile));
-  e.start = vector_field(j, key::kStart, jsonl, line);
-  e.goal = vector_field(j, key::kGoal, jsonl, line);
-  const nlohmann::json& outcome = field(j, key::kOutcome, jsonl, line);
+  e.index = static_cast<int>(
+      f.whole(key::kIndex, 0, s.episodes - 1,
+              std::string("episodes in ") + kScenarioFile + " is " + std::to_string(s.episodes)));
+  e.seed = f.unsigned_whole(key::kSeed);
+  e.steps = static_cast<int>(
+      f.whole(key::kSteps, 0, s.task.max_steps, std::string("task.max_steps in ") + kScenarioFile));
+  e.start = vector_field(f, key::kStart);
+  e.goal = vector_field(f, key::kGoal);
+  const nlohmann::json& outcome = f.get(key::kOutcome);
   e.outcome = Outcome::kRunning;
   for (Outcome o :
        {Outcome::kReached, Outcome::kCollision, Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
     if (outcome.is_string() && outcome.get<std::string>() == outcome_name(o)) e.outcome = o;
   }
-  if (e.outcome == Outcome::kRunning) bad(jsonl, line, "outcome: unknown " + outcome.dump());
-  e.episode_return = number_field(j, key::kReturn, jsonl, line);
-  e.path_length = number_field(j, key::kPathLength, jsonl, line);
-  e.min_clearance = number_field(j, key::kMinClearance, jsonl, line);
-  e.trajectory_hash = hash_field(j, key::kTrajectoryHash, jsonl, line);
-  const nlohmann::json& times = field(j, key::kDecisionTimes, jsonl, line);
-  if (!times.is_array() || times.size() != static_cast<std::size_t>(e.steps)) {
-    bad(jsonl, line,
-        std::string(key::kDecisionTimes) + ": expected " + std::to_string(e.steps) +
-            " numbers (one per step)");
-  }
-  for (const nlohmann::json& t : times) {
-    if (!t.is_number() || !std::isfinite(t.get<double>()) || t.get<double>() < 0) {
-      bad(jsonl, line,
-          std::string(key::kDecisionTimes) + ": expected numbers >= 0, got " + t.dump());
-    }
-    e.decision_times_s.push_back(t.get<double>());
-  }
+  if (e.outcome == Outcome::kRunning) f.bad(key::kOutcome, "unknown " + outcome.dump());
+  e.episode_return = f.number(key::kReturn);
+  e.path_length = f.number(key::kPathLength);
+  e.min_clearance = f.number(key::kMinClearance);
+  e.trajectory_hash = hash_field(f, key::kTrajectoryHash);
+  // One per step.
+  e.decision_times_s = f.numbers(key::kDecisionTimes, static_cast<std::size_t>(e.steps), 0.0);
   return e;
 }
 
-EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohmann::json& j,
-                           int line) {
+}  // namespace
+
+void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e, int line,
+                        EpisodeFileTexts* texts) {
   const fs::path jsonl = dir / kEpisodesFile;
   const std::string where = jsonl.filename().string() + ":" + std::to_string(line);
-  EpisodeResult e = read_episode_line(jsonl, s, j, line);
+  e.trajectory.clear();
+  e.obstacle_centers.clear();
+  e.obstacle_radii.clear();
 
   // steps <= task.max_steps, so the row counts (and the files' sizes) are bounded.
   const std::uintmax_t decisions = static_cast<std::uintmax_t>(e.steps) + 1;
-  const Csv t(dir / trajectory_file(e.index), kTrajectoryHeader, decisions,
-              std::to_string(decisions) + " rows (steps + 1 in " + where + ")");
+  const Csv t(dir, trajectory_file(e.index), kTrajectoryHeader, decisions,
+              std::to_string(decisions) + " rows (steps + 1 in " + where + ")",
+              texts ? &texts->trajectory : nullptr);
   if (t.rows.size() != decisions) {
     bad(t.file, 0,
-        "expected " + std::to_string(decisions) + " rows (steps + 1 in " + jsonl.string() +
-            "), got " + std::to_string(t.rows.size()));
+        "expected " + std::to_string(decisions) + " rows (steps + 1 in " + jsonl.string() + ":" +
+            std::to_string(line) + "), got " + std::to_string(t.rows.size()));
   }
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     TrajectoryRow row;
@@ -301,7 +251,8 @@ EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohman
   const std::string rows_are = std::to_string(expected) + " rows (a row for each of the " +
                                std::to_string(n) + " obstacles of scenario.yaml at each of the " +
                                std::to_string(decisions) + " decisions)";
-  const Csv o(dir / obstacles_file(e.index), kObstaclesHeader, expected, rows_are);
+  const Csv o(dir, obstacles_file(e.index), kObstaclesHeader, expected, rows_are,
+              texts ? &texts->obstacles : nullptr);
   if (o.rows.size() != expected) {
     bad(o.file, 0, "expected " + rows_are + ", got " + std::to_string(o.rows.size()));
   }
@@ -319,6 +270,14 @@ EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohman
       e.obstacle_radii.push_back(radius);
     }
   }
+}
+
+namespace {
+
+EpisodeResult read_episode(const fs::path& dir, const Scenario& s, const nlohmann::json& j,
+                           int line) {
+  EpisodeResult e = read_episode_line(dir / kEpisodesFile, s, j, line);
+  read_episode_files(dir, s, e, line);
   return e;
 }
 
@@ -330,12 +289,11 @@ Scenario load_run_scenario(const fs::path& dir) {
     throw InputError(dir.string() + ": --from: no such folder (a quadplan run --out folder)");
   }
   const fs::path file = dir / kScenarioFile;
-  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing (is this a quadplan run folder?)");
-  const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec) bad(file, 0, "cannot read: " + ec.message());
-  if (size > kMaxScenarioBytes) {
+  // A regular file inside the folder (no link, no FIFO), of a bounded size; read by its path.
+  const InputFile in(dir, kScenarioFile);
+  if (in.size() > kMaxScenarioBytes) {
     bad(file, 0,
-        "too large: " + std::to_string(size) + " bytes (a run's scenario.yaml is at most " +
+        "too large: " + std::to_string(in.size()) + " bytes (a run's scenario.yaml is at most " +
             std::to_string(kMaxScenarioBytes) + ")");
   }
   return load_scenario(file.string());
@@ -346,7 +304,7 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
   const Scenario scenario = load_run_scenario(dir);
   const fs::path jsonl = dir / kEpisodesFile;
   const std::vector<std::string> lines = lines_of(
-      jsonl,
+      dir, kEpisodesFile,
       {static_cast<std::uintmax_t>(scenario.episodes), max_json_line(scenario),
        std::to_string(scenario.episodes) + " lines, one per episode (episodes in scenario.yaml)"});
   std::vector<nlohmann::json> listed;
@@ -393,8 +351,18 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
 void for_each_episode_line(const fs::path& jsonl, const Scenario& scenario,
                            const std::function<void(const EpisodeLine&)>& visit,
                            bool drop_cut_line) {
-  std::ifstream in(jsonl, std::ios::binary);
-  if (!in) bad(jsonl, 0, "missing (is this a quadplan run folder?)");
+  // A regular file (a FIFO would block the reader), read in blocks.
+  InputFile in(jsonl.parent_path(), jsonl.filename());
+  std::vector<char> block(1 << 16);
+  std::size_t at = 0, filled = 0;
+  const auto next_char = [&]() -> int {
+    if (at == filled) {
+      filled = in.read(block.data(), block.size());
+      at = 0;
+      if (filled == 0) return -1;
+    }
+    return static_cast<unsigned char>(block[at++]);
+  };
   const std::size_t limit = max_json_line(scenario);
   EpisodeLine entry;
   std::string text;
@@ -403,8 +371,7 @@ void for_each_episode_line(const fs::path& jsonl, const Scenario& scenario,
   for (int line = 1;; ++line) {
     text.clear();
     bool ended = false;
-    std::streambuf* buffer = in.rdbuf();
-    for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
+    for (int c = next_char(); c >= 0; c = next_char()) {
       if (c == '\n') {
         ended = true;
         break;

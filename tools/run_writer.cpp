@@ -10,6 +10,7 @@
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/run_folder.hpp"
+#include "tools/run_folder_input.hpp"
 #include "tools/run_record.hpp"
 
 namespace quadplan {
@@ -28,12 +29,10 @@ nlohmann::json resume_state(const RunWriterOptions& options) {
           {"trajectories", kept_trajectories_name(options.trajectories)}};
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": missing (is this a quadplan run folder?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+// A file of the run's own, read back as input (tools/run_folder_input.hpp).
+std::string read_text(const fs::path& dir, const char* name) {
+  constexpr std::uintmax_t kMaxText = 16u << 20;  // bytes: scenario.yaml's limit
+  return read_input_file(dir, name, kMaxText, std::string("what quadplan writes as ") + name);
 }
 
 // The first line where two texts differ, for "--resume: ... differs" messages.
@@ -159,10 +158,9 @@ void RunWriter::start() {
 
 void RunWriter::resume() {
   const std::string where = display_path(folder_) + ": --resume: ";
-  const nlohmann::json was =
-      nlohmann::json::parse(read_text(folder_ / kResumeFile), nullptr, false);
+  const nlohmann::json was = nlohmann::json::parse(read_text(folder_, kResumeFile), nullptr, false);
   const nlohmann::json now = resume_state(options_);
-  if (!was.is_object() || was.value("format", "") != "quadplan-run") {
+  if (!was.is_object() || !was.contains("format") || was["format"] != "quadplan-run") {
     throw InputError(where + kResumeFile + " is not quadplan's; remove the folder to start over");
   }
   for (const char* key : {"quadplan_version", "git_revision", "shard", "trajectories"}) {
@@ -177,7 +175,7 @@ void RunWriter::resume() {
     }
   }
   const std::string planned = resolved_yaml(with_resolved_planners(scenario_));
-  const std::string written = read_text(folder_ / kScenarioFile);
+  const std::string written = read_text(folder_, kScenarioFile);
   if (planned != written) {
     const Scenario old = load_scenario((folder_ / kScenarioFile).string());
     const bool planner = to_json(resolved_planner_section(old.planner)) !=
@@ -197,6 +195,17 @@ void RunWriter::resume() {
           throw InputError(jsonl.string() + ":" + std::to_string(line.line) + ": index: expected " +
                            std::to_string(next_) + ", got " + std::to_string(line.episode.index) +
                            "; this folder cannot be resumed");
+        }
+        // The kept part is checked as render --from and merge check it: a truncated or missing
+        // trajectory file is refused, never covered by a fresh marker.
+        if (keeps_trajectory(options_.trajectories, line.episode)) {
+          EpisodeResult episode = line.episode;
+          try {
+            read_episode_files(folder_, scenario_, episode, line.line);
+          } catch (const InputError& e) {
+            throw InputError(std::string(e.what()) + "; " + display_path(folder_) +
+                             " cannot be resumed (remove it to start over)");
+          }
         }
         summary_.add(line.episode);
         ++next_;
@@ -269,12 +278,7 @@ Summary read_run_summary(const fs::path& dir, const Scenario& scenario) {
   SummaryBuilder builder;
   for_each_episode_line(dir / kEpisodesFile, scenario,
                         [&](const EpisodeLine& line) { builder.add(line.episode); });
-  const nlohmann::json summary =
-      nlohmann::json::parse(read_text(dir / kSummaryFile), nullptr, false);
-  const double wall =
-      summary.is_object() && summary.value("wall_time_s", nlohmann::json()).is_number()
-          ? summary["wall_time_s"].get<double>()
-          : 0.0;
+  const double wall = read_summary_file(dir).wall_time_s;
   return builder.summary(wall);
 }
 
