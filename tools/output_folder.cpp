@@ -12,10 +12,12 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <vector>
 
 #include "agents/config_node.hpp"
+#include "agents/message_text.hpp"
 #include "tools/outputs.hpp"
 #include "tools/runner.hpp"
 #include "tools/signal_cleanup.hpp"
@@ -28,6 +30,8 @@ namespace {
 // killed process left) from a user's folder that happens to carry the name.
 constexpr const char* kOwnerFile = ".quadplan-owner";
 constexpr const char* kMarkerFormat = "quadplan-output";
+// The next marker while it is written: renamed over the old one, so a full disk keeps the old.
+constexpr const char* kNextMarker = ".quadplan-output.new";
 
 bool is_within(const fs::path& inner, const fs::path& outer) {
   const auto mismatch = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
@@ -46,7 +50,7 @@ Listing listing_of(const fs::path& dir) {
   for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
        ++it) {
     const std::string name = it->path().lexically_relative(dir).string();
-    if (name != kOutputMarker) names.push_back(name);
+    if (name != kOutputMarker && name != kNextMarker) names.push_back(name);
   }
   std::sort(names.begin(), names.end());
   Listing listing;
@@ -106,8 +110,19 @@ std::vector<fs::path> missing_parents(const fs::path& dir) {
   return missing;
 }
 
+// Written beside and renamed over the old one: a full disk leaves the old claim's file as it was
+// (a resumable folder that lost it could never be resumed).
 void write_owner(const fs::path& staging) {
-  write_file(staging / kOwnerFile, std::to_string(::getpid()) + "\n");
+  const fs::path next = staging / (std::string(kOwnerFile) + ".new");
+  std::error_code ec;
+  fs::remove(next, ec);  // a killed claim's
+  write_file(next, std::to_string(::getpid()) + "\n");
+  if (::rename(next.c_str(), (staging / kOwnerFile).c_str()) != 0) {
+    const int error = errno;
+    fs::remove(next, ec);
+    throw std::runtime_error((staging / kOwnerFile).string() +
+                             ": cannot write: " + std::strerror(error));
+  }
 }
 
 }  // namespace
@@ -128,6 +143,14 @@ fs::path normalized_output_path(const fs::path& given) {
 }
 
 void check_output_place(const fs::path& given) {
+  // A line break in a path would end a line of every text format that names it (logs, scripts,
+  // messages); names are refused for the same reason (agents/scenario.cpp's label check).
+  for (const char c : given.native()) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw InputError("--out " + printable(given.native()) +
+                       ": holds a control character; give a path without one");
+    }
+  }
   const fs::path dir = normalized_output_path(given);
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(dir, ec);
@@ -173,6 +196,7 @@ OutputFolder::OutputFolder(const fs::path& given, bool force, bool resume)
   const fs::path parent = dir_.parent_path();
   created_parents_ = missing_parents(dir_);
   std::error_code ec;
+  for (const fs::path& p : created_parents_) remove_on_signal_if_empty(p);
   fs::create_directories(parent, ec);
   if (ec) {
     remove_created_parents();
@@ -191,7 +215,7 @@ OutputFolder::OutputFolder(const fs::path& given, bool force, bool resume)
       release();
       throw std::runtime_error(display_path(staging_) + ": cannot lock: " + errno_text(error));
     }
-    write_owner(staging_);
+    claim_or_release();
     return;
   }
   const int error = errno;
@@ -218,25 +242,36 @@ OutputFolder::OutputFolder(const fs::path& given, bool force, bool resume)
                      kOwnerFile + "); move it away");
   }
   // Left by a quadplan that was stopped or killed: ours to continue, or to empty and reuse.
-  if (resume) {
+  const bool has_start = fs::exists(fs::symlink_status(staging_ / kResumeFile, ec));
+  if (resume && has_start) {
     lock_fd_ = fd;
     resumed_ = true;
     keep_ = true;  // a refused or failed resume loses nothing of what is there
-    fs::remove(staging_ / kOwnerFile, ec);
     write_owner(staging_);
     return;
   }
-  if (fs::exists(fs::symlink_status(staging_ / kResumeFile, ec))) {
+  if (has_start) {
     ::close(fd);
     throw InputError(display_path(staging_) +
                      ": holds the episodes of an interrupted run: continue it with the same "
                      "command and --resume, or remove " +
                      display_path(staging_) + " to start over");
   }
+  // No run's start in it (a command killed before writing one, --resume or not): emptied and
+  // claimed afresh, lock and .quadplan-owner included, as a new command claims it.
   lock_fd_ = fd;
   remove_on_signal(staging_);
   for (const auto& entry : fs::directory_iterator(staging_)) fs::remove_all(entry.path());
-  write_owner(staging_);
+  claim_or_release();
+}
+
+void OutputFolder::claim_or_release() {
+  try {
+    write_owner(staging_);
+  } catch (...) {
+    release();  // all or nothing: no empty claim left to block the next command
+    throw;
+  }
 }
 
 OutputFolder::~OutputFolder() {
@@ -255,6 +290,7 @@ void OutputFolder::release() {
 }
 
 void OutputFolder::remove_created_parents() {
+  for (const fs::path& p : created_parents_) forget_on_signal_if_empty(p);
   std::error_code ec;
   for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) {
     if (!fs::remove(*it, ec)) break;  // not empty (someone else's now), or gone
@@ -265,14 +301,62 @@ void OutputFolder::remove_created_parents() {
 namespace {
 void write_marker(const fs::path& dir) {
   const Listing listing = listing_of(dir);
-  write_file(dir / kOutputMarker, nlohmann::json{{"format", kMarkerFormat},
-                                                 {"version", 1},
-                                                 {"entries", listing.entries},
-                                                 {"listing", hash_hex(listing.hash)}}
-                                          .dump() +
-                                      "\n");
+  const fs::path next = dir / kNextMarker;
+  std::error_code ec;
+  fs::remove(next, ec);  // a killed command's
+  write_file(next, nlohmann::json{{"format", kMarkerFormat},
+                                  {"version", 1},
+                                  {"entries", listing.entries},
+                                  {"listing", hash_hex(listing.hash)}}
+                           .dump() +
+                       "\n");
+  if (::rename(next.c_str(), (dir / kOutputMarker).c_str()) != 0) {
+    const int error = errno;
+    fs::remove(next, ec);
+    throw std::runtime_error((dir / kOutputMarker).string() +
+                             ": cannot write: " + errno_text(error));
+  }
+}
+
+// Every entry under `dir` (relative), the marker excepted.
+std::vector<fs::path> entries_of(const fs::path& dir) {
+  std::vector<fs::path> entries;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
+    entries.push_back(it->path().lexically_relative(dir));
+  }
+  return entries;
 }
 }  // namespace
+
+FolderAdditions::FolderAdditions(const fs::path& dir) : dir_(dir) {
+  check_written_by_quadplan(dir_);
+  for (const fs::path& entry : entries_of(dir_)) before_.insert(entry.string());
+}
+
+FolderAdditions::~FolderAdditions() {
+  if (committed_) return;
+  try {
+    // What appeared since the start is this command's (the folder was exactly quadplan's then):
+    // removed, outermost first, which also frees the space a full disk needs for the marker.
+    for (const fs::path& entry : entries_of(dir_)) {
+      const std::string name = entry.string();
+      if (before_.count(name) || name == kOutputMarker || name == kNextMarker) continue;
+      if (!before_.count(entry.parent_path().string()) && !entry.parent_path().empty()) continue;
+      std::error_code ec;
+      fs::remove_all(dir_ / entry, ec);
+    }
+    // Files the command rewrote or removed (a redrawn stills/) keep the folder quadplan's.
+    write_marker(dir_);
+  } catch (const std::exception&) {
+    // Nothing more to do: an error is on its way out already.
+  }
+}
+
+void FolderAdditions::commit() {
+  write_marker(dir_);
+  committed_ = true;
+}
 
 bool written_by_quadplan(const fs::path& dir) {
   try {
@@ -284,7 +368,6 @@ bool written_by_quadplan(const fs::path& dir) {
 }
 
 void update_output_marker(const fs::path& dir) {
-  fs::remove(dir / kOutputMarker);  // write_file makes only new files
   write_marker(dir);
 }
 
@@ -323,6 +406,7 @@ void OutputFolder::commit() {
                              ": cannot move the results into place: " + errno_text(errno));
   }
   committed_ = true;
+  for (const fs::path& p : created_parents_) forget_on_signal_if_empty(p);
   created_parents_.clear();
   forget_on_signal(staging_);
   ::close(lock_fd_);

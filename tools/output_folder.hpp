@@ -2,10 +2,12 @@
 // did not write. A command claims the sibling DIR.partial (an atomic mkdir, held with flock for
 // as long as the process lives, so a second writer is refused), writes into it, marks it as
 // quadplan's (a .quadplan-output file listing what it holds) and moves it onto DIR. An error or
-// a signal removes the claim; a claim left by a killed process is taken over by the next one.
+// a signal removes the claim (and the parents of DIR the command created, when empty); a claim
+// left by a killed process is taken over by the next one.
 #pragma once
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,6 +39,25 @@ void check_output_target(const std::filesystem::path& dir, bool force);
 bool written_by_quadplan(const std::filesystem::path& dir);
 void update_output_marker(const std::filesystem::path& dir);
 
+// Files a command adds in place to a folder quadplan wrote (plot into a bench folder), recorded as
+// quadplan's whatever happens: commit() lists them in the folder's marker; without it (an error,
+// a full disk) what appeared since construction is removed and the marker rewritten for what
+// is left, so --force still replaces the folder. Throws InputError (exit 2) unless the folder
+// is exactly as quadplan wrote it.
+class FolderAdditions {
+ public:
+  explicit FolderAdditions(const std::filesystem::path& dir);
+  ~FolderAdditions();
+  FolderAdditions(const FolderAdditions&) = delete;
+  FolderAdditions& operator=(const FolderAdditions&) = delete;
+  void commit();
+
+ private:
+  std::filesystem::path dir_;
+  std::set<std::string> before_;  // the entries (relative) at construction
+  bool committed_ = false;
+};
+
 class OutputFolder {
  public:
   // Checks `given` (check_output_target) and claims its temporary sibling. Throws InputError for
@@ -62,6 +83,7 @@ class OutputFolder {
   void commit();
 
  private:
+  void claim_or_release();        // writes the owner file; on failure gives the claim up
   void release();                 // gives the claim up, removing what it holds
   void remove_created_parents();  // the parents of path() this object created, where empty
 

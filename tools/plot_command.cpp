@@ -95,9 +95,11 @@ int plot_bench(const fs::path& dir) {
                      ": quadplan plot adds its files only to a bench folder exactly as quadplan "
                      "wrote it (its .quadplan-output lists something else)");
   }
+  // Recorded as quadplan's even when a full disk stops it half-way: bench --force replaces it.
+  FolderAdditions added(dir);
   BenchReportTimes times;
   const std::vector<std::string> written = write_bench_report(dir, true, &times);
-  update_output_marker(dir);
+  added.commit();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   std::cout << "wrote";

@@ -18,7 +18,8 @@ namespace {
 struct Registry {
   std::mutex mutex;
   std::vector<fs::path> paths;
-  std::atomic<int> stoppers{0};  // StopOnSignal objects alive
+  std::vector<fs::path> if_empty;  // folders removed only when empty, last registered first
+  std::atomic<int> stoppers{0};    // StopOnSignal objects alive
   std::atomic<bool> stop{false};
   std::atomic<int> stop_signal{0};
 };
@@ -67,6 +68,8 @@ void wait_and_clean() {
       }
       std::fprintf(stderr, "\nquadplan: %s: removed %s\n", ::strsignal(sig), path.c_str());
     }
+    const auto& folders = registry().if_empty;
+    for (auto it = folders.rbegin(); it != folders.rend(); ++it) ::rmdir(it->c_str());
   }
   // End as the signal would have: default action, delivered to this thread.
   ::signal(sig, SIG_DFL);
@@ -108,6 +111,18 @@ int StopOnSignal::signal() const {
 void remove_on_signal(const fs::path& path) {
   std::lock_guard<std::mutex> lock(registry().mutex);
   registry().paths.push_back(path);
+}
+
+void remove_on_signal_if_empty(const fs::path& path) {
+  std::lock_guard<std::mutex> lock(registry().mutex);
+  registry().if_empty.push_back(path);
+}
+
+void forget_on_signal_if_empty(const fs::path& path) {
+  std::lock_guard<std::mutex> lock(registry().mutex);
+  auto& folders = registry().if_empty;
+  const auto it = std::find(folders.begin(), folders.end(), path);
+  if (it != folders.end()) folders.erase(it);
 }
 
 void forget_on_signal(const fs::path& path) {

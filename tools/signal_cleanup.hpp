@@ -15,6 +15,11 @@ void install_signal_cleanup();
 // While registered, `path` (a file or a folder, with all it holds) is removed on those signals.
 void remove_on_signal(const std::filesystem::path& path);
 void forget_on_signal(const std::filesystem::path& path);
+// While registered, the folder `path` is removed on those signals if it is empty by then (after
+// the paths above): the parents a command created for its output, and nothing put in them since.
+// Removed innermost first (the reverse of registration).
+void remove_on_signal_if_empty(const std::filesystem::path& path);
+void forget_on_signal_if_empty(const std::filesystem::path& path);
 
 // While one exists, those signals remove nothing and do not end the process: they set the
 // flag, so a command stops handing out work, finishes what is in flight and keeps its temporary

@@ -249,6 +249,29 @@ TEST_F(OutputFolderTest, BenchInterruptedIsKeptAndRenderLeavesNothing) {
   }
 }
 
+// A stop signal removes the parents a command created for --out (only those, only when empty),
+// as an error does.
+TEST_F(OutputFolderTest, AStopSignalRemovesTheParentsTheCommandCreated) {
+  fs::create_directories(sandbox_ / "kept");
+  const fs::path partial = sandbox_ / "kept" / "new" / "deeper" / "v.partial";
+  const Background render =
+      start(sandbox_,
+            "render " + kTiny + " --quiet --video mp4 --frames physics --out kept/new/deeper/v");
+  ASSERT_TRUE(wait_for([&] {
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(partial, ec); !ec && it != fs::directory_iterator();
+         it.increment(ec)) {
+      if (it->path().filename().string().find(".mp4.tmp") != std::string::npos) return true;
+    }
+    return false;
+  }));
+  run_command("kill -INT " + std::to_string(render.pid));
+  ASSERT_TRUE(wait_gone(render.pid));
+  EXPECT_FALSE(fs::exists(sandbox_ / "kept" / "new")) << quadplan::testing::text_of(render.log);
+  EXPECT_TRUE(fs::is_directory(sandbox_ / "kept"));  // there before: not the command's
+  expect_sentinels();
+}
+
 TEST_F(OutputFolderTest, AClaimLeftByAKilledRunIsTakenOverAndAStrangerIsNot) {
   const Background killed = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
   ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "run.partial" / ".quadplan-owner"); }));
@@ -336,6 +359,57 @@ TEST_F(SmallFileSystem, AReadOnlyDiskIsExitOneNamingThePath) {
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("Read-only file system"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(mount_)) << r.out;
+}
+
+// Fills the file system at `mount` but `spare` bytes, with the file `mount`/filler.
+void fill(const fs::path& mount, std::size_t spare) {
+  const fs::path filler = mount / "filler";
+  {
+    std::FILE* f = std::fopen(filler.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    const std::string block(4096, 'x');
+    while (std::fwrite(block.data(), 1, block.size(), f) == block.size() && std::fflush(f) == 0) {
+    }
+    std::fclose(f);
+  }
+  const auto size = fs::file_size(filler);
+  fs::resize_file(filler, size > spare ? size - spare : 0);
+}
+
+// The claim is all or nothing: a full disk while .quadplan-owner is written leaves no DIR.partial
+// to block the next command.
+TEST_F(SmallFileSystem, AFullDiskWhileClaimingLeavesNoClaim) {
+  fill(mount_, 0);
+  const std::string run = "run " + kTiny + " --quiet --out " + (mount_ / "run").string();
+  CommandResult r = in_sandbox(run);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(mount_ / "run.partial")) << r.out;
+  r = in_sandbox(run + " --resume");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_FALSE(fs::exists(mount_ / "run.partial")) << r.out;
+  fs::remove(mount_ / "filler");
+  r = in_sandbox(run);
+  EXPECT_EQ(r.status, 0) << r.out;
+}
+
+// plot stopped by a full disk half-way leaves the bench folder quadplan's: bench --force then
+// replaces it.
+TEST_F(SmallFileSystem, PlotOnAFullDiskLeavesTheBenchFolderForBenchForce) {
+  ASSERT_EQ(::mount("tmpfs", mount_.c_str(), "tmpfs", MS_REMOUNT, "size=8m"), 0);
+  const std::string bench = "bench " + std::string(QUADPLAN_SOURCE_DIR) +
+                            "/tests/data/tiny-bench.yaml --quiet --trajectories none --out " +
+                            (mount_ / "b").string();
+  CommandResult r = in_sandbox(bench);
+  ASSERT_EQ(r.status, 0) << r.out;
+  fill(mount_, 16 << 10);
+  r = in_sandbox("plot " + (mount_ / "b").string());
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find((mount_ / "b").string()), std::string::npos) << r.out;
+  fs::remove(mount_ / "filler");
+  EXPECT_TRUE(quadplan::written_by_quadplan(mount_ / "b"));
+  r = in_sandbox(bench + " --force");
+  EXPECT_EQ(r.status, 0) << r.out;
 }
 
 }  // namespace

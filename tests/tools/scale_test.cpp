@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -198,6 +199,48 @@ TEST_F(ScaleTest, ARunKilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
     expect_same_run(dir_ / "whole", dir_ / out);
   }
   EXPECT_GT(kill_point, 0);
+}
+
+// A run killed before it wrote its start (.quadplan-owner and trajectories/ but no .quadplan-run)
+// is claimed afresh by --resume: claim file and lock included, so a second kill leaves a folder
+// that still resumes, and a second writer meanwhile is told who writes it.
+TEST_F(ScaleTest, AResumeClaimsAndLocksTheFolderLikeAFreshRun) {
+  const std::string run = "run " + kDefault + " --quiet --episodes 40 --out ";
+  ASSERT_EQ(in_dir(run + "whole").status, 0);
+  const fs::path partial = dir_ / "e.partial";
+  const auto wait_until = [&](const std::function<bool()>& done) {
+    for (int i = 0; i < 6000 && !done(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return done();
+  };
+  int pid = start(run + "e");
+  ASSERT_TRUE(wait_until([&] { return fs::exists(partial / ".quadplan-owner"); }));
+  run_command("kill -KILL " + std::to_string(pid));
+  wait_gone(pid);
+  // What a kill 0.08 s after the start leaves, whatever moment the kill above hit.
+  for (const auto& entry : fs::directory_iterator(partial)) {
+    const std::string name = entry.path().filename().string();
+    if (name != ".quadplan-owner" && name != "trajectories") fs::remove_all(entry.path());
+  }
+  fs::create_directories(partial / "trajectories");
+
+  pid = start(run + "e --resume");
+  ASSERT_TRUE(wait_until([&] { return written("e") >= 3; }));
+  EXPECT_TRUE(fs::exists(partial / ".quadplan-owner"));
+  const auto second = in_dir(run + "e --resume");
+  EXPECT_EQ(second.status, 1) << second.out;
+  EXPECT_NE(second.out.find("e is being written by PID " + std::to_string(pid)), std::string::npos)
+      << second.out;
+  run_command("kill -KILL " + std::to_string(pid));
+  wait_gone(pid);
+  ASSERT_TRUE(fs::exists(partial / kResumeFile)) << "finished before the kill";
+  const int kept = written("e");
+
+  const auto resumed = in_dir(run + "e --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  EXPECT_GE(kept, 3);
+  expect_same_run(dir_ / "whole", dir_ / "e");
 }
 
 TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
