@@ -1,9 +1,16 @@
 #include "tools/results_db.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <stdio.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -23,6 +30,18 @@ namespace {
 
 // ---- SQLite ---------------------------------------------------------------------------------
 
+// How long a command waits for another writer's transaction (ms) before it gives up.
+constexpr int kBusyMs = 60000;
+
+[[noreturn]] void fail(sqlite3* db, const fs::path& file, const std::string& message) {
+  const int code = sqlite3_errcode(db);
+  if (code == SQLITE_BUSY || code == SQLITE_LOCKED) {
+    throw InputError(file.string() + ": locked by another writer for " +
+                     std::to_string(kBusyMs / 1000) + " s; nothing was added (try again)");
+  }
+  throw std::runtime_error(file.string() + ": " + message);
+}
+
 class Db {
  public:
   Db(const fs::path& file, int flags) : file_(file) {
@@ -32,7 +51,7 @@ class Db {
       db_ = nullptr;
       throw std::runtime_error(file.string() + ": cannot open: " + message);
     }
-    sqlite3_busy_timeout(db_, 5000);  // ms: another writer's transaction
+    sqlite3_busy_timeout(db_, kBusyMs);
   }
   ~Db() { sqlite3_close(db_); }
   Db(const Db&) = delete;
@@ -43,7 +62,7 @@ class Db {
     if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
       const std::string message = error ? error : sqlite3_errmsg(db_);
       sqlite3_free(error);
-      throw std::runtime_error(file_.string() + ": " + message);
+      fail(db_, file_, message);
     }
   }
   sqlite3* get() { return db_; }
@@ -58,7 +77,7 @@ class Statement {
  public:
   Statement(Db& db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &s_, nullptr) != SQLITE_OK) {
-      throw std::runtime_error(db.file().string() + ": " + sqlite3_errmsg(db.get()));
+      fail(db.get(), db.file(), sqlite3_errmsg(db.get()));
     }
   }
   ~Statement() { sqlite3_finalize(s_); }
@@ -85,9 +104,7 @@ class Statement {
   bool step() {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) {
-      throw std::runtime_error(db_.file().string() + ": " + sqlite3_errmsg(db_.get()));
-    }
+    if (rc != SQLITE_DONE) fail(db_.get(), db_.file(), sqlite3_errmsg(db_.get()));
     return false;
   }
   void reset() {
@@ -291,44 +308,82 @@ CLI::App* add_export_command(CLI::App& app, ExportArgs& args) {
   return e;
 }
 
+namespace {
+
+// Appends to the existing database `file` under SQLite's lock (BEGIN IMMEDIATE, waiting up to
+// kBusyMs for another writer): concurrent commands each add theirs.
+void append_db(const fs::path& file, const std::string& given, const std::vector<BenchData>& inputs,
+               int& added, int& skipped) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(file, ec))) {
+    throw InputError(given + ": not a regular file (a database file is created or appended to)");
+  }
+  Db db(file, SQLITE_OPEN_READWRITE);
+  check_existing(db);
+  write_db(db, inputs, added, skipped);
+}
+
+// Builds a new database in a file of this process's own beside `file` (mkstemps: a name no one
+// else has, so nothing of anyone else's is ever removed) and moves it into place only while the
+// name is free (RENAME_NOREPLACE, or link(2), never replace): whole or not at all. False when
+// another command created `file` meanwhile: nothing is left behind, and the caller appends.
+bool create_db(const fs::path& file, const std::vector<BenchData>& inputs, int& added,
+               int& skipped) {
+  std::string pattern =
+      (file.parent_path() / ("." + file.filename().string() + ".XXXXXX.partial")).string();
+  const int fd = ::mkstemps(pattern.data(), static_cast<int>(std::strlen(".partial")));
+  if (fd < 0) {
+    throw std::runtime_error(pattern + ": cannot create: " + std::strerror(errno));
+  }
+  // mkstemps makes it 0600; a database gets the usual mode, as a plain create would.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0666 & ~mask);
+  ::close(fd);
+  const fs::path temp = pattern;
+  RemovedOnSignal cleanup(temp), journal(temp.string() + "-journal");
+  std::error_code ec;
+  try {
+    {
+      Db db(temp, SQLITE_OPEN_READWRITE);
+      write_db(db, inputs, added, skipped);
+    }
+    int moved = ::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, file.c_str(), RENAME_NOREPLACE);
+    if (moved != 0 && (errno == EINVAL || errno == ENOSYS)) {
+      moved = ::link(temp.c_str(), file.c_str());  // a file system without the flag
+    }
+    const int error = errno;
+    fs::remove(temp, ec);
+    if (moved != 0 && error == EEXIST) {
+      added = skipped = 0;
+      return false;
+    }
+    if (moved != 0) {
+      throw std::runtime_error(file.string() + ": cannot create: " + std::strerror(error));
+    }
+  } catch (...) {
+    fs::remove(temp, ec);
+    throw;
+  }
+  return true;
+}
+
+}  // namespace
+
 int command_db(const DbArgs& args) {
   std::vector<BenchData> inputs;
   for (const std::string& dir : args.dirs) inputs.push_back(read_results_folder(dir));
   const fs::path file = fs::absolute(args.out).lexically_normal();
   std::error_code ec;
   int added = 0, skipped = 0;
-  const fs::file_status status = fs::symlink_status(file, ec);
-  if (fs::exists(status)) {
-    if (!fs::is_regular_file(status)) {
-      throw InputError(args.out +
-                       ": not a regular file (a database file is created or appended to)");
-    }
-    Db db(file, SQLITE_OPEN_READWRITE);
-    check_existing(db);
-    write_db(db, inputs, added, skipped);
+  if (fs::exists(fs::symlink_status(file, ec))) {
+    append_db(file, args.out, inputs, added, skipped);
   } else {
     if (!fs::is_directory(file.parent_path(), ec)) {
       throw InputError(args.out + ": its folder does not exist");
     }
-    // A new database is built beside it and renamed: whole or not at all.
-    std::string hidden = ".";
-    hidden += file.filename().string();
-    const fs::path temp = file.parent_path() / (hidden + ".partial");
-    fs::remove(temp, ec);
-    RemovedOnSignal cleanup(temp);
-    try {
-      {
-        Db db(temp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-        write_db(db, inputs, added, skipped);
-      }
-      if (fs::exists(fs::symlink_status(file, ec))) {
-        throw std::runtime_error(args.out + ": was created by someone else meanwhile");
-      }
-      fs::rename(temp, file);
-    } catch (...) {
-      fs::remove(temp, ec);
-      throw;
-    }
+    // Created by another command while this one built its own: added to that one.
+    if (!create_db(file, inputs, added, skipped)) append_db(file, args.out, inputs, added, skipped);
   }
   std::cout << "added " << added << " experiment" << (added == 1 ? "" : "s") << " to "
             << display_path(file);

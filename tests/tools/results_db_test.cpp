@@ -112,15 +112,44 @@ TEST_F(ResultsDb, RefusesWhatIsNotOmplsDatabaseAndBadFolders) {
   r = quadplan("db --out " + (dir_ / "new.db").string() + " " + a.string());
   EXPECT_EQ(r.status, 2) << r.out;
   // The run folder's reader: the first field it misses, on its line.
-  EXPECT_NE(r.out.find("hover/episodes.jsonl:1: seed: missing"),
-            std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("hover/episodes.jsonl:1: seed: missing"), std::string::npos) << r.out;
   r = quadplan("export --ompl-log " + a.string() + " --out " + (dir_ / "log").string());
   EXPECT_EQ(r.status, 2) << r.out;
   for (const auto& entry : fs::directory_iterator(dir_)) {
     const std::string name = entry.path().filename().string();
     EXPECT_TRUE(name == "a" || name == "empty" || name == "notes.db" || name == "other.db")
         << name << " was written";
+  }
+}
+
+// Two commands creating the same new database at once: both added, neither lost (SQLite's lock
+// for the one that finds the file made). A .partial beside it that is not quadplan's survives.
+TEST_F(ResultsDb, TwoCommandsCreatingOneDatabaseBothAddTheirExperiment) {
+  const std::string run = "run " + data("tiny.yaml") + " --quiet --out ";
+  ASSERT_EQ(quadplan(run + (dir_ / "r1").string()).status, 0);
+  ASSERT_EQ(quadplan(run + (dir_ / "r2").string() + " --seed 8").status, 0);
+  write(".new.db.partial", "the user's\n");
+  for (int round = 0; round < 6; ++round) {
+    SCOPED_TRACE(round);
+    const fs::path db = dir_ / ("new-" + std::to_string(round) + ".db");
+    // Started together (one shell, both in the background), each one's status on its own line.
+    const std::string q = std::string(QUADPLAN_BINARY) + " db --out " + db.string() + " ";
+    const auto r =
+        run_command("cd '" + dir_.string() + "' && { " + q + "r1 > one.log 2>&1 & a=$!; " + q +
+                    "r2 > two.log 2>&1 & b=$!; wait $a; echo $?; wait $b; echo $?; }");
+    EXPECT_EQ(r.out, "0\n0\n") << text_of(dir_ / "one.log") << text_of(dir_ / "two.log");
+    EXPECT_NE(text_of(dir_ / "one.log").find("added 1 experiment"), std::string::npos);
+    EXPECT_NE(text_of(dir_ / "two.log").find("added 1 experiment"), std::string::npos);
+    EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM experiments"), "2");
+    EXPECT_EQ(sql(db, "SELECT COUNT(DISTINCT seed) FROM experiments"), "2");
+  }
+  EXPECT_EQ(text_of(dir_ / ".new.db.partial"), "the user's\n");
+  const auto r = quadplan("db --out " + (dir_ / "new.db").string() + " " + (dir_ / "r1").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(text_of(dir_ / ".new.db.partial"), "the user's\n");
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == ".new.db.partial" || name.find(".partial") == std::string::npos) << name;
   }
 }
 
