@@ -16,7 +16,9 @@ quadplan_fuzzer(run_folder quadplan_app)
 # model-file harness, since libtorch's headers do not build with clang 14 (see the root
 # CMakeLists.txt).
 quadplan_fuzzer(checkpoint quadplan_app quadplan_learning_files)
-set(fuzzers fuzz_scenario fuzz_run_folder fuzz_checkpoint)
+# bench.json and a run's summary.json as db, export and plot read them.
+quadplan_fuzzer(results quadplan_app)
+set(fuzzers fuzz_scenario fuzz_run_folder fuzz_checkpoint fuzz_results)
 # What tools/fuzz builds: the harnesses and the libraries under them; not the quadplan binary or
 # the learning module, which fuzzing does not need.
 add_custom_target(quadplan_fuzzers DEPENDS ${fuzzers})

@@ -14,6 +14,7 @@
 #include "planners/learning/checkpoint_file.hpp"
 #include "planners/registry.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
+#include "tools/ompl_format.hpp"
 #include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
 #include "tools/run_folder.hpp"
@@ -87,6 +88,38 @@ inline Outcome run_checkpoint_input(std::string_view input, const ScratchDir& sc
   try {
     // Bounds as a long run would have them: 1e9 steps, at most one episode per step.
     learning::read_checkpoint_counters(file, 1000000000LL, 1000000000LL);
+  } catch (const InputError&) {
+    return Outcome::input_error;
+  }
+  return Outcome::accepted;
+}
+
+// `results` harness: a bench folder (bench.json, and one planner's run folder `a/`) or a run
+// folder (summary.json beside its scenario.yaml and episodes.jsonl), read as `quadplan db`,
+// `export` and `plot` read them (tools/ompl_format.hpp, tools/bench_report.hpp), then written as
+// OMPL's log. The text read must come out as data: a log line holds no control character, so no
+// field can start a line of its own.
+inline const std::vector<std::string> kResultsFiles = {
+    "bench.json",    "a/scenario.yaml", "a/episodes.jsonl", "a/summary.json",
+    "scenario.yaml", "episodes.jsonl",  "summary.json"};
+
+inline Outcome run_results_input(std::string_view input, const ScratchDir& scratch) {
+  const std::vector<Section> sections = split_sections(input, kResultsFiles);
+  const std::filesystem::path& dir = scratch.reset();
+  for (std::size_t i = 1; i < sections.size(); ++i) {
+    std::filesystem::create_directories((dir / sections[i].name).parent_path());
+    scratch.write(sections[i].name, sections[i].text);
+  }
+  try {
+    const BenchData bench = read_results_folder(dir);
+    for (const BenchPointData& point : bench.points) {
+      for (const char c : ompl_log(bench, point)) {
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\n') {
+          throw std::logic_error("a control character in the OMPL log");
+        }
+      }
+    }
+    if (is_bench_folder(dir)) read_bench(dir);  // what plot draws
   } catch (const InputError&) {
     return Outcome::input_error;
   }

@@ -94,6 +94,12 @@ TEST(FuzzRegression, CheckpointCorpus) {
   EXPECT_GT(r.accepted, 0);
 }
 
+TEST(FuzzRegression, ResultsCorpus) {
+  const Replay r = replay(kSource / "tests/fuzz/corpus/results", run_results_input);
+  EXPECT_GT(r.files, 0);
+  EXPECT_GT(r.accepted, 0);
+}
+
 // Findings whose bugs are fixed: they must stay fixed.
 TEST(FuzzRegression, ScenarioFindings) {
   replay(kSource / "tests/data/fuzz/scenario", run_scenario_input);
@@ -105,6 +111,10 @@ TEST(FuzzRegression, RunFolderFindings) {
 
 TEST(FuzzRegression, CheckpointFindings) {
   replay(kSource / "tests/data/fuzz/checkpoint", run_checkpoint_input);
+}
+
+TEST(FuzzRegression, ResultsFindings) {
+  replay(kSource / "tests/data/fuzz/results", run_results_input);
 }
 
 }  // namespace
