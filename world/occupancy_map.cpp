@@ -185,11 +185,32 @@ struct OccupancyMap::Impl {
     return false;
   }
 
-  // Writes voxel k into the tree and, once it is built, into the distance field.
+  // Writes voxel k into the tree and, once it is built, into the distance field. A freed voxel
+  // stays in the tree as a free leaf (rays read free and unknown alike) until prune() drops it.
   void set(const Key& k, bool occupied) {
     tree.setNodeValue(k, occupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog(),
                       true);  // lazy: inner nodes are never read, every query goes to the leaves
+    if (!occupied) ++free_leaves;
     if (field_built) set_field(k, occupied);
+  }
+  // Free leaves written since the tree was last built (an upper bound on those it holds).
+  std::size_t free_leaves = 0;
+
+  // Rebuilds the tree from the spheres' voxels once its free leaves outnumber them: it would
+  // otherwise keep every voxel a sphere ever swept (17 moving spheres at 1 cm: ~120 MB more a
+  // decision). OctoMap's deleteNode cannot drop them one by one: it deletes an emptied inner
+  // node with its child array still allocated (an assertion, or a leak under NDEBUG). The rays
+  // are the same (free leaves read as unknown), and each rebuild writes at most as many voxels
+  // as were freed since the last one.
+  void prune() {
+    std::size_t occupied = 0;
+    for (const auto& keys : sphere_keys) occupied += keys.size();
+    if (free_leaves <= occupied) return;
+    tree.clear();
+    for (const auto& keys : sphere_keys) {
+      for (const Key& k : keys) tree.setNodeValue(k, tree.getClampingThresMaxLog(), true);
+    }
+    free_leaves = 0;
   }
   void set_field(const Key& k, bool occupied) {
     const Eigen::Vector3i v = box_voxel(k);
@@ -261,6 +282,7 @@ void OccupancyMap::update(const std::vector<Obstacle>& obstacles) {
     changed += m.move(i, m.scratch);
     m.set_columns(i);
   }
+  m.prune();
   if (changed > 0) distances_fresh_ = false;
 }
 
@@ -342,6 +364,10 @@ std::size_t OccupancyMap::occupied_voxels() const {
   for (const auto& keys : impl_->sphere_keys) all.insert(all.end(), keys.begin(), keys.end());
   std::sort(all.begin(), all.end(), key_less);
   return std::unique(all.begin(), all.end()) - all.begin();
+}
+
+std::size_t OccupancyMap::tree_nodes() const {
+  return impl_->tree.size();
 }
 
 std::vector<Eigen::Vector3d> sphere_directions(int count) {

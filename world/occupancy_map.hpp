@@ -57,6 +57,8 @@ class OccupancyMap {
                   double max_range) const;
 
   std::size_t occupied_voxels() const;
+  // The OcTree's nodes, inner ones included: those of the occupied voxels alone (no free ones).
+  std::size_t tree_nodes() const;
   double resolution() const { return config_.resolution; }
   // The distance cap in voxel edges as DynamicEDT3D rounds it: int(max_distance / resolution + 1).
   static int cap_voxels(const OccupancyMapConfig& config);

@@ -246,6 +246,41 @@ TEST(OccupancyMap, RayHitsSphereAtAnalyticRange) {
   EXPECT_DOUBLE_EQ(map.cast_ray(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), 1.5), 1.5);
 }
 
+// A moved sphere's freed voxels do not pile up in the tree: after every move it holds at most
+// four times the nodes of a tree built afresh for the same spheres (it used to keep a free leaf
+// for every voxel a sphere ever swept, growing at every decision), and it casts the same rays as
+// that tree, to the bit, including once a sphere covers no voxel centre at all.
+TEST(OccupancyMap, MovedSpheresLeaveNoVoxelsBehind) {
+  std::vector<Obstacle> obstacles = {sphere({-4, 0, 0}, 0.9), sphere({2, 3, -1}, 0.6),
+                                     sphere({0.1, 0.1, 0.1}, 0.05)};
+  OccupancyMap map(small_box());
+  map.reset(obstacles);
+  const std::vector<Eigen::Vector3d> directions = sphere_directions(64);
+  std::size_t most = 0;
+  for (int k = 0; k < 60; ++k) {
+    // Rows across the box, 18 m and 14 m of new voxels in all.
+    obstacles[0].center = Eigen::Vector3d(-4 + 0.3 * (k % 25), -3 + 2.0 * (k / 25), 0);
+    obstacles[1].center = Eigen::Vector3d(2 - 1.5 * (k / 25), 3 - 0.23 * (k % 25), -1);
+    obstacles[2].center.z() = 0.1 + 0.07 * (k % 20);  // one voxel or none: at times no centre
+    map.update(obstacles);
+    OccupancyMap rebuilt(small_box());
+    rebuilt.reset(obstacles);
+    ASSERT_EQ(map.occupied_voxels(), rebuilt.occupied_voxels()) << k;
+    EXPECT_LE(map.tree_nodes(), 4 * rebuilt.tree_nodes()) << k;
+    most = std::max(most, map.tree_nodes());
+    for (const Eigen::Vector3d& origin :
+         {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(-4, -4, -4), Eigen::Vector3d(1.5, -2, 3)}) {
+      for (const Eigen::Vector3d& d : directions) {
+        ASSERT_EQ(map.cast_ray(origin, d, 10.0), rebuilt.cast_ray(origin, d, 10.0))
+            << k << " " << origin.transpose() << " " << d.transpose();
+      }
+    }
+  }
+  OccupancyMap start(small_box());
+  start.reset({sphere({-4, 0, 0}, 0.9), sphere({2, 3, -1}, 0.6), sphere({0.1, 0.1, 0.1}, 0.05)});
+  EXPECT_LT(most, 4 * start.tree_nodes());
+}
+
 TEST(SphereDirections, UnitAndSpread) {
   const auto d = sphere_directions(26);
   ASSERT_EQ(d.size(), 26u);
