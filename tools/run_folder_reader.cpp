@@ -96,8 +96,14 @@ std::vector<std::string> lines_of(const fs::path& dir, const fs::path& relative,
 }
 
 Eigen::Vector3d vector_field(const JsonFields& f, const char* key) {
-  const std::vector<double> x = f.numbers(key, 3);
-  return {x[0], x[1], x[2]};
+  const nlohmann::json& v = f.get(key);
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+      !v[2].is_number()) {
+    f.bad(key, "expected [x, y, z], got " + v.dump());
+  }
+  const Eigen::Vector3d x(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  if (!x.allFinite()) f.bad(key, "expected finite numbers, got " + v.dump());
+  return x;
 }
 
 // The writer's 16 hex digits.
