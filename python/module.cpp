@@ -5,6 +5,8 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -137,7 +139,8 @@ std::unique_ptr<Planner> planner_of_text(const std::string& text) {
 }
 
 std::vector<std::string> run_overrides(std::vector<std::string> overrides,
-                                       std::optional<int> episodes, std::optional<long long> seed) {
+                                       std::optional<int> episodes,
+                                       std::optional<std::uint64_t> seed) {
   if (episodes) overrides.push_back("episodes=" + std::to_string(*episodes));
   if (seed) overrides.push_back("seed=" + std::to_string(*seed));
   return overrides;
@@ -152,32 +155,36 @@ nlohmann::json trajectory_json(const EpisodeResult& e) {
   return rows;
 }
 
-// The runner's episodes, timed as `quadplan run` times them, with the GIL released.
-std::pair<std::vector<EpisodeResult>, Summary> run_scenario(const Scenario& scenario, int threads) {
+// The runner's episodes, timed as `quadplan run` times them, with the GIL released. Each is
+// handed to `each` as it finishes and dropped: only what the caller keeps stays in memory (an
+// episode's obstacle rows are (steps + 1) x spheres).
+Summary run_scenario(const Scenario& scenario, int threads,
+                     const std::function<void(const EpisodeResult&)>& each = {}) {
   py::gil_scoped_release release;
   RunOptions options;
   options.threads = threads;
+  SummaryBuilder summary;
   const auto begin = std::chrono::steady_clock::now();
-  std::vector<EpisodeResult> episodes = run_episodes(scenario, options);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  Summary summary = summarize(episodes, wall);
-  return {std::move(episodes), summary};
+  stream_episodes(scenario, options, [&](EpisodeResult&& e) {
+    summary.add(e);
+    if (each) each(e);
+  });
+  return summary.summary(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
 }
 
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
-                     std::optional<int> episodes, std::optional<long long> seed, int threads,
+                     std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
                      bool trajectories) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
   const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
   make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
-  const auto [results, summary] = run_scenario(scenario, threads);
-  nlohmann::json json = summary_json(scenario, summary, threads);
   nlohmann::json lines = nlohmann::json::array();
-  for (const EpisodeResult& e : results) {
+  const Summary summary = run_scenario(scenario, threads, [&](const EpisodeResult& e) {
     lines.push_back(episode_json(e));
     if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
-  }
+  });
+  nlohmann::json json = summary_json(scenario, summary, threads);
   json["episode_results"] = std::move(lines);
   return json_text(json);
 }
@@ -192,7 +199,7 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
     Scenario scenario = point;
     scenario.planner = section;
     scenario.compare.clear();
-    const auto [results, summary] = run_scenario(scenario, threads);
+    const Summary summary = run_scenario(scenario, threads);
     nlohmann::json entry = {{"label", planner_label(section)},
                             {"kind", planner_kind(scenario)},
                             {"parameters", to_json(resolved_planner_section(section))}};

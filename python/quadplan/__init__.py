@@ -10,6 +10,9 @@ command line prints: "FILE:LINE: key.path: what is wrong".
 """
 
 import json
+import math
+import numbers
+import operator
 import os
 
 import numpy as np
@@ -125,6 +128,62 @@ def _override_list(overrides):
     raise TypeError("overrides: a dict of key.path -> value, or a list of 'key.path=value'")
 
 
+_SEED_END = 2 ** 64  # seeds are 0 .. 2**64 - 1, as in a scenario's `seed`
+
+
+def _whole(value, name, end, limits):
+    """`value` as an int in [0, end): an integer (Python's, numpy's, a 0-d array) or a float that
+    is a whole number. Anything else is refused with a message naming `name` (and the value),
+    never truncated: InputError (a ValueError) for a number, TypeError for anything else."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value.item()
+    try:
+        n = operator.index(value)
+    except TypeError:
+        if not isinstance(value, numbers.Real):
+            raise TypeError(f"{name} = {value!r}: expected an integer in {limits}, "
+                            f"got {type(value).__name__}") from None
+        f = float(value)
+        if not (math.isfinite(f) and f.is_integer()):
+            raise InputError(f"{name} = {value!r}: must be a whole number in {limits}") from None
+        n = int(f)
+    if not 0 <= n < end:
+        raise InputError(f"{name} = {n}: must be in {limits}")
+    return n
+
+
+def _action(value, name="action"):
+    return _whole(value, name, ACTION_COUNT, f"[0, {ACTION_COUNT})")
+
+
+def _seed(value, name="seed"):
+    return _whole(value, name, _SEED_END, "[0, 2**64 - 1]")
+
+
+def _action_array(actions, num_envs):
+    """The actions as int64, each checked as Env.step checks its action, naming actions[i]."""
+    a = np.asarray(actions)
+    if a.ndim != 1:
+        raise InputError(f"actions: expected a 1-d array of {num_envs} actions, got shape "
+                         f"{a.shape}")
+    if a.shape[0] != num_envs:
+        raise InputError(f"actions: expected {num_envs}, got {a.shape[0]}")
+    if a.dtype.kind in "iu":
+        bad = np.flatnonzero((a < 0) | (a >= ACTION_COUNT))
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(f"actions[{i}] = {a[i]}: must be in [0, {ACTION_COUNT})")
+        return a.astype(np.int64)
+    return np.array([_action(x, f"actions[{i}]") for i, x in enumerate(a.tolist())], np.int64)
+
+
+def _open(core, what):
+    """The C++ object of an env, or a clear error once it is closed."""
+    if core is None:
+        raise RuntimeError(f"{what} after close()")
+    return core
+
+
 def _check_options(options):
     if options:
         raise ValueError(f"reset(options=...): quadplan takes no options, got {sorted(options)}")
@@ -168,26 +227,29 @@ class Env(_EnvBase):
 
     @property
     def name(self):
-        return self._core.name
+        return _open(self._core, "name").name
 
     @property
     def episode_seed(self):
-        return self._core.episode_seed
+        return _open(self._core, "episode_seed").episode_seed
 
     def reset(self, *, seed=None, options=None):
+        core = _open(self._core, "reset()")
+        seed = None if seed is None else _seed(seed)
         if gymnasium is not None:
             super().reset(seed=seed)
         _check_options(options)
-        return self._core.reset(None if seed is None else int(seed))
+        return core.reset(seed)
 
     def step(self, action):
-        return self._core.step(int(action))
+        return _open(self._core, "step()").step(_action(action))
 
     def render(self):
         """The scene as `quadplan render` draws the episode's last decision: (H, W, 3) uint8."""
+        core = _open(self._core, "render()")
         if self.render_mode is None:
             return None
-        return self._core.render(*self.render_size)
+        return core.render(*self.render_size)
 
     def close(self):
         self._core = None
@@ -226,18 +288,21 @@ class VectorEnv(_VectorBase):
         self._outcomes = np.array(OUTCOMES)
 
     def reset(self, *, seed=None, options=None):
+        core = _open(self._core, "reset()")
         _check_options(options)
         if seed is None:
             seeds = []
         elif isinstance(seed, (list, tuple, np.ndarray)):
-            seeds = [int(s) for s in seed]
+            seeds = [_seed(s, f"seed[{i}]") for i, s in enumerate(seed)]
         else:
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-        self._core.reset(seeds)
-        return self._core.obs(False), self._info(None)
+            # Env i starts at seed + i, past 2**64 - 1 wrapping round to 0 as the seeds do.
+            first = _seed(seed)
+            seeds = [(first + i) % _SEED_END for i in range(self.num_envs)]
+        core.reset(seeds)
+        return core.obs(False), self._info(None)
 
     def step(self, actions):
-        self._core.step(np.asarray(actions))
+        _open(self._core, "step()").step(_action_array(actions, self.num_envs))
         terminated, truncated = self._core.terminated(), self._core.truncated()
         done = terminated | truncated
         info = self._info(done)
@@ -281,19 +346,19 @@ class Planner:
         return planner
 
     def decide(self, env):
-        return self._core.decide(getattr(env, "unwrapped", env)._core)
+        return self._core.decide(_open(getattr(env, "unwrapped", env)._core, "decide(env)"))
 
     def reset(self, seed):
         """Resets it with this seed instead of the episode's (mcts draws its rollouts from it)."""
-        self._core.reset(int(seed))
+        self._core.reset(_seed(seed))
 
 
 def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, trajectories=False):
     """Runs the scenario's episodes with its planner, as `quadplan run` does, and returns
     summary.json's fields as a dict, with "episode_results": episodes.jsonl's lines (each with its
     "trajectory", an array of TRAJECTORY_COLUMNS, when `trajectories`). Writes nothing."""
-    text = _core.run(os.fspath(scenario_path), _override_list(overrides), episodes, seed,
-                     int(threads), bool(trajectories))
+    text = _core.run(os.fspath(scenario_path), _override_list(overrides), episodes,
+                     None if seed is None else _seed(seed), int(threads), bool(trajectories))
     summary = json.loads(text)
     if trajectories:
         for episode in summary["episode_results"]:

@@ -87,7 +87,7 @@ class EnvApiTest(unittest.TestCase):
         self.assertEqual((terminated, truncated, info["outcome"]), (False, True, "time_limit"))
         with self.assertRaisesRegex(quadplan.InputError, r"after the episode ended \(time_limit"):
             env.step(0)
-        with self.assertRaisesRegex(quadplan.InputError, r"action 7: must be in \[0, 7\)"):
+        with self.assertRaisesRegex(quadplan.InputError, r"action = 7: must be in \[0, 7\)"):
             env.reset()
             env.step(7)
 
@@ -113,6 +113,55 @@ class EnvApiTest(unittest.TestCase):
         self.assertIsNone(env.render())
         with self.assertRaises(ValueError):
             quadplan.Env(support.data("tiny.yaml"), render_mode="human")
+
+
+class EnvArgumentsTest(unittest.TestCase):
+    """Arguments are checked, never truncated or wrapped (issue 23, item 17)."""
+
+    def test_fractional_actions_are_refused(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset(seed=1)
+        for bad in (1.9, -0.5, 6.99, float("nan"), np.float32(2.5)):
+            with self.subTest(action=bad):
+                with self.assertRaisesRegex(ValueError, r"^action = .*: must be a whole number"):
+                    env.step(bad)
+        self.assertEqual(env._core.episode_seed, 1)
+        _, _, _, _, info = env.step(2.0)  # a whole number is that action
+        self.assertEqual(info["step"], 1)
+
+    def test_out_of_range_and_wrong_types(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset(seed=1)
+        for bad in (2 ** 31, -1, 7, 2 ** 64):
+            with self.subTest(action=bad):
+                with self.assertRaisesRegex(quadplan.InputError,
+                                            rf"^action = {bad}: must be in \[0, 7\)"):
+                    env.step(bad)
+        with self.assertRaisesRegex(TypeError, r"^action = 'a': expected an integer"):
+            env.step("a")
+        for good in (np.int64(3), np.uint8(3), np.array(3), 3):
+            self.assertEqual(env.step(good)[4]["step"] > 0, True)
+
+    def test_seeds_are_unsigned_64_bit(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        for bad in (-1, 2 ** 64, 1.5):
+            with self.subTest(seed=bad):
+                with self.assertRaisesRegex(ValueError, r"^seed = .*(\[0, 2\*\*64 - 1\])"):
+                    env.reset(seed=bad)
+        with self.assertRaisesRegex(TypeError, r"^seed = 'x': expected an integer"):
+            env.reset(seed="x")
+        self.assertEqual(env.reset(seed=2 ** 64 - 1)[1]["seed"], 2 ** 64 - 1)
+        self.assertEqual(env.reset(seed=np.uint64(5))[1]["seed"], 5)
+
+    def test_calls_after_close_say_so(self):
+        env = quadplan.Env(support.data("tiny.yaml"))
+        env.reset(seed=1)
+        env.close()
+        with self.assertRaisesRegex(RuntimeError, r"^step\(\) after close\(\)"):
+            env.step(0)
+        with self.assertRaisesRegex(RuntimeError, r"^reset\(\) after close\(\)"):
+            env.reset()
+        self.assertIn("closed", repr(env))
 
 
 class RunnerEpisodesTest(unittest.TestCase):

@@ -100,6 +100,32 @@ class VectorEnvTest(unittest.TestCase):
             results.append(np.array(rows))
         np.testing.assert_array_equal(results[0], results[1])
 
+    def test_bad_actions_name_the_index_and_value(self):
+        venv = quadplan.VectorEnv(support.data("tiny.yaml"), num_envs=3)
+        venv.reset(seed=1)
+        with self.assertRaisesRegex(quadplan.InputError, r"^actions\[2\] = nan: must be a whole"):
+            venv.step(np.array([0.0, 1.0, np.nan]))
+        with self.assertRaisesRegex(quadplan.InputError, r"^actions\[1\] = 1\.5: must be a whole"):
+            venv.step([0, 1.5, 0])
+        with self.assertRaisesRegex(quadplan.InputError, r"^actions\[0\] = 18446744073709551615"):
+            venv.step(np.array([2 ** 64 - 1, 0, 0], np.uint64))
+        with self.assertRaisesRegex(quadplan.InputError, r"^actions\[1\] = 2147483648"):
+            venv.step([0, 2 ** 31, 0])
+        _, _, _, _, info = venv.step(np.array([1, 2, 3], np.int64))
+        self.assertEqual(list(info["outcome"]), ["running"] * 3)
+
+    def test_seeds_as_env_takes_them(self):
+        venv = quadplan.VectorEnv(support.data("tiny.yaml"), num_envs=3)
+        _, info = venv.reset(seed=2 ** 64 - 1)  # env i at seed + i, wrapping past 2**64 - 1
+        self.assertEqual(list(info["seed"]), [2 ** 64 - 1, 0, 1])
+        for bad in (-1, 2 ** 64, [0, -1, 2]):
+            with self.subTest(seed=bad):
+                with self.assertRaisesRegex(quadplan.InputError, r"^seed(\[1\])? = -?\d+: must be"):
+                    venv.reset(seed=bad)
+        venv.close()
+        with self.assertRaisesRegex(RuntimeError, r"^step\(\) after close\(\)"):
+            venv.step([0, 0, 0])
+
     def test_seedless_envs_share_out_the_scenario_episodes(self):
         run = quadplan.run(SCENARIO, episodes=6)
         venv = quadplan.VectorEnv(SCENARIO, num_envs=3, threads=2)
