@@ -10,6 +10,7 @@
 #include "agents/message_text.hpp"
 #include "tools/plot.hpp"
 #include "tools/run_folder.hpp"
+#include "tools/run_folder_input.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -32,46 +33,30 @@ const nlohmann::json& field(const nlohmann::json& object, const char* key, const
   return value;
 }
 
-double number(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+// bench.json's fields, checked by the reader of every file quadplan reads back
+// (tools/run_folder_input.hpp); `where` names the enclosing object.
+JsonFields fields_of(const nlohmann::json& o, const fs::path& file, const std::string& where) {
+  return JsonFields(o, file.string(), where.empty() ? "" : where + ".");
+}
+
+double number(const nlohmann::json& o, const char* key, const fs::path& file, int /*line*/,
               const std::string& where = "") {
-  const double v =
-      field(o, key, file, line, &nlohmann::json::is_number, "a number", where).get<double>();
-  if (!std::isfinite(v)) bad(file, line, (where.empty() ? "" : where + ".") + key + ": not finite");
-  return v;
+  return fields_of(o, file, where).number(key);
 }
 
-int whole(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+int whole(const nlohmann::json& o, const char* key, const fs::path& file, int /*line*/,
           const std::string& where = "") {
-  const auto& v =
-      field(o, key, file, line, &nlohmann::json::is_number_integer, "a whole number", where);
-  const long long n = v.get<long long>();
-  if (n < 0 || n > (1 << 30)) {
-    bad(file, line,
-        (where.empty() ? "" : where + ".") + key + ": out of range, got " + std::to_string(n));
-  }
-  return static_cast<int>(n);
+  return static_cast<int>(fields_of(o, file, where).whole(key, 0, 1 << 30));
 }
 
-// Text from the file reaches gnuplot, HTML and SQL as data; a control character or a byte of
-// invalid UTF-8 in it is no text quadplan writes, so the file is refused.
-std::string checked_text(std::string value, const std::string& name, const fs::path& file,
-                         int line) {
-  for (const char c : value) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      bad(file, line, name + ": holds a control character: '" + printable(value) + "'");
-    }
-  }
-  if (invalid_utf8_at(value) != std::string::npos) {
-    bad(file, line, name + ": not UTF-8: '" + printable(value) + "'");
-  }
-  return value;
-}
-
-std::string text(const nlohmann::json& o, const char* key, const fs::path& file, int line,
+std::string text(const nlohmann::json& o, const char* key, const fs::path& file, int /*line*/,
                  const std::string& where = "") {
-  return checked_text(
-      field(o, key, file, line, &nlohmann::json::is_string, "a string", where).get<std::string>(),
-      where.empty() ? key : where + "." + key, file, line);
+  return fields_of(o, file, where).text(key);
+}
+
+std::string checked_text(std::string value, const std::string& name, const fs::path& file,
+                         int /*line*/) {
+  return quadplan::checked_text(std::move(value), file.string(), name);
 }
 
 // The run record (revision, machine, date, command), shown to people and written into OMPL's
@@ -267,9 +252,7 @@ BenchData read_bench(const fs::path& given) {
   bench.scenario = text(json, "scenario", file, 0);
   bench.scenario_file = optional_text(json, "scenario_file", file, "");
   // Seeds are unsigned 64-bit; kept in SQLite's signed integer by the results database.
-  bench.seed = static_cast<long long>(
-      field(json, "seed", file, 0, &nlohmann::json::is_number_unsigned, "a whole number >= 0")
-          .get<std::uint64_t>());
+  bench.seed = static_cast<long long>(fields_of(json, file, "").unsigned_whole("seed"));
   bench.episodes = whole(json, "episodes", file, 0);
   bench.record = checked_record(json, file);
   if (json.contains("sweep")) bench.sweep_key = text(json["sweep"], "key", file, 0, "sweep");

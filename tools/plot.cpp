@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/mman.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -142,6 +143,15 @@ void plot_file(const fs::path& file, const std::string& script, int width, int h
   if (!ok) {
     fs::remove(temp, ignored);
     if (!closed) fail(file, "cannot write " + temp.string() + ": " + std::strerror(errno));
+    if (!drawn && detail.empty()) {
+      // gnuplot says nothing when its own writes fail; a full disk is the usual reason.
+      struct statvfs disk {};
+      const bool full =
+          ::statvfs(file.parent_path().empty() ? "." : file.parent_path().c_str(), &disk) == 0 &&
+          disk.f_bavail == 0;
+      fail(file, "gnuplot wrote no image to " + temp.string() +
+                     (full ? std::string(": ") + std::strerror(ENOSPC) : std::string()));
+    }
     fail(file, detail.empty() ? "exit status " + std::to_string(WEXITSTATUS(status)) : detail);
   }
   fs::rename(temp, file);

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "agents/config_node.hpp"
+#include "agents/message_text.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
@@ -138,10 +139,23 @@ const nlohmann::json& JsonFields::get(const char* key) const {
   return *it;
 }
 
+std::string checked_text(std::string value, const std::string& where, const std::string& name) {
+  for (const char c : value) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw InputError(where + ": " + name + ": holds a control character: '" + printable(value) +
+                       "'");
+    }
+  }
+  if (invalid_utf8_at(value) != std::string::npos) {
+    throw InputError(where + ": " + name + ": not UTF-8: '" + printable(value) + "'");
+  }
+  return value;
+}
+
 std::string JsonFields::text(const char* key) const {
   const nlohmann::json& v = get(key);
   if (!v.is_string()) bad(key, "expected a string, got " + v.dump());
-  return v.get<std::string>();
+  return checked_text(v.get<std::string>(), where_, prefix_ + key);
 }
 
 std::string JsonFields::text_or(const char* key, const std::string& absent) const {

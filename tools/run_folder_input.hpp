@@ -47,8 +47,13 @@ class InputFile {
 std::string read_input_file(const std::filesystem::path& dir, const std::filesystem::path& relative,
                             std::uintmax_t max_bytes, const std::string& holds);
 
-// The fields of one JSON object read back, each checked before use. `where` names the file (and
-// line) in messages, `prefix` the enclosing object ("shard.").
+// `value`, unless it holds a control character or a byte of invalid UTF-8: text read back
+// reaches gnuplot, HTML, OMPL's logs and SQL as data, and no text quadplan writes holds one.
+// Throws InputError "WHERE: NAME: holds a control character: '...'".
+std::string checked_text(std::string value, const std::string& where, const std::string& name);
+
+// The fields of one JSON object read back, each checked before use (strings by checked_text).
+// `where` names the file (and line) in messages, `prefix` the enclosing object ("shard.").
 class JsonFields {
  public:
   static constexpr double kInf = std::numeric_limits<double>::infinity();

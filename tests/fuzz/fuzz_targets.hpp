@@ -18,6 +18,7 @@
 #include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
 #include "tools/run_folder.hpp"
+#include "tools/run_folder_input.hpp"
 
 namespace quadplan::fuzz {
 
@@ -111,6 +112,10 @@ inline Outcome run_results_input(std::string_view input, const ScratchDir& scrat
     scratch.write(sections[i].name, sections[i].text);
   }
   try {
+    for (std::size_t i = 1; i < sections.size(); ++i) {
+      // What merge and --resume read of a run's summary.
+      if (sections[i].name == "summary.json") read_summary_json(sections[i].text, "summary.json");
+    }
     const BenchData bench = read_results_folder(dir);
     for (const BenchPointData& point : bench.points) {
       for (const char c : ompl_log(bench, point)) {

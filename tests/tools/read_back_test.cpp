@@ -129,6 +129,11 @@ TEST_F(ReadBack, MergeAnswersATamperedSummaryWithExitTwoNamingTheField) {
        "summary.json: record.git_revision: expected a string"},
       {[](nlohmann::json& j) { j["scenario_file"] = 7; },
        "summary.json: scenario_file: expected a string, got 7"},
+      // Text read back reaches OMPL's logs and SQL as data: a line break cannot be in it.
+      {[](nlohmann::json& j) { j["planner"] = "hover\nsystem"; },
+       "summary.json: planner: holds a control character: 'hover\\x0asystem'"},
+      {[](nlohmann::json& j) { j["record"]["git_revision"] = "abc\x7f"; },
+       "summary.json: record.git_revision: holds a control character"},
       {[](nlohmann::json& j) { j["wall_time_s"] = -1; }, "summary.json: wall_time_s: expected"},
       {[](nlohmann::json& j) { j.erase("episodes"); }, "summary.json: episodes: missing"},
   };
