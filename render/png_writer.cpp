@@ -2,8 +2,11 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "render/temp_path.hpp"
@@ -19,9 +22,17 @@ struct PngWriter {
   ~PngWriter() { png_destroy_write_struct(&png, &info); }
 };
 
-bool write_rows(std::FILE* file, const Image& image) {
+// libpng's message for a failure, instead of its default print to stderr; the longjmp follows.
+void keep_error(png_structp png, png_const_charp message) {
+  *static_cast<std::string*>(png_get_error_ptr(png)) = message;
+  png_longjmp(png, 1);
+}
+
+void ignore_warning(png_structp, png_const_charp) {}
+
+bool write_rows(std::FILE* file, const Image& image, std::string& error) {
   PngWriter w;
-  w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, keep_error, ignore_warning);
   if (w.png == nullptr) return false;
   w.info = png_create_info_struct(w.png);
   if (w.info == nullptr) return false;
@@ -42,12 +53,25 @@ bool write_rows(std::FILE* file, const Image& image) {
 void write_png(const fs::path& path, const Image& image) {
   const fs::path temp = hidden_sibling(path, ".tmp");
   std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (file == nullptr) throw std::runtime_error("cannot write " + temp.string());
-  const bool ok = write_rows(file, image);
+  if (file == nullptr) {
+    throw std::runtime_error("cannot write PNG " + path.string() + ": " + std::strerror(errno) +
+                             " (creating " + temp.string() + ")");
+  }
+  std::string error;
+  errno = 0;
+  const bool ok = write_rows(file, image, error);
+  // The reason a write failed (libpng says only "Write Error"), before fclose can change it.
+  int reason = ok ? 0 : errno;
+  errno = 0;
+  if (std::fflush(file) != 0 && reason == 0) reason = errno;
   const bool closed = std::fclose(file) == 0;
+  if (!closed && reason == 0) reason = errno;
   if (!ok || !closed) {
-    fs::remove(temp);
-    throw std::runtime_error("cannot write PNG " + path.string());
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    std::string why = reason != 0 ? std::strerror(reason) : error;
+    if (why.empty()) why = "libpng failed";
+    throw std::runtime_error("cannot write PNG " + path.string() + ": " + why);
   }
   fs::rename(temp, path);
 }

@@ -2,11 +2,12 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
-
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -33,6 +34,16 @@ std::string tail_of(const fs::path& log) {
   return line == std::string::npos ? s : s.substr(line + 1);
 }
 
+// Why ffmpeg left no message: a disk without room takes no log either.
+std::string silent_reason(const fs::path& dir) {
+  struct statvfs disk {};
+  if (::statvfs(dir.empty() ? "." : dir.c_str(), &disk) == 0 && disk.f_bavail == 0) {
+    return std::string("ffmpeg wrote no message; the disk holding it is full (") +
+           std::strerror(ENOSPC) + ")";
+  }
+  return "";
+}
+
 }  // namespace
 
 VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, int height,
@@ -40,6 +51,16 @@ VideoWriter::VideoWriter(const fs::path& path, VideoFormat format, int width, in
     : path_(path), width_(width), height_(height) {
   temp_ = hidden_sibling(path, ".tmp");
   log_ = hidden_sibling(path, ".log");
+  // Made here, so a folder that cannot take it is said with the reason (the shell's own
+  // redirection error would go to stderr, and ffmpeg would not start).
+  {
+    const int fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno) +
+                               " (creating " + log_.string() + ")");
+    }
+    ::close(fd);
+  }
   // A dead ffmpeg must give an error from fwrite, not kill this process.
   signal(SIGPIPE, SIG_IGN);
   std::ostringstream cmd;
@@ -101,9 +122,11 @@ void VideoWriter::write_frames() {
       p += n;
       left -= static_cast<std::size_t>(n);
     }
+    const int error = errno;
     lock.lock();
     if (!ok) {
       write_failed_ = true;
+      write_errno_ = error;
       queue_.clear();
       changed_.notify_all();
       return;
@@ -132,7 +155,9 @@ void VideoWriter::fail(const std::string& what) {
     missing = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 127;
   }
   pipe_ = nullptr;
-  const std::string detail = tail_of(log_);
+  std::string detail = tail_of(log_);
+  if (detail.empty()) detail = silent_reason(path_.parent_path());
+  if (detail.empty() && write_errno_ != 0) detail = std::strerror(write_errno_);
   std::error_code ignored;
   fs::remove(temp_, ignored);
   fs::remove(log_, ignored);

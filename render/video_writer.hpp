@@ -52,6 +52,7 @@ class VideoWriter {
   std::vector<std::vector<std::uint8_t>> spare_;  // written frames' storage, for copies
   bool closing_ = false;       // no more frames: the thread ends when the queue is empty
   bool write_failed_ = false;  // ffmpeg stopped reading: the thread has ended
+  int write_errno_ = 0;        // why the frame thread's write(2) failed
   std::thread writer_;
 };
 

@@ -3,9 +3,11 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 
+#include "agents/config_node.hpp"
 #include "agents/scenario.hpp"
 #include "planners/registry.hpp"
 #include "tools/bench_command.hpp"
@@ -36,8 +38,8 @@ namespace {
 struct RunArgs {
   std::string scenario;
   std::string out;
-  int episodes = 0;     // 0: the scenario's
-  long long seed = -1;  // -1: the scenario's
+  int episodes = 0;  // 0: the scenario's
+  std::string seed;  // empty: the scenario's
   int threads = 1;
   std::vector<std::string> sets;
   bool force = false;
@@ -52,7 +54,7 @@ struct RunArgs {
 std::vector<std::string> overrides_of(const RunArgs& args) {
   std::vector<std::string> overrides = args.sets;
   if (args.episodes != 0) overrides.push_back("episodes=" + std::to_string(args.episodes));
-  if (args.seed != -1) overrides.push_back("seed=" + std::to_string(args.seed));
+  if (!args.seed.empty()) overrides.push_back("seed=" + args.seed);
   return overrides;
 }
 
@@ -142,6 +144,15 @@ int run_command_line(int argc, char** argv);
 
 }  // namespace
 
+CLI::Validator seed_validator() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::uint64_t value = 0;
+        return seed_problem(text, value);
+      },
+      "SEED");
+}
+
 int main_command(int argc, char** argv) {
   install_signal_cleanup();
   // Under mpirun, ranks other than 0 fly episodes for rank 0 and run no command of their own.
@@ -164,7 +175,7 @@ int run_command_line(int argc, char** argv) {
   run->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
   run->add_option("--out", args.out, "output folder (default out/<scenario name>)");
   run->add_option("--episodes", args.episodes, "number of episodes")->check(CLI::PositiveNumber);
-  run->add_option("--seed", args.seed, "scenario seed")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", args.seed, "scenario seed (0 to 2^64 - 1)")->check(seed_validator());
   run->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 256));
   run->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
   run->add_flag("--force", args.force, "replace a non-empty output folder");
