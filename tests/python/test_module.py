@@ -34,6 +34,16 @@ class ErrorTest(unittest.TestCase):
         self.assert_same_error(lambda: quadplan.VectorEnv(path, 2), ["validate", path])
         self.assert_same_error(lambda: quadplan.run(path), ["run", path, "--quiet"])
 
+    def test_nested_aliases_are_refused(self):
+        # 12 levels of 10 aliases, about 600 bytes: 10^12 nodes written out (issue 23, item 3).
+        lines = ["a0: &a0 [x]"] + [f"a{k}: &a{k} [" + ",".join([f"*a{k - 1}"] * 10) + "]"
+                                   for k in range(1, 13)]
+        path = scenario_file("\n".join(lines) + "\n")
+        self.assert_same_error(lambda: quadplan.Env(path), ["validate", path])
+        self.assert_same_error(lambda: quadplan.run(path), ["run", path, "--quiet"])
+        with self.assertRaisesRegex(quadplan.InputError, r":8: with its aliases \(\*name\)"):
+            quadplan.VectorEnv(path, 2)
+
     def test_typo_names_file_line_and_key(self):
         path = scenario_file("name: typo\nvehicle:\n  frcition: 0.3\n")
         self.assert_same_error(lambda: quadplan.Env(path), ["validate", path])
