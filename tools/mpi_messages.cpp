@@ -159,7 +159,7 @@ Fliers make_fliers(const std::string& yaml, int threads) {
   }
   const Scenario& scenario = *fliers.scenario;
   for (int t = 0; t < threads; ++t) {
-    fliers.planners.push_back(make_planner(scenario.planner, scenario));
+    fliers.planners.push_back(make_planner(scenario.planner, scenario, threads));  // trees in all
     fliers.envs.push_back(std::make_unique<Environment>(scenario));
     fliers.envs.back()->set_clearance_source(fliers.planners.back()->clearance_source());
   }

@@ -170,7 +170,9 @@ int command_stress(const StressArgs& args) {
   if (args.seed != -1) overrides.push_back("seed=" + std::to_string(args.seed));
   Scenario scenario = load_scenario(args.scenario, overrides);
   choose_planner(scenario, args.planner);
-  make_planner(scenario.planner, scenario);  // a bad planner section, before anything runs
+  // A bad planner section, or trees that would not fit the memory limit over the threads,
+  // before anything runs.
+  make_planner(scenario.planner, scenario, std::max(1, args.threads));
   const StressMethodKind& kind = stress_method(args.method);
   const ConfigNode params = method_params(args.params);
   const std::unique_ptr<StressMethod> method = kind.make(params);
@@ -218,7 +220,7 @@ int command_stress(const StressArgs& args) {
   std::vector<std::unique_ptr<Environment>> envs;
   if (args.shrink) {
     for (int t = 0; t < threads; ++t) {
-      planners.push_back(make_planner(scenario.planner, scenario));
+      planners.push_back(make_planner(scenario.planner, scenario, threads));
       envs.push_back(std::make_unique<Environment>(scenario));
       envs.back()->set_clearance_source(planners.back()->clearance_source());
     }
