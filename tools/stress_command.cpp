@@ -13,6 +13,7 @@
 
 #include "agents/episode_scenario.hpp"
 #include "planners/registry.hpp"
+#include "tools/commands.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/outputs.hpp"
 #include "tools/plot.hpp"
@@ -144,7 +145,7 @@ CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
   cmd->add_option("--method", args.method, "random or cem (see scenarios/README.md)");
   cmd->add_option("--episodes", args.episodes, "simulation budget: episodes flown, shrinking apart")
       ->check(CLI::Range(1, 10000000));
-  cmd->add_option("--seed", args.seed, "scenario seed")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args.seed, "scenario seed (0 to 2^64 - 1)")->check(seed_validator());
   cmd->add_option("--threads", args.threads, "worker threads")->check(CLI::Range(1, 256));
   cmd->add_option("--failure", args.failure,
                   "outcomes that count as failures: collision,out_of_bounds[,time_limit]");
@@ -167,7 +168,7 @@ CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
 
 int command_stress(const StressArgs& args) {
   std::vector<std::string> overrides = args.sets;
-  if (args.seed != -1) overrides.push_back("seed=" + std::to_string(args.seed));
+  if (!args.seed.empty()) overrides.push_back("seed=" + args.seed);
   Scenario scenario = load_scenario(args.scenario, overrides);
   choose_planner(scenario, args.planner);
   // A bad planner section, or trees that would not fit the memory limit over the threads,

@@ -13,7 +13,7 @@ struct StressArgs {
   std::string scenario;
   std::string method = "random";
   int episodes = 1000;  // the simulation budget, shrinking not included
-  long long seed = -1;  // -1: the scenario's
+  std::string seed;     // 0 to 2^64 - 1, checked as the seed field is; empty: the scenario's
   int threads = 1;
   std::string failure = "collision,out_of_bounds";
   bool shrink = false;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "agents/config_node.hpp"
+#include "tools/commands.hpp"
 #include "tools/learning_loader.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/signal_cleanup.hpp"
@@ -20,7 +21,8 @@ CLI::App* add_train_command(CLI::App& app, learning::TrainOptions& options) {
       ->required();
   train->add_option("--steps", options.steps, "environment steps (default: the algorithm's)")
       ->check(CLI::PositiveNumber);
-  train->add_option("--seed", options.seed, "training seed");
+  train->add_option("--seed", options.seed, "training seed (0 to 2^64 - 1)")
+      ->check(seed_validator());
   train->add_option("--threads", options.threads, "environments stepped in parallel (ppo)")
       ->check(CLI::Range(1, 256));
   train->add_option("--out", options.out, "output folder (default out/train-<algo>-<net>)");

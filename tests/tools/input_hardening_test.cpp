@@ -83,6 +83,23 @@ TEST_F(InputHardening, SeedIsUnsigned64Bit) {
     EXPECT_NE(r.out.find("--seed"), std::string::npos) << bad << ": " << r.out;
   }
   EXPECT_FALSE(fs::exists(dir_ / "never"));
+  // stress and train read --seed the same way (stress saturated at 2^63 - 1 before).
+  for (const std::string command : {"stress " + tiny() + " --episodes 2",
+                                    "train " + tiny() + " --algo dqn --net mlp --steps 10"}) {
+    for (const std::string bad : {"18446744073709551616", "1e23", "-1"}) {
+      const Result r = quadplan(command + " --seed " + bad + " --out " + (dir_ / "never").string());
+      EXPECT_EQ(r.status, 2) << command << " --seed " << bad << ": " << r.out;
+      EXPECT_NE(r.out.find("--seed"), std::string::npos) << bad << ": " << r.out;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+  const Result stressed = quadplan("stress " + tiny() + " --episodes 2 --quiet --seed " +
+                                   "18446744073709551615 --out " + (dir_ / "s").string());
+  ASSERT_EQ(stressed.status, 0) << stressed.out;
+  {
+    std::ifstream in(dir_ / "s" / "summary.json");
+    EXPECT_EQ(nlohmann::json::parse(in)["seed"].get<std::uint64_t>(), 18446744073709551615ull);
+  }
   const Result negative = quadplan("run " + tiny() + " --seed -1 --out " + (dir_ / "n").string());
   EXPECT_NE(negative.out.find("must be >= 0, got -1"), std::string::npos) << negative.out;
   const Result big =
