@@ -4,7 +4,9 @@
 #include "agents/scenario_fields.hpp"
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include "tests/agents/alias_bomb.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -734,22 +736,7 @@ TEST_F(ScenarioTest, NestingIsCapped) {
 
 // 12 levels of 10 aliases each, about 600 bytes: 10^12 nodes written out. Walking every alias
 // path (as the nesting check once did) never ends; it must be refused from the written nodes.
-std::string alias_bomb(int levels, const std::string& first = "a0: &a0 [x]\n",
-                       const std::string& separator = "\n") {
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "a" + std::to_string(...).
-  std::string text = first;
-  for (int level = 1; level <= levels; ++level) {
-    text += 'a';
-    text += std::to_string(level) + ": &a" + std::to_string(level) + " [";
-    for (int i = 0; i < 10; ++i) {
-      text += i ? ",*a" : "*a";
-      text += std::to_string(level - 1);
-    }
-    text += ']';
-    text += separator;
-  }
-  return text;
-}
+using quadplan::testing::alias_bomb;
 
 TEST_F(ScenarioTest, AliasesCannotExpandTheDocument) {
   const std::string text = alias_bomb(12);

@@ -19,6 +19,7 @@
 
 #include "render/png_writer.hpp"
 #include "render/video_writer.hpp"
+#include "tests/agents/alias_bomb.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
 namespace {
@@ -44,19 +45,7 @@ void expect_refused(const std::string& args, const std::string& prefix, const st
 // 12 levels of 10 aliases: 10^12 nodes written out, from about 600 bytes.
 std::string alias_bomb(const std::string& first = "a0: &a0 [x]\n",
                        const std::string& separator = "\n") {
-  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "a" + std::to_string(...).
-  std::string text = first;
-  for (int level = 1; level <= 12; ++level) {
-    text += 'a';
-    text += std::to_string(level) + ": &a" + std::to_string(level) + " [";
-    for (int i = 0; i < 10; ++i) {
-      text += i ? ",*a" : "*a";
-      text += std::to_string(level - 1);
-    }
-    text += ']';
-    text += separator;
-  }
-  return text;
+  return quadplan::testing::alias_bomb(12, first, separator);
 }
 
 TEST_F(InputHardening, AliasBombIsRefusedByEveryCommand) {
