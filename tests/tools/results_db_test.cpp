@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -86,6 +88,51 @@ TEST_F(ResultsDb, TwoBenchesAndARunInOmplsSchemaReadBySqlite3) {
   ASSERT_EQ(quadplan("db --out " + db.string() + " " + run.string()).status, 0);
   EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM experiments"), "4");
   EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM runs"), "29");
+}
+
+// Every row's outcome, solved flag and steps against the run's own episodes.jsonl, on a bench
+// whose episodes end all four ways (tiny-bench's all hit the time limit, so a database that
+// wrote every outcome as 3, or swapped collision and out_of_bounds, or misnumbered the episodes,
+// passed). The codes are README's (0 reached, 1 collision, 2 out of bounds, 3 time limit), not
+// read from the enums table the same code writes, so a consistently wrong numbering fails too.
+TEST_F(ResultsDb, EveryOutcomeRowMatchesItsEpisode) {
+  const fs::path a = dir_ / "a", db = dir_ / "results.db";
+  ASSERT_EQ(
+      quadplan("bench " + data("outcomes-bench.yaml") + " --quiet --out " + a.string()).status, 0);
+  const auto r = quadplan("db --out " + db.string() + " " + a.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::map<std::string, int> code = {
+      {"reached", 0}, {"collision", 1}, {"out_of_bounds", 2}, {"time_limit", 3}};
+  std::ifstream bench_file(a / "bench.json");
+  const nlohmann::json bench = nlohmann::json::parse(bench_file);
+  ASSERT_EQ(bench["planners"].size(), 3u);
+  std::set<std::string> outcomes, hashes;
+  std::string want;  // "label|episode|outcome|solved|steps" per row, in the query's order
+  int rows = 0;
+  for (const std::string label : {"greedy", "hover", "uniform2"}) {
+    std::ifstream in(a / label / "episodes.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      const nlohmann::json e = nlohmann::json::parse(line);
+      const std::string outcome = e.at("outcome");
+      ASSERT_EQ(code.count(outcome), 1u) << outcome;
+      outcomes.insert(outcome);
+      hashes.insert(e.at("trajectory_hash").get<std::string>());
+      want += label + "|" + std::to_string(e.at("index").get<int>()) + "|" +
+              std::to_string(code.at(outcome)) + "|" + (outcome == "reached" ? "1" : "0") + "|" +
+              std::to_string(e.at("steps").get<int>()) + "\n";
+      ++rows;
+    }
+  }
+  ASSERT_EQ(rows, 3 * 8);
+  // The data file does what it is for: each outcome occurs, over episodes that really differ.
+  EXPECT_EQ(outcomes.size(), 4u);
+  EXPECT_GE(hashes.size(), 20u);
+  if (!want.empty()) want.pop_back();
+  EXPECT_EQ(sql(db,
+                "SELECT p.name, episode, outcome, solved, steps FROM runs JOIN plannerConfigs p "
+                "ON p.id = runs.plannerid ORDER BY p.name, episode"),
+            want);
 }
 
 TEST_F(ResultsDb, RefusesWhatIsNotOmplsDatabaseAndBadFolders) {
