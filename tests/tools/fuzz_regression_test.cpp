@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
+#include <set>
 #include <string>
 #include <typeinfo>
 #include <vector>
@@ -74,47 +76,98 @@ TEST(FuzzInput, SplitsSectionsAtKnownHeadersOnly) {
   EXPECT_EQ(split_lines(""), std::vector<std::string>{});
 }
 
+// Every entry of a folder, files or not.
+int entries_in(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  return static_cast<int>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
 // The seed corpora prove the replay works even before anything was found: every file ends
-// cleanly, and the valid ones (the shipped scenarios, a real run folder) are accepted.
+// cleanly, and the valid ones (the shipped scenarios, a real run folder) are accepted. A corpus
+// missing or empty replays nothing and fails; so does a subfolder, which the replay would skip.
+void replay_corpus(const std::string& harness, Target target) {
+  const fs::path dir = kSource / "tests/fuzz/corpus" / harness;
+  const Replay r = replay(dir, target);
+  EXPECT_GT(r.files, 0) << dir;
+  EXPECT_EQ(r.files, entries_in(dir)) << dir << " holds something that is not a file";
+  EXPECT_GT(r.accepted, 0) << dir;
+}
+
 TEST(FuzzRegression, ScenarioCorpus) {
-  const Replay r = replay(kSource / "tests/fuzz/corpus/scenario", run_scenario_input);
-  EXPECT_GT(r.files, 0);
-  EXPECT_GT(r.accepted, 0);
+  replay_corpus("scenario", run_scenario_input);
 }
 
 TEST(FuzzRegression, RunFolderCorpus) {
-  const Replay r = replay(kSource / "tests/fuzz/corpus/run_folder", run_run_folder_input);
-  EXPECT_GT(r.files, 0);
-  EXPECT_GT(r.accepted, 0);
+  replay_corpus("run_folder", run_run_folder_input);
 }
 
 TEST(FuzzRegression, CheckpointCorpus) {
-  const Replay r = replay(kSource / "tests/fuzz/corpus/checkpoint", run_checkpoint_input);
-  EXPECT_GT(r.files, 0);
-  EXPECT_GT(r.accepted, 0);
+  replay_corpus("checkpoint", run_checkpoint_input);
 }
 
 TEST(FuzzRegression, ResultsCorpus) {
-  const Replay r = replay(kSource / "tests/fuzz/corpus/results", run_results_input);
-  EXPECT_GT(r.files, 0);
-  EXPECT_GT(r.accepted, 0);
+  replay_corpus("results", run_results_input);
 }
 
-// Findings whose bugs are fixed: they must stay fixed.
+// The fixed findings tests/data/fuzz/README.md lists for `harness` (its table's `HARNESS/FILE`
+// cells), so a finding deleted, renamed or moved under a subfolder, or a path typo here, shows
+// up as a difference instead of replaying nothing and passing.
+std::set<std::string> listed_findings(const std::string& harness) {
+  std::ifstream in(kSource / "tests/data/fuzz/README.md");
+  EXPECT_TRUE(in.good()) << "tests/data/fuzz/README.md missing";
+  const std::regex row("^\\| `([a-z_]+)/([^`/]+)` \\|.*");
+  std::set<std::string> names;
+  bool fixed = false;
+  std::smatch m;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0) fixed = line.rfind("## Fixed", 0) == 0;
+    if (fixed && std::regex_match(line, m, row) && m[1] == harness) names.insert(m[2]);
+  }
+  return names;
+}
+
+// Replays tests/data/fuzz/HARNESS/ and checks it replayed exactly the findings the README lists
+// (the files on disk, no more, no fewer); returns how many. Anything else in the folder than
+// files and known/ would be skipped by the replay, so it fails too.
+std::size_t replay_findings(const std::string& harness, Target target) {
+  const fs::path dir = kSource / "tests/data/fuzz" / harness;
+  std::set<std::string> on_disk;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file()) {
+        on_disk.insert(name);
+      } else {
+        EXPECT_TRUE(name == "known" && entry.is_directory()) << entry.path() << " is not replayed";
+      }
+    }
+  }
+  const std::set<std::string> listed = listed_findings(harness);
+  EXPECT_EQ(on_disk, listed) << dir << " against tests/data/fuzz/README.md";
+  const Replay r = replay(dir, target);
+  EXPECT_EQ(static_cast<std::size_t>(r.files), listed.size());
+  return static_cast<std::size_t>(r.files);
+}
+
+// Findings whose bugs are fixed: they must stay fixed. The harnesses that have findings must keep
+// them (a test that replays zero files proves nothing); results has none yet, and any file saved
+// there must be listed in the README like the others.
 TEST(FuzzRegression, ScenarioFindings) {
-  replay(kSource / "tests/data/fuzz/scenario", run_scenario_input);
+  EXPECT_GT(replay_findings("scenario", run_scenario_input), 0u);
 }
 
 TEST(FuzzRegression, RunFolderFindings) {
-  replay(kSource / "tests/data/fuzz/run_folder", run_run_folder_input);
+  EXPECT_GT(replay_findings("run_folder", run_run_folder_input), 0u);
 }
 
 TEST(FuzzRegression, CheckpointFindings) {
-  replay(kSource / "tests/data/fuzz/checkpoint", run_checkpoint_input);
+  EXPECT_GT(replay_findings("checkpoint", run_checkpoint_input), 0u);
 }
 
 TEST(FuzzRegression, ResultsFindings) {
-  replay(kSource / "tests/data/fuzz/results", run_results_input);
+  replay_findings("results", run_results_input);
 }
 
 }  // namespace
