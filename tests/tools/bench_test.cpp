@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "agents/config_node.hpp"
@@ -91,7 +92,10 @@ TEST_F(Bench, ComparesEveryPlannerOnTheSameEpisodes) {
   const nlohmann::json& record = bench["record"];
   EXPECT_EQ(record["format_version"], 2);
   EXPECT_TRUE(record["cpu"].is_string());
-  EXPECT_GE(record["cores"].get<int>(), 0);
+  // The cores this process may use, as the child inherits them (a constant, or 0 for "unknown",
+  // would differ on any machine where the count is known and not that constant).
+  EXPECT_GE(record["cores"].get<int>(), 1);
+  EXPECT_EQ(record["cores"].get<unsigned>(), std::thread::hardware_concurrency());
   EXPECT_GT(record["peak_rss_bytes"].get<long long>(), 1 << 20);
   for (const char* key : {"quadplan_version", "git_revision", "build_type", "compiler"}) {
     EXPECT_FALSE(record[key].get<std::string>().empty()) << key;

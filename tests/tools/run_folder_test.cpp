@@ -234,5 +234,48 @@ TEST_F(RunFolderTest, RefusesAMalformedReward) {
   expect_refused("episode-0000000.csv:3: reward: expected a number, got 'lots'");
 }
 
+// Regular files anywhere under `dir` (0 when it does not exist).
+int files_under(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    n += it->is_regular_file();
+  }
+  return n;
+}
+
+class KeptTrajectoriesTest : public testing::TempDirTest {};
+
+// --trajectories none writes every episode's line and no trajectory file, for run and for every
+// planner of a bench, and says so in summary.json. A broken writer that kept them all (or the
+// failures') would leave CSV files under trajectories/; the same commands with the default
+// (all) are counted by the same function, so it sees the files when there are any.
+TEST_F(KeptTrajectoriesTest, NoneWritesNoTrajectoryFiles) {
+  const std::string tiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
+  const std::string bench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
+  for (const std::string& kept : {"none", "all"}) {
+    SCOPED_TRACE(kept);
+    const fs::path run = dir_ / ("run-" + kept), b = dir_ / ("bench-" + kept);
+    auto r = testing::quadplan("run " + tiny + " --set planner.kind=greedy --episodes 3 --quiet " +
+                               "--trajectories " + kept + " --out " + run.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    r = testing::quadplan("bench " + bench + " --episodes 2 --quiet --trajectories " + kept +
+                          " --out " + b.string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    const bool none = kept == "none";
+    EXPECT_EQ(files_under(run / run_folder::kTrajectoriesFolder), none ? 0 : 2 * 3);
+    EXPECT_EQ(lines_of(run / run_folder::kEpisodesFile).size(), 3u);
+    const nlohmann::json summary = nlohmann::json::parse(bytes_of(run / run_folder::kSummaryFile));
+    EXPECT_EQ(summary.contains("trajectories"), none);  // written when not all
+    if (none) EXPECT_EQ(summary["trajectories"], "none");
+    for (const char* label : {"hover", "greedy", "uniform2"}) {
+      EXPECT_EQ(files_under(b / label / run_folder::kTrajectoriesFolder), none ? 0 : 2 * 2)
+          << label;
+      EXPECT_EQ(lines_of(b / label / run_folder::kEpisodesFile).size(), 2u) << label;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace quadplan
