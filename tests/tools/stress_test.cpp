@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "agents/episode_scenario.hpp"
 #include "planners/registry.hpp"
+#include "tests/tools/estimator_check.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/stress_shrink.hpp"
 
@@ -104,7 +106,7 @@ TEST(Stress, WeightedProposalLayoutsEstimateThePriorsProbabilities) {
   // mixture), with the defensive share: weighted by their likelihood ratios, its layouts must
   // give the prior's probabilities (and weights of mean 1), or the importance-sampling estimates
   // are wrong. (Without the defensive share these narrow Gaussians give weights of infinite
-  // variance, and 4000 samples can be off by any amount.)
+  // variance, and 10000 samples can be off by any amount.)
   const Scenario s = load_scenario(kSource + "/scenarios/paper-table1-moving.yaml");
   Proposal q;
   q.sites[DrawSite{kGoalStream, 0, DrawQuantity::kGoalX}.key()] = {0.8, 0.7};
@@ -115,27 +117,49 @@ TEST(Stress, WeightedProposalLayoutsEstimateThePriorsProbabilities) {
   q.culprit.by_quantity[static_cast<std::size_t>(DrawQuantity::kRadius)] = {1.0, 0.5};
   q.defensive = 0.1;
   const std::size_t placed = s.world.obstacles.placed.size();
-  const int n = 4000;
-  double weights = 0.0, weighted_near = 0.0, weighted_far_goal = 0.0;
-  int prior_near = 0, prior_far_goal = 0, proposal_near = 0;
+  const int n = 10000;
+  // Means with their standard errors from the samples' own spread (weights are at most 10, so
+  // the variances exist). A wrong likelihood ratio (a sd or mixture share left out, the culprit
+  // mixture's mean taken as a sum) moves the mean weight off 1 by far more than 10%, over 4 of
+  // its standard errors (asserted: the check has that power; measured se 0.033 at 4000), and the
+  // weighted frequencies off the prior's (these see a ~14% error: the tilted sphere's weights).
+  struct Mean {
+    double sum = 0.0, sq = 0.0;
+    int n = 0;
+    void add(double x) {
+      sum += x;
+      sq += x * x;
+      ++n;
+    }
+    double mean() const { return sum / n; }
+    double se() const { return std::sqrt(std::max(0.0, sq / n - mean() * mean()) / (n - 1)); }
+  };
+  Mean weights, weighted_near, weighted_far_goal, prior_near, prior_far_goal;
+  int proposal_near = 0;
   for (int i = 0; i < n; ++i) {
     const std::uint64_t seed = s.seed_of_episode(i);
     ProposalVariates variates(seed, q);
     const EpisodeLayout tilted = make_layout(s.world, s.vehicle, seed, variates);
     const EpisodeLayout prior = make_layout(s.world, s.vehicle, s.seed_of_episode(n + i));
     const double w = std::exp(variates.log_weight());
-    weights += w;
-    weighted_near += w * sphere_near_start(tilted, placed);
-    weighted_far_goal += w * (tilted.goal.x() > 5.0);
+    weights.add(w);
+    weighted_near.add(w * sphere_near_start(tilted, placed));
+    weighted_far_goal.add(w * (tilted.goal.x() > 5.0));
     proposal_near += sphere_near_start(tilted, placed);
-    prior_near += sphere_near_start(prior, placed);
-    prior_far_goal += prior.goal.x() > 5.0;
+    prior_near.add(sphere_near_start(prior, placed));
+    prior_far_goal.add(prior.goal.x() > 5.0);
   }
-  EXPECT_GT(proposal_near, 1.25 * prior_near);  // the tilt does bring a sphere near the start
-  // Weights are at most 10: standard errors at most 10 / sqrt(4000) = 0.16, ~0.02 measured.
-  EXPECT_NEAR(weights / n, 1.0, 0.08);
-  EXPECT_NEAR(weighted_near / n, static_cast<double>(prior_near) / n, 0.08);
-  EXPECT_NEAR(weighted_far_goal / n, static_cast<double>(prior_far_goal) / n, 0.08);
+  EXPECT_GT(proposal_near, 1.25 * prior_near.sum);  // the tilt does bring a sphere near the start
+  const auto expect_same = [](const char* what, const Mean& a, double b, double b_se) {
+    const double se = std::hypot(a.se(), b_se);
+    std::cout << what << ": " << a.mean() << " against " << b << ", standard error " << se
+              << ", detects a relative error of " << 4 * se / b << "\n";
+    EXPECT_LE(std::abs(a.mean() - b), 3 * se) << what;
+  };
+  expect_same("mean weight", weights, 1.0, 0.0);
+  EXPECT_LE(4 * weights.se(), 0.1) << "a 10% error in the weights would not show";
+  expect_same("P(a sphere near the start)", weighted_near, prior_near.mean(), prior_near.se());
+  expect_same("P(goal x > 5)", weighted_far_goal, prior_far_goal.mean(), prior_far_goal.se());
 }
 
 // Counts the draws make_layout asks for, placement tries refused included.
@@ -181,22 +205,36 @@ TEST(Stress, AnEpisodeKeepsOneDrawPerSite) {
   EXPECT_NEAR(layout.obstacles.back().radius, 0.8 + 0.4 * u, 1e-6);
 }
 
+// End to end with physics on the cone: over 12 seeded runs of 500 episodes cem's interval
+// covers the exact value (at least 9 of 12), is narrower than Monte Carlo's at the same budget
+// (at most 0.45 of it: an estimator no better than random, or an interval [0, 1], fails) and its
+// mean is within 3 of its standard errors of the truth; and cem finds 10x random's failures.
+// Twelve flown runs see only a large bias (detectable_bias 0.38 measured; mean +12.7%, z 1.33,
+// 11 of 12 covered, width 0.39 of Monte Carlo's): the power against a 10% one
+// is in tools_stress_estimator_test, 200 runs on the cone's geometry, which its
+// TheGeometryIsTheFlight checks against these flights episode by episode.
 TEST(Stress, ImportanceSamplingCoversAKnownProbability) {
-  // 20 seeded repetitions of 500 episodes each; a 95% interval should miss about once.
-  int covered = 0, cem_failures = 0;
-  for (int rep = 0; rep < 20; ++rep) {
+  std::vector<testing::EstimatorRun> runs;
+  int cem_failures = 0;
+  for (int rep = 0; rep < 12; ++rep) {
     const StressResult r = stress(cone(100 + rep), "cem", 500, 2);
     EXPECT_EQ(r.estimate.estimator, "importance_sampling");
-    covered += r.estimate.ci_low <= kConeProbability && kConeProbability <= r.estimate.ci_high;
+    runs.push_back({r.estimate.estimate, r.estimate.ci_low, r.estimate.ci_high});
     cem_failures += r.failures_found;
   }
-  EXPECT_GE(covered, 15) << "of 20";
+  testing::EstimatorCheck check;
+  check.reference_width = testing::wilson_width(kConeProbability, 500);
+  check.max_width_ratio = 0.45;
+  const testing::EstimatorVerdict v = testing::check_estimator(runs, kConeProbability, check);
+  std::cout << v.text() << "\n";
+  EXPECT_TRUE(v.ok()) << v.text();
+  EXPECT_LE(v.detectable_bias, 0.4) << v.text();
   // Random sampling at the same budget finds about 0.0047 * 500 = 2.4 per repetition.
   int random_failures = 0;
   for (int rep = 0; rep < 4; ++rep)
     random_failures += stress(cone(200 + rep), "random", 500, 2).failures_found;
-  EXPECT_GT(cem_failures / 20.0, 10.0 * std::max(1, random_failures) / 4.0)
-      << "cem " << cem_failures << " in 20 runs, random " << random_failures << " in 4";
+  EXPECT_GT(cem_failures / 12.0, 10.0 * std::max(1, random_failures) / 4.0)
+      << "cem " << cem_failures << " in 12 runs, random " << random_failures << " in 4";
 }
 
 TEST(Stress, TheSameSearchForOneAndTwoThreads) {

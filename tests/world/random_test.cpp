@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 namespace quadplan {
 namespace {
 
@@ -42,10 +44,25 @@ TEST(Rng, NormalHasUnitVariance) {
   EXPECT_NEAR(sq / n, 1.0, 0.02);
 }
 
+// How many (seed, index) pairs of a 64 x 256 grid share their episode seed with another.
+template <class F>
+int seed_collisions(F seed_of) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed = 0; seed < 64; ++seed) {
+    for (std::uint64_t index = 0; index < 256; ++index) seen.insert(seed_of(seed, index));
+  }
+  return 64 * 256 - static_cast<int>(seen.size());
+}
+
+// Every episode of every scenario seed nearby gets its own episode seed: a shared one would make
+// two episodes of a run, or of two seeds' runs, the same episode. A seed that ignored its index
+// or its scenario seed, or mixed them symmetrically (seed + index, seed ^ index: seed 1 index 2
+// is seed 2 index 1), collides thousands of times on this grid, as the check below shows.
 TEST(EpisodeSeed, DistinctPerIndexAndSeed) {
-  EXPECT_NE(episode_seed(1, 0), episode_seed(1, 1));
-  EXPECT_NE(episode_seed(1, 0), episode_seed(2, 0));
-  EXPECT_EQ(episode_seed(9, 4), episode_seed(9, 4));
+  EXPECT_EQ(seed_collisions(episode_seed), 0);
+  EXPECT_GT(seed_collisions([](std::uint64_t s, std::uint64_t i) { return mix64(s + i); }), 1000);
+  EXPECT_GT(seed_collisions([](std::uint64_t s, std::uint64_t i) { return mix64(s ^ i); }), 1000);
+  static_assert(episode_seed(9, 4) != episode_seed(4, 9), "seed and index mixed symmetrically");
 }
 
 }  // namespace
