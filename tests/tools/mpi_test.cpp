@@ -2,11 +2,16 @@
 // stress); a bad input or a rank that dies ends the command with a message, never a hang.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/run_folder_compare.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/run_folder.hpp"
@@ -50,17 +55,54 @@ std::map<std::string, std::string> trajectories_of(const fs::path& dir) {
   return files;
 }
 
-// Shell: once `[ READY ]` holds (at most 4 s), kills rank 1 of the mpirun of `quadplan COMMAND
-// ... --out k`, says "killed", and waits for mpirun to end.
-std::string kill_rank_one(const std::string& command, const std::string& ready) {
-  return "for i in $(seq 400); do [ " + ready +
-         " ] && break; sleep 0.01; done; "
-         "for i in $(seq 200); do for p in $(pgrep -f 'quadplan " +
-         command +
-         " .* --out k$'); do "
-         "if tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=1; "
-         "then kill -9 $p; echo killed; break 2; fi; done; sleep 0.05; done; "
-         "while pgrep -f 'mpirun.* --out k$' >/dev/null; do sleep 0.1; done";
+// The PID of rank `rank` of the mpirun of `quadplan COMMAND ... --out k`, once it has started
+// (0 if none did by the deadline).
+int rank_pid(const std::string& command, int rank) {
+  int pid = 0;
+  testing::wait_until([&] {
+    const std::string pids = run_command("pgrep -f 'quadplan " + command + " .* --out k$'").out;
+    std::istringstream list(pids);
+    for (int p = 0; list >> p;) {
+      const std::string env = text_of("/proc/" + std::to_string(p) + "/environ");
+      if (env.find("OMPI_COMM_WORLD_RANK=" + std::to_string(rank) + '\0') != std::string::npos) {
+        pid = p;
+        return true;
+      }
+    }
+    return false;
+  });
+  return pid;
+}
+
+// Whether `pid` (not the test's child) is stopped or gone: after SIGSTOP, it is once this holds.
+bool stopped_or_gone(int pid) {
+  const std::string stat = text_of("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  if (paren == std::string::npos) return true;
+  const char state = stat[paren + 2];
+  return state == 'T' || state == 'Z';
+}
+
+// Holds rank 0 still (SIGSTOP) until `ready` holds while it is held: then kills rank 1, lets rank
+// 0 go on and returns true. Rank 0 writes the folder, so the command cannot finish, nor pass
+// `ready` unseen, before rank 1 dies: no race with how fast the ranks fly (2000 tiny episodes
+// take under a second). False if no ranks were found or rank 0 ended first.
+bool kill_rank_one(const std::string& command, const std::function<bool()>& ready) {
+  const int rank0 = rank_pid(command, 0), rank1 = rank_pid(command, 1);
+  if (rank0 == 0 || rank1 == 0) return false;
+  bool killed = false;
+  testing::wait_until([&] {
+    if (!fs::exists("/proc/" + std::to_string(rank0))) return true;  // ended first
+    ::kill(rank0, SIGSTOP);
+    testing::wait_until([&] { return stopped_or_gone(rank0); });
+    if (ready()) {
+      ::kill(rank1, SIGKILL);
+      killed = true;
+    }
+    ::kill(rank0, SIGCONT);
+    return killed;
+  });
+  return killed;
 }
 
 class MpiTest : public testing::TempDirTest {
@@ -146,14 +188,27 @@ TEST_F(MpiTest, BadInputExitsTwoOnEveryRank) {
   EXPECT_FALSE(fs::exists(dir_ / "s"));
 }
 
+// mpirun in the background, as the test's child: how it ended is seen exactly.
+std::unique_ptr<testing::BackgroundRun> start_mpirun(const fs::path& dir, const std::string& args) {
+  return std::make_unique<testing::BackgroundRun>(
+      testing::BackgroundRun::Options{.dir = dir,
+                                      .args = kMpirun + QUADPLAN_BINARY + args,
+                                      .log = dir / "mpirun.log",
+                                      .program = "env"});
+}
+
 // A helper rank killed mid-run: mpirun ends the run with a message naming it, and rank 0's
 // folder can be resumed (here by one process) into the whole run.
 TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
   const std::string run = " run " + kTiny + " --quiet --episodes 2000 --out ";
-  const auto r = in_dir("( " + kMpirun + quadplan_ + run + "k > mpirun.log 2>&1 & ) ; " +
-                        kill_rank_one("run", "-s k.partial/episodes.jsonl"));
-  ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
-  const std::string log = text_of(dir_ / "mpirun.log");
+  const auto mpirun = start_mpirun(dir_, run + "k");
+  ASSERT_TRUE(kill_rank_one("run", [&] {
+    std::error_code ec;
+    return fs::file_size(dir_ / "k.partial" / "episodes.jsonl", ec) > 0 && !ec;
+  })) << mpirun->log();
+  const testing::Ending ending = mpirun->wait();
+  EXPECT_TRUE(ending.ended && !ending.exited_with(0)) << ending;
+  const std::string log = mpirun->log();
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir_ / "k"));
   ASSERT_TRUE(fs::exists(dir_ / "k.partial"));
@@ -166,16 +221,16 @@ TEST_F(MpiTest, ARankThatDiesEndsTheRunAndItResumes) {
 // A search has nothing to resume: a dead rank ends it at once, naming the rank, and what it was
 // writing is removed.
 TEST_F(MpiTest, ARankThatDiesEndsTheStressSearch) {
-  const std::string stress = std::string(QUADPLAN_SOURCE_DIR) +
+  const std::string stress = " stress " + std::string(QUADPLAN_SOURCE_DIR) +
                              "/scenarios/moving.yaml --method random --episodes 100000 --quiet "
                              "--out k";
-  const auto r = in_dir("( ( " + kMpirun + quadplan_ + " stress " + stress +
-                        " > mpirun.log 2>&1; echo \"status $?\" >> mpirun.log ) & ) ; " +
-                        kill_rank_one("stress", "-d k.partial"));
-  ASSERT_NE(r.out.find("killed"), std::string::npos) << r.out;
-  const std::string log = text_of(dir_ / "mpirun.log");
+  const auto mpirun = start_mpirun(dir_, stress);
+  ASSERT_TRUE(kill_rank_one("stress", [&] { return fs::is_directory(dir_ / "k.partial"); }))
+      << mpirun->log();
+  const testing::Ending ending = mpirun->wait();
+  EXPECT_TRUE(ending.ended && !ending.exited_with(0)) << ending;
+  const std::string log = mpirun->log();
   EXPECT_NE(log.find("rank 1"), std::string::npos) << log;
-  EXPECT_EQ(log.find("status 0"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir_ / "k"));
   EXPECT_FALSE(fs::exists(dir_ / "k.partial"));
 }

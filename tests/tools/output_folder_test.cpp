@@ -5,17 +5,20 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <thread>
+#include <memory>
 
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/run_folder.hpp"
 
 namespace {
 namespace fs = std::filesystem;
+using quadplan::testing::BackgroundRun;
 using quadplan::testing::CommandResult;
 using quadplan::testing::run_command;
 
@@ -155,53 +158,44 @@ TEST_F(OutputFolderTest, SymbolicLinksAreRefused) {
   EXPECT_FALSE(fs::exists(sandbox_ / "nowhere"));
 }
 
-// A long run in the background, with the PID of quadplan itself.
-struct Background {
-  int pid = 0;
-  std::string log;
-};
-
-Background start(const fs::path& sandbox, const std::string& args) {
-  Background b;
-  b.log = (sandbox.parent_path() / "background.log").string();
-  const CommandResult r = run_command("cd '" + sandbox.string() + "' && { " + QUADPLAN_BINARY +
-                                      " " + args + " > '" + b.log + "' 2>&1 & echo $!; }");
-  b.pid = std::stoi(r.out);
-  return b;
+// quadplan in the background, started from `sandbox`, its output in background.log beside it.
+std::unique_ptr<BackgroundRun> start(const fs::path& sandbox, const std::string& args) {
+  return std::make_unique<BackgroundRun>(BackgroundRun::Options{
+      .dir = sandbox, .args = args, .log = sandbox.parent_path() / "background.log"});
 }
 
-bool wait_for(const std::function<bool()>& condition) {
-  for (int i = 0; i < 600; ++i) {
-    if (condition()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
+// Lines written so far into `file` (complete ones).
+int lines_of(const fs::path& file) {
+  const std::string text = quadplan::testing::text_of(file);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-// Waits for `pid` (not our child: polled) to end.
-bool wait_gone(int pid) {
-  return wait_for([&] { return !fs::exists("/proc/" + std::to_string(pid)); });
-}
-
-// run and bench keep what a signal stopped, for --resume (tests/tools/resume_test.cpp): the
-// folder is then refused to a command without --resume.
+// run and bench keep what a signal stopped, for --resume (tests/tools/scale_test.cpp resumes
+// it): the folder is then refused to a command without --resume. Each of the four signals ends
+// the run with 128 + its number (README, "--resume"); the signal is sent while the run is held
+// still (SIGSTOP) with its start written, so it cannot have finished or not yet begun. A run
+// that died by the signal instead, or exited 1 or 0, fails the status check.
 TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalKeepsTheRunForResume) {
-  for (const auto& [signal, status] :
-       std::vector<std::pair<std::string, int>>{{"TERM", 143}, {"INT", 130}, {"HUP", 129}}) {
-    SCOPED_TRACE(signal);
-    const Background first = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
-    ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "run.partial"); }));
+  for (const auto& [signal, status] : std::vector<std::pair<int, int>>{
+           {SIGTERM, 143}, {SIGINT, 130}, {SIGHUP, 129}, {SIGQUIT, 131}}) {
+    SCOPED_TRACE(::strsignal(signal));
+    const auto first = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
+    ASSERT_TRUE(first->stop_when([&] {
+      return fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile);
+    })) << first->ending()
+        << "\n"
+        << first->log();
     const CommandResult second = in_sandbox("run " + kTiny + " --quiet --out run");
     EXPECT_EQ(second.status, 1) << second.out;
-    EXPECT_NE(second.out.find("run is being written by PID " + std::to_string(first.pid)),
+    EXPECT_NE(second.out.find("run is being written by PID " + std::to_string(first->pid())),
               std::string::npos)
         << second.out;
-    run_command("kill -" + signal + " " + std::to_string(first.pid));
-    ASSERT_TRUE(wait_gone(first.pid));
-    EXPECT_EQ(quadplan::testing::text_of(first.log).find("continue with:") != std::string::npos,
-              true)
-        << quadplan::testing::text_of(first.log);
-    EXPECT_NE(quadplan::testing::text_of(first.log).find("--resume"), std::string::npos);
+    first->send(signal);
+    first->resume();
+    const quadplan::testing::Ending ending = first->wait();
+    EXPECT_TRUE(ending.exited_with(status)) << ending << "\n" << first->log();
+    EXPECT_NE(first->log().find("continue with:"), std::string::npos) << first->log();
+    EXPECT_NE(first->log().find("--resume"), std::string::npos);
     EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));
     EXPECT_FALSE(fs::exists(sandbox_ / "run"));
     const CommandResult again = in_sandbox("run " + kTiny + " --quiet --out run");
@@ -210,8 +204,37 @@ TEST_F(OutputFolderTest, ASecondWriterIsRefusedAndASignalKeepsTheRunForResume) {
     EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));
     fs::remove_all(sandbox_ / "run.partial");
     expect_sentinels();
-    (void)status;
   }
+}
+
+// "A second signal stops at once, still keeping it": both are sent while the run is held still
+// in its episodes, so the second arrives while the first is still finishing the episodes in
+// flight. Two different signals, as a second of the same kind sent before the first is taken
+// would merge with it. A run that ignored the second (finishing its episodes, exit 130) or
+// removed the folder fails; so does one that never stopped (the deadline).
+TEST_F(OutputFolderTest, ASecondSignalStopsTheRunAtOnceAndKeepsIt) {
+  const auto first =
+      start(sandbox_, "run " + kTiny + " --quiet --episodes 300 --threads 2 --out run");
+  ASSERT_TRUE(first->stop_when([&] {
+    return lines_of(sandbox_ / "run.partial" / "episodes.jsonl") >= 1;
+  })) << first->ending()
+      << "\n"
+      << first->log();
+  first->send(SIGINT);
+  first->send(SIGTERM);
+  first->resume();
+  const quadplan::testing::Ending ending = first->wait();
+  EXPECT_TRUE(ending.exited_with(128 + SIGTERM)) << ending << "\n" << first->log();
+  EXPECT_NE(first->log().find("stopped at once; the temporary folder is kept"), std::string::npos)
+      << first->log();
+  EXPECT_TRUE(fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile));
+  EXPECT_FALSE(fs::exists(sandbox_ / "run"));
+  // What it kept continues.
+  const CommandResult resumed =
+      in_sandbox("run " + kTiny + " --quiet --episodes 300 --threads 2 --out run --resume");
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  EXPECT_EQ(lines_of(sandbox_ / "run" / "episodes.jsonl"), 300);
+  expect_sentinels();
 }
 
 TEST_F(OutputFolderTest, BenchInterruptedIsKeptAndRenderLeavesNothing) {
@@ -233,14 +256,23 @@ TEST_F(OutputFolderTest, BenchInterruptedIsKeptAndRenderLeavesNothing) {
   };
   for (const auto& [args, writing] : commands) {
     SCOPED_TRACE(args);
-    const Background first = start(sandbox_, args);
-    ASSERT_TRUE(wait_for([&] { return has_file(writing); }));
-    run_command("kill -INT " + std::to_string(first.pid));
-    ASSERT_TRUE(wait_gone(first.pid));
+    const auto first = start(sandbox_, args);
+    ASSERT_TRUE(first->stop_when([&] { return has_file(writing); })) << first->ending();
+    first->send(SIGINT);
+    first->resume();
+    const quadplan::testing::Ending ending = first->wait();
     // ffmpeg, if it was writing, has ended too (the [.] keeps pgrep from matching its shell).
     const std::string pattern = sandbox_.string() + "/b[.]partial";
-    EXPECT_TRUE(wait_for([&] { return run_command("pgrep -f '" + pattern + "'").status != 0; }));
+    EXPECT_TRUE(quadplan::testing::wait_until(
+        [&] { return run_command("pgrep -f '" + pattern + "'").status != 0; }));
     const bool resumable = args.rfind("bench", 0) == 0;
+    // bench stops and exits 130; render removes its folder and lets SIGINT end it, as a shell
+    // sees it (also 130 there). Either the other way round fails.
+    if (resumable) {
+      EXPECT_TRUE(ending.exited_with(130)) << ending << "\n" << first->log();
+    } else {
+      EXPECT_TRUE(ending.ended_by(SIGINT)) << ending << "\n" << first->log();
+    }
     EXPECT_EQ(fs::exists(sandbox_ / "b.partial" / quadplan::kResumeFile), resumable);
     EXPECT_EQ(fs::exists(sandbox_ / "b.partial"), resumable);
     EXPECT_FALSE(fs::exists(sandbox_ / "b"));
@@ -250,33 +282,41 @@ TEST_F(OutputFolderTest, BenchInterruptedIsKeptAndRenderLeavesNothing) {
 }
 
 // A stop signal removes the parents a command created for --out (only those, only when empty),
-// as an error does.
+// as an error does; each of the four then ends render as it would have (README: Ctrl-C, SIGTERM,
+// SIGHUP and SIGQUIT). A render that exited instead, or left its folders, fails.
 TEST_F(OutputFolderTest, AStopSignalRemovesTheParentsTheCommandCreated) {
   fs::create_directories(sandbox_ / "kept");
   const fs::path partial = sandbox_ / "kept" / "new" / "deeper" / "v.partial";
-  const Background render =
-      start(sandbox_,
-            "render " + kTiny + " --quiet --video mp4 --frames physics --out kept/new/deeper/v");
-  ASSERT_TRUE(wait_for([&] {
-    std::error_code ec;
-    for (auto it = fs::directory_iterator(partial, ec); !ec && it != fs::directory_iterator();
-         it.increment(ec)) {
-      if (it->path().filename().string().find(".mp4.tmp") != std::string::npos) return true;
-    }
-    return false;
-  }));
-  run_command("kill -INT " + std::to_string(render.pid));
-  ASSERT_TRUE(wait_gone(render.pid));
-  EXPECT_FALSE(fs::exists(sandbox_ / "kept" / "new")) << quadplan::testing::text_of(render.log);
-  EXPECT_TRUE(fs::is_directory(sandbox_ / "kept"));  // there before: not the command's
-  expect_sentinels();
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    SCOPED_TRACE(::strsignal(signal));
+    const auto render =
+        start(sandbox_,
+              "render " + kTiny + " --quiet --video mp4 --frames physics --out kept/new/deeper/v");
+    ASSERT_TRUE(render->stop_when([&] {
+      std::error_code ec;
+      for (auto it = fs::directory_iterator(partial, ec); !ec && it != fs::directory_iterator();
+           it.increment(ec)) {
+        if (it->path().filename().string().find(".mp4.tmp") != std::string::npos) return true;
+      }
+      return false;
+    })) << render->ending();
+    render->send(signal);
+    render->resume();
+    const quadplan::testing::Ending ending = render->wait();
+    EXPECT_TRUE(ending.ended_by(signal)) << ending << "\n" << render->log();
+    EXPECT_FALSE(fs::exists(sandbox_ / "kept" / "new")) << render->log();
+    EXPECT_TRUE(fs::is_directory(sandbox_ / "kept"));  // there before: not the command's
+    expect_sentinels();
+  }
 }
 
 TEST_F(OutputFolderTest, AClaimLeftByAKilledRunIsTakenOverAndAStrangerIsNot) {
-  const Background killed = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
-  ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "run.partial" / ".quadplan-owner"); }));
-  run_command("kill -KILL " + std::to_string(killed.pid));
-  ASSERT_TRUE(wait_gone(killed.pid));
+  const auto killed = start(sandbox_, "run " + kTiny + " --quiet --episodes 5000 --out run");
+  // Killed once the run's start is written (the claim alone is a different case, below).
+  ASSERT_TRUE(killed->stop_when(
+      [&] { return fs::exists(sandbox_ / "run.partial" / quadplan::kResumeFile); }));
+  killed->send(SIGKILL);
+  EXPECT_TRUE(killed->wait().ended_by(SIGKILL));
   ASSERT_TRUE(fs::exists(sandbox_ / "run.partial"));  // nothing can catch SIGKILL
   // It holds the start of a run: --resume continues it, nothing else empties it.
   CommandResult r = in_sandbox("run " + kTiny + " --quiet --out run");
@@ -307,15 +347,21 @@ TEST_F(OutputFolderTest, AClaimLeftByAKilledRunIsTakenOverAndAStrangerIsNot) {
 
 TEST_F(OutputFolderTest, TrainingIsLockedAgainstASecondWriterAndASignalLeavesNoTemporaryFile) {
   const std::string train = "train " + kTiny + " --algo dqn --net mlp --quiet --out t";
-  const Background first = start(sandbox_, train + " --steps 10000000");
-  ASSERT_TRUE(wait_for([&] { return fs::exists(sandbox_ / "t" / "scenario.yaml"); }));
+  const auto first = start(sandbox_, train + " --steps 10000000");
+  ASSERT_TRUE(first->stop_when([&] { return fs::exists(sandbox_ / "t" / "scenario.yaml"); }))
+      << first->ending() << "\n"
+      << first->log();
   const CommandResult second = in_sandbox(train + " --steps 100");
   EXPECT_EQ(second.status, 1) << second.out;
-  EXPECT_NE(second.out.find("t is being written by PID " + std::to_string(first.pid)),
+  EXPECT_NE(second.out.find("t is being written by PID " + std::to_string(first->pid())),
             std::string::npos)
       << second.out;
-  run_command("kill -TERM " + std::to_string(first.pid));
-  ASSERT_TRUE(wait_gone(first.pid));
+  first->send(SIGTERM);
+  first->resume();
+  // Training has nothing to resume from a signal: it removes its temporary files and lets the
+  // signal end it.
+  const quadplan::testing::Ending ending = first->wait();
+  EXPECT_TRUE(ending.ended_by(SIGTERM)) << ending << "\n" << first->log();
   for (const auto& entry : fs::recursive_directory_iterator(sandbox_ / "t")) {
     const std::string name = entry.path().filename().string();
     EXPECT_TRUE(name != ".partial" && name.find(".tmp") == std::string::npos) << name;
@@ -323,16 +369,18 @@ TEST_F(OutputFolderTest, TrainingIsLockedAgainstASecondWriterAndASignalLeavesNoT
   expect_sentinels();
 }
 
-// A small file system of its own, to fill or make read-only (needs root, as CI has).
+// A small file system of its own, to fill or make read-only. Mounting needs root, as CI has:
+// skipped only for a user who is not root (tools/test lists the skips and accepts only these);
+// as root a mount that fails is a failure, not a skip.
 class SmallFileSystem : public OutputFolderTest {
  protected:
   void SetUp() override {
     OutputFolderTest::SetUp();
     mount_ = dir_ / "small";
     fs::create_directories(mount_);
-    if (::mount("tmpfs", mount_.c_str(), "tmpfs", 0, "size=48k") != 0) {
-      GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
-    }
+    if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+    ASSERT_EQ(::mount("tmpfs", mount_.c_str(), "tmpfs", 0, "size=48k"), 0)
+        << "cannot mount a tmpfs as root: " << std::strerror(errno);
     mounted_ = true;
   }
   void TearDown() override {

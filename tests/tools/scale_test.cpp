@@ -2,15 +2,16 @@
 // each compared with one uninterrupted run (every field but the wall-clock ones).
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <signal.h>
+
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/run_folder_compare.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
@@ -66,17 +67,11 @@ class ScaleTest : public testing::TempDirTest {
   testing::CommandResult in_dir(const std::string& args) {
     return run_command("cd '" + dir_.string() + "' && " + QUADPLAN_BINARY + " " + args + " 2>&1");
   }
-  // Starts quadplan in the background; returns its PID.
-  int start(const std::string& args) {
-    const testing::CommandResult r =
-        run_command("cd '" + dir_.string() + "' && { " + QUADPLAN_BINARY + " " + args +
-                    " > background.log 2>&1 & echo $!; }");
-    return std::stoi(r.out);
-  }
-  static void wait_gone(int pid) {
-    for (int i = 0; i < 1200 && fs::exists("/proc/" + std::to_string(pid)); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
+  // quadplan in the background, in the test's folder. `nice`: it runs only when the test is not
+  // runnable, so that it cannot run far past what the test last saw of it.
+  std::unique_ptr<testing::BackgroundRun> start(const std::string& args, bool nice = false) {
+    return std::make_unique<testing::BackgroundRun>(testing::BackgroundRun::Options{
+        .dir = dir_, .args = args, .log = dir_ / "background.log", .nice = nice});
   }
   // Lines written so far into DIR.partial's episodes file.
   int written(const std::string& out) {
@@ -178,27 +173,26 @@ TEST_F(ScaleTest, BenchShardsMergedEqualTheWholeBench) {
 }
 
 // Killed at several moments (SIGKILL: nothing runs at the end), then resumed: the same folder.
+// Each kill is sent while the run is held still (SIGSTOP) with at least `after` episodes
+// written, so even the late kill (30 of 40) cannot miss a run that has finished meanwhile.
 TEST_F(ScaleTest, ARunKilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
   const std::string run = "run " + kDefault + " --quiet --episodes 40 --threads 2 --out ";
   ASSERT_EQ(in_dir(run + "whole").status, 0);
-  int kill_point = 0;
   for (const int after : {1, 12, 30}) {
     SCOPED_TRACE("killed after " + std::to_string(after) + " episodes");
     const std::string out = "k" + std::to_string(after);
-    const int pid = start(run + out);
-    for (int i = 0; i < 4000 && written(out) < after && fs::exists("/proc/" + std::to_string(pid));
-         ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    run_command("kill -KILL " + std::to_string(pid));
-    wait_gone(pid);
-    ASSERT_TRUE(fs::exists(dir_ / (out + ".partial"))) << "finished before the kill";
-    kill_point = written(out);
+    const auto killed = start(run + out, /*nice=*/true);
+    ASSERT_TRUE(killed->stop_when([&] { return written(out) >= after; }))
+        << "not held before it ended: " << killed->ending() << "\n"
+        << killed->log();
+    killed->send(SIGKILL);
+    EXPECT_TRUE(killed->wait().ended_by(SIGKILL));
+    ASSERT_TRUE(fs::exists(dir_ / (out + ".partial")));
+    EXPECT_LT(written(out), 40);
     const auto resumed = in_dir(run + out + " --resume");
     ASSERT_EQ(resumed.status, 0) << resumed.out;
     expect_same_run(dir_ / "whole", dir_ / out);
   }
-  EXPECT_GT(kill_point, 0);
 }
 
 // A run killed before it wrote its start (.quadplan-owner and trajectories/ but no .quadplan-run)
@@ -208,33 +202,30 @@ TEST_F(ScaleTest, AResumeClaimsAndLocksTheFolderLikeAFreshRun) {
   const std::string run = "run " + kDefault + " --quiet --episodes 40 --out ";
   ASSERT_EQ(in_dir(run + "whole").status, 0);
   const fs::path partial = dir_ / "e.partial";
-  const auto wait_until = [&](const std::function<bool()>& done) {
-    for (int i = 0; i < 6000 && !done(); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return done();
-  };
-  int pid = start(run + "e");
-  ASSERT_TRUE(wait_until([&] { return fs::exists(partial / ".quadplan-owner"); }));
-  run_command("kill -KILL " + std::to_string(pid));
-  wait_gone(pid);
-  // What a kill 0.08 s after the start leaves, whatever moment the kill above hit.
+  auto killed = start(run + "e");
+  ASSERT_TRUE(killed->stop_when([&] { return fs::exists(partial / ".quadplan-owner"); }))
+      << killed->ending();
+  killed->send(SIGKILL);
+  EXPECT_TRUE(killed->wait().ended_by(SIGKILL));
+  // What a kill just after the claim leaves, whatever the kill above met.
   for (const auto& entry : fs::directory_iterator(partial)) {
     const std::string name = entry.path().filename().string();
     if (name != ".quadplan-owner" && name != "trajectories") fs::remove_all(entry.path());
   }
   fs::create_directories(partial / "trajectories");
 
-  pid = start(run + "e --resume");
-  ASSERT_TRUE(wait_until([&] { return written("e") >= 3; }));
+  killed = start(run + "e --resume");
+  // Held still while the second writer tries: it cannot finish meanwhile.
+  ASSERT_TRUE(killed->stop_when([&] { return written("e") >= 3; })) << killed->ending();
   EXPECT_TRUE(fs::exists(partial / ".quadplan-owner"));
   const auto second = in_dir(run + "e --resume");
   EXPECT_EQ(second.status, 1) << second.out;
-  EXPECT_NE(second.out.find("e is being written by PID " + std::to_string(pid)), std::string::npos)
+  EXPECT_NE(second.out.find("e is being written by PID " + std::to_string(killed->pid())),
+            std::string::npos)
       << second.out;
-  run_command("kill -KILL " + std::to_string(pid));
-  wait_gone(pid);
-  ASSERT_TRUE(fs::exists(partial / kResumeFile)) << "finished before the kill";
+  killed->send(SIGKILL);
+  EXPECT_TRUE(killed->wait().ended_by(SIGKILL));
+  ASSERT_TRUE(fs::exists(partial / kResumeFile));
   const int kept = written("e");
 
   const auto resumed = in_dir(run + "e --resume");
@@ -243,17 +234,18 @@ TEST_F(ScaleTest, AResumeClaimsAndLocksTheFolderLikeAFreshRun) {
   expect_same_run(dir_ / "whole", dir_ / "e");
 }
 
+// SIGINT is sent while the run is held still with 5 episodes written: it cannot have finished.
+// A run that died by the signal, or exited 0 or 1, fails the status check.
 TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
   const std::string run = "run " + kDefault + " --quiet --episodes 40 --out ";
   ASSERT_EQ(in_dir(run + "whole").status, 0);
-  const int pid = start(run + "i");
-  for (int i = 0; i < 4000 && written("i") < 5; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  const auto status = run_command("kill -INT " + std::to_string(pid) + "; while kill -0 " +
-                                  std::to_string(pid) + " 2>/dev/null; do sleep 0.01; done");
-  (void)status;
-  const std::string log = text_of(dir_ / "background.log");
+  const auto stopped = start(run + "i");
+  ASSERT_TRUE(stopped->stop_when([&] { return written("i") >= 5; })) << stopped->ending();
+  stopped->send(SIGINT);
+  stopped->resume();
+  const testing::Ending ending = stopped->wait();
+  EXPECT_TRUE(ending.exited_with(130)) << ending << "\n" << stopped->log();
+  const std::string log = stopped->log();
   EXPECT_NE(log.find("continue with:"), std::string::npos) << log;
   EXPECT_NE(log.find("--resume"), std::string::npos) << log;
   ASSERT_TRUE(fs::exists(dir_ / "i.partial" / kResumeFile));
@@ -272,22 +264,21 @@ TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
   expect_same_run(dir_ / "whole", dir_ / "i");
 }
 
-// The exit status of a stopped run: 128 + the signal. The signal is sent once the run's
-// temporary folder exists (at most 20 s), so after quadplan has taken the signals over: a
-// background job starts with SIGINT ignored, and one sent earlier (a slow start under the
-// sanitizers and a loaded machine) would be lost.
+// The exit status of a stopped run: 128 + the signal. The signal is sent while the run is held
+// still once its temporary folder exists, so after quadplan has taken the signals over (one sent
+// before that would end it by the default action: no status at all) and before it could finish.
 TEST_F(ScaleTest, SigintAndSigtermExitWith130And143) {
   for (const auto& [signal, expected] :
-       std::vector<std::pair<std::string, int>>{{"INT", 130}, {"TERM", 143}}) {
-    SCOPED_TRACE(signal);
-    const std::string out = "s" + signal;
-    // `cd` on its own: `cd && run &` would put the cd into the background job too.
-    const auto r = run_command("cd '" + dir_.string() + "' || exit 1; " + QUADPLAN_BINARY +
-                               " run " + kDefault + " --quiet --episodes 3000 --out " + out +
-                               " >/dev/null 2>&1 & pid=$!; for i in $(seq 200); do [ -d " + out +
-                               ".partial ] && break; sleep 0.1; done; kill -" + signal +
-                               " $pid; wait $pid; echo $?");
-    EXPECT_EQ(std::stoi(r.out), expected);
+       std::vector<std::pair<int, int>>{{SIGINT, 130}, {SIGTERM, 143}}) {
+    SCOPED_TRACE(::strsignal(signal));
+    const std::string out = "s" + std::to_string(signal);
+    const auto stopped = start("run " + kDefault + " --quiet --episodes 3000 --out " + out);
+    ASSERT_TRUE(stopped->stop_when([&] { return fs::exists(dir_ / (out + ".partial")); }))
+        << stopped->ending();
+    stopped->send(signal);
+    stopped->resume();
+    const testing::Ending ending = stopped->wait();
+    EXPECT_TRUE(ending.exited_with(expected)) << ending << "\n" << stopped->log();
     EXPECT_FALSE(fs::exists(dir_ / out));  // stopped, not finished
   }
 }
