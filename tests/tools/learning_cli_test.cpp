@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/run_quadplan.hpp"
 
 namespace {
@@ -182,9 +183,11 @@ TEST_F(LearningCli, TrainPastTheFileSizeLimitExitsOneAndLeavesNoTemporaryFile) {
 }
 
 TEST_F(LearningCli, TrainOnAFullFileSystemExitsOneAndLeavesNoTemporaryFile) {
-  // A real full disk: a 64 KiB tmpfs (needs root; skipped elsewhere).
+  // A real full disk: a 64 KiB tmpfs. Mounting needs root, as CI has: skipped only for a user
+  // who is not root (tools/test accepts no other skip); as root a failed mount fails.
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
   const TmpfsMount disk(dir_ / "disk", 64);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here";
+  ASSERT_TRUE(disk.mounted) << "cannot mount a tmpfs as root";
   const Result r = quadplan(train_tiny(disk.at / "train"));
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("cannot write: No space left on device"), std::string::npos) << r.out;
@@ -194,13 +197,15 @@ TEST_F(LearningCli, TrainOnAFullFileSystemExitsOneAndLeavesNoTemporaryFile) {
 }
 
 TEST_F(LearningCli, ResumingOnAFullFileSystemKeepsTheCheckpoint) {
+  // As above: skipped only for a user who is not root.
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
   const fs::path done = dir_ / "done";
   ASSERT_EQ(quadplan(train_tiny(done)).status, 0);
   std::uintmax_t bytes = 0;
   for (const auto& entry : fs::directory_iterator(done)) bytes += fs::file_size(entry.path());
   // Room for the checkpoint and a few KiB more, not for a second checkpoint beside it.
   const TmpfsMount disk(dir_ / "disk", static_cast<int>(bytes / 1024) + 24);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here";
+  ASSERT_TRUE(disk.mounted) << "cannot mount a tmpfs as root";
   const fs::path out = disk.at / "train";
   fs::create_directories(out);
   for (const char* file : {"checkpoint.pt", "checkpoint.json", "learning_curve.csv"}) {
@@ -233,30 +238,40 @@ TEST_F(LearningCli, HostileCheckpointCountersExitTwoWithOneLine) {
   }
 }
 
+// The env_steps of each complete row of a learning curve (a row still being written is left out).
 std::vector<long long> curve_steps(const fs::path& curve) {
-  std::ifstream in(curve);
+  std::istringstream in(quadplan::testing::text_of(curve));
   std::string line;
   std::getline(in, line);  // header
   std::vector<long long> steps;
-  while (std::getline(in, line)) steps.push_back(std::stoll(line));
+  while (std::getline(in, line) && !in.eof()) steps.push_back(std::stoll(line));
   return steps;
 }
 
 TEST_F(LearningCli, ResumingAKilledTrainingKeepsTheCurveIncreasing) {
-  // Killed (SIGKILL) once the curve has a row at 1200 steps, past the checkpoint at 1000 and well
-  // before the next at 2000: the resumed run evaluates 1100 and 1200 again.
+  // Killed (SIGKILL) while held still (SIGSTOP) once its curve has a row past its last
+  // checkpoint (at 1000 steps or later): the resumed run evaluates those steps again. Held
+  // still, it cannot write the next checkpoint between the look and the kill, however loaded
+  // the machine. A resume that kept the rows past the checkpoint would repeat steps in the curve.
   const fs::path out = dir_ / "train";
   const std::string params = " --param checkpoint_every=1000 --param report_every=100";
-  const std::string curve = (out / "learning_curve.csv").string();
-  const Result killed = quadplan::testing::run_command(
-      "bash -c '" + std::string(QUADPLAN_BINARY) + " " + train_tiny(out, params, 100000) +
-      " & p=$!; for i in $(seq 1200); do [ -f " + curve + " ] && [ $(wc -l < " + curve +
-      ") -gt 12 ] && break; sleep 0.05; done; kill -9 $p; wait $p; exit 0' 2>&1");
-  ASSERT_EQ(killed.status, 0) << killed.out;
-  std::ifstream json(out / "checkpoint.json");
-  const nlohmann::json counters = nlohmann::json::parse(json);
-  const long long at = counters.at("steps");
-  ASSERT_GT(curve_steps(curve).back(), at) << "killed too late for this test";
+  const fs::path curve = out / "learning_curve.csv";
+  quadplan::testing::BackgroundRun killed(
+      {.dir = dir_, .args = train_tiny(out, params, 100000), .log = dir_ / "train.log"});
+  long long at = 0;  // the checkpoint's steps when it was killed
+  ASSERT_TRUE(killed.stop_when([&] {
+    const nlohmann::json counters =
+        nlohmann::json::parse(quadplan::testing::text_of(out / "checkpoint.json"), nullptr, false);
+    if (counters.is_discarded() || !counters.contains("steps")) return false;
+    at = counters["steps"];
+    const std::vector<long long> steps = curve_steps(curve);
+    return at >= 1000 && !steps.empty() && steps.back() > at;
+  })) << killed.ending()
+      << "\n"
+      << killed.log();
+  killed.send(SIGKILL);
+  ASSERT_TRUE(killed.wait().ended_by(SIGKILL));
+  ASSERT_GT(curve_steps(curve).back(), at);
 
   const Result resumed = quadplan(train_tiny(out, params + " --resume", at + 1500));
   ASSERT_EQ(resumed.status, 0) << resumed.out;
