@@ -149,6 +149,42 @@ void BM_EnvironmentStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EnvironmentStep)->Unit(benchmark::kMicrosecond);
 
+// The obstacle layout at the limit of 10^4 spheres (tests/world/obstacles_test.cpp checks what
+// it places; the times are here, not there). Arg 0: 10^4 spheres of 0.2-0.6 m in a 200 m box
+// beside one placed sphere of 30 m; target < 2 s (the old all-pairs search took seconds). Arg 1:
+// 10^4 spheres of 1.5 m in the default 20 m box with 10^5 tries each, given up at the first that
+// cannot fit; target < 5 s.
+void BM_Layout(benchmark::State& state) {
+  const bool hopeless = state.range(0) == 1;
+  WorldConfig w;
+  w.obstacles.count = 10000;
+  w.obstacles.motion = MotionKind::kStatic;
+  w.obstacles.speed = {0, 0};
+  if (hopeless) {
+    w.obstacles.radius = {1.5, 1.5};
+    w.obstacles.placement_tries = 100000;
+  } else {
+    w.bounds.min = {-100, -100, 0};
+    w.bounds.max = {100, 100, 100};
+    w.obstacles.radius = {0.2, 0.6};
+    PlacedObstacle wide;
+    wide.center = {0, 50, 50};
+    wide.radius = 30;
+    w.obstacles.placed = {wide};
+  }
+  VehicleConfig v;
+  v.start = {-7, -7, 2};
+  v.goal = Eigen::Vector3d(7, 7, 6);
+  for (auto _ : state) {
+    try {
+      benchmark::DoNotOptimize(make_layout(w, v, hopeless ? 1 : 3));
+    } catch (const LayoutError&) {
+      if (!hopeless) throw;
+    }
+  }
+}
+BENCHMARK(BM_Layout)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Whole episodes of scenarios/paper-table1-moving.yaml (25 linear movers, an orbit, a random
 // walk) flown by opd-700, its row of the bench table: episodes 0-19, the same in every repetition.
 // The episodes_per_s counter is what a stress campaign or a bench row gets per thread.

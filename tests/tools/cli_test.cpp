@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <array>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -151,16 +150,17 @@ TEST_F(Cli, HardenedInputsExitTwoQuickly) {
   };
   for (const Case& c : cases) {
     const fs::path out = dir_ / "out";
-    const auto begin = std::chrono::steady_clock::now();
     const bool run = c.args.rfind("run ", 0) == 0;
-    const Result r = quadplan(c.args + (run ? " --out " + out.string() : ""));
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    // A command that went on with the input (a million obstacles, 10^10 episodes) instead of
+    // refusing it would run for hours: `timeout` ends it (status 124, not 2). Generous, so
+    // that a loaded machine or the sanitizers never reach it; how fast refusing is, is no test.
+    const Result r =
+        quadplan::testing::run_command("timeout 300 " + std::string(QUADPLAN_BINARY) + " " +
+                                       c.args + (run ? " --out " + out.string() : "") + " 2>&1");
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
     EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << c.args;
-    EXPECT_LT(seconds, 10.0) << c.args;
   }
 }
 
@@ -175,20 +175,31 @@ TEST_F(Cli, RunsAtTheLimitsWriteFiniteNumbers) {
     std::ifstream summary_file(out / "summary.json");
     const std::string summary((std::istreambuf_iterator<char>(summary_file)),
                               std::istreambuf_iterator<char>());
+    EXPECT_NE(summary.find("\"episodes\""), std::string::npos) << summary;  // not empty
     EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
+    // Both files must be there, with rows and fields: a run that wrote none (or an empty one)
+    // fails here instead of passing with nothing checked.
     for (const fs::path& name :
          {quadplan::run_folder::trajectory_file(0), quadplan::run_folder::obstacles_file(0)}) {
+      ASSERT_TRUE(fs::is_regular_file(out / name)) << set << ": " << name;
       std::ifstream csv(out / name);
       std::string line;
       std::getline(csv, line);  // the header
+      const auto columns = std::count(line.begin(), line.end(), ',') + 1;
+      int rows = 0;
       while (std::getline(csv, line)) {
+        ++rows;
         std::stringstream fields(line);
         std::string field;
         while (std::getline(fields, field, ',')) {
           EXPECT_EQ(field.find("nan"), std::string::npos) << set << ": " << line;
           EXPECT_EQ(field.find("inf"), std::string::npos) << set << ": " << line;
         }
+        // Every row has the header's columns (the last row's action and reward are empty).
+        EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns)
+            << set << ": " << name << ": " << line;
       }
+      EXPECT_GT(rows, 0) << set << ": " << name << " has no rows";
     }
   }
 }

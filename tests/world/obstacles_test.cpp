@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
-
 namespace quadplan {
 namespace {
 
@@ -83,10 +81,11 @@ TEST(Layout, TooManyObstaclesGivesUpWithTheFieldToBlame) {
   }
 }
 
-// The placement grid: the limit of 10^4 spheres places in well under a second (the old
-// all-pairs test took seconds), and no two random spheres overlap each other or a placed one,
-// however wide the placed ones are.
-TEST(Layout, TenThousandSpheresPlaceQuicklyWithoutOverlap) {
+// The placement grid: no two of 10^4 random spheres overlap each other or a placed one, however
+// wide the placed ones are. How fast they place (the old all-pairs search took seconds) is
+// measured by BM_Layout in tools/bench.cpp, not here: a loaded machine or the sanitizers would
+// make a time limit fail for the wrong reason.
+TEST(Layout, TenThousandSpheresPlaceWithoutOverlap) {
   WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
   w.bounds.min = {-100, -100, 0};
   w.bounds.max = {100, 100, 100};
@@ -95,12 +94,8 @@ TEST(Layout, TenThousandSpheresPlaceQuicklyWithoutOverlap) {
   wide.center = {0, 50, 50};
   wide.radius = 30;
   w.obstacles.placed = {wide};
-  const auto begin = std::chrono::steady_clock::now();
   const EpisodeLayout layout = make_layout(w, fixed_goal(), 3);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   ASSERT_EQ(layout.obstacles.size(), 10001u);
-  EXPECT_LT(seconds, 2.0);
   for (std::size_t i = 1; i < layout.obstacles.size(); ++i) {
     const Obstacle& o = layout.obstacles[i];
     for (std::size_t j = 0; j < i; ++j) {
@@ -110,14 +105,24 @@ TEST(Layout, TenThousandSpheresPlaceQuicklyWithoutOverlap) {
   }
 }
 
-TEST(Layout, HopelessPlacementGivesUpQuickly) {
-  // 10^4 spheres of 1.5 m in a 20 m box with 10^5 tries each: the first that cannot fit ends it.
+TEST(Layout, HopelessPlacementGivesUpAtTheFirstSphereThatCannotFit) {
+  // 10^4 spheres of 1.5 m in a 20 m box with 10^5 tries each: the first that cannot fit ends it,
+  // after its own 10^5 tries. A search that went on to the next spheres would run into the
+  // overall budget of sphere tests instead, and say so ("placement budget"); one that never
+  // gave up would hang (ctest's timeout). The time it takes is BM_Layout's (tools/bench.cpp).
   WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
   w.obstacles.radius = {1.5, 1.5};
   w.obstacles.placement_tries = 100000;
-  const auto begin = std::chrono::steady_clock::now();
-  EXPECT_THROW(make_layout(w, fixed_goal(), 1), LayoutError);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(), 5.0);
+  try {
+    make_layout(w, fixed_goal(), 1);
+    FAIL() << "placement should have given up";
+  } catch (const LayoutError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.field(), "world.obstacles.count");
+    EXPECT_NE(what.find("of 10000 spheres without overlap after 100000 tries"), std::string::npos)
+        << what;
+    EXPECT_EQ(what.find("budget"), std::string::npos) << what;
+  }
 }
 
 TEST(Layout, ImpossibleRandomGoalGivesUp) {
