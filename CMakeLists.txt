@@ -15,6 +15,10 @@ option(QUADPLAN_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(QUADPLAN_LEARNING "Build the learned planners (libtorch), loaded by the tools at run time" ON)
 option(QUADPLAN_PYTHON "Build the Python module (python/) when pybind11, Python 3 and numpy are found" ON)
 option(QUADPLAN_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only; see tools/fuzz)" OFF)
+# Each library's sources compiled as batches of 8 (CMake's unity build): the headers they share
+# (nlohmann/json, yaml-cpp, Eigen, libtorch) are parsed and their templates compiled once per
+# batch, not once per file. Halves a cold build; an edit then recompiles its whole batch.
+option(QUADPLAN_UNITY "Compile each library in batches of sources (faster cold builds)" OFF)
 # The learning module links the project's static libraries into a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
@@ -43,6 +47,8 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
+set(CMAKE_UNITY_BUILD ${QUADPLAN_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 add_subdirectory(world)
 add_subdirectory(agents)
 add_subdirectory(planners)
@@ -51,6 +57,8 @@ add_subdirectory(tools)
 if(QUADPLAN_PYTHON_BUILD)
   add_subdirectory(python)
 endif()
+# A test binary is one source file: nothing to batch.
+set(CMAKE_UNITY_BUILD OFF)
 if(QUADPLAN_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -3,11 +3,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace quadplan::render {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                         const Eigen::Vector3d& up) {
@@ -49,7 +48,7 @@ Eigen::Matrix4d orthographic(double hw, double hh, double near, double far) {
 Camera framing(const Bounds& bounds, double aspect, double fov_y_deg, const Eigen::Vector3d& dir) {
   const Eigen::Vector3d centre = (bounds.min + bounds.max) / 2;
   const double radius = (bounds.max - bounds.min).norm() / 2;
-  const double fov = fov_y_deg * kPi / 180;
+  const double fov = fov_y_deg * std::numbers::pi / 180;
   // The box's bounding sphere fits the narrower of the two fields of view.
   const double half = std::min(fov / 2, std::atan(std::tan(fov / 2) * aspect));
   const double distance = radius / std::sin(half);
@@ -108,7 +107,8 @@ Camera make_camera(const CameraParams& p, const Bounds& bounds, double aspect,
     case CameraKind::kOrbit: {
       // Starts at the fixed view's bearing and turns about the vertical through the centre.
       const double a0 = std::atan2(-0.75, -0.55);
-      const double a = a0 + 2 * kPi * p.orbit_turns * std::clamp(target.phase, 0.0, 1.0);
+      const double a =
+          a0 + 2 * std::numbers::pi * p.orbit_turns * std::clamp(target.phase, 0.0, 1.0);
       const double horizontal = std::hypot(-0.55, -0.75);
       return framing(bounds, aspect, p.fov_y_deg,
                      Eigen::Vector3d(horizontal * std::cos(a), horizontal * std::sin(a), 0.6));
@@ -125,7 +125,7 @@ Camera make_camera(const CameraParams& p, const Bounds& bounds, double aspect,
               p.chase_height * Eigen::Vector3d::UnitZ();
       c.view = look_at(c.eye, look, Eigen::Vector3d::UnitZ());
       const double far = 2 * (bounds.max - bounds.min).norm() + p.chase_distance;
-      c.projection = perspective(p.fov_y_deg * kPi / 180, aspect, 0.05, far);
+      c.projection = perspective(p.fov_y_deg * std::numbers::pi / 180, aspect, 0.05, far);
       return c;
     }
     case CameraKind::kTop:

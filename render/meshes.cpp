@@ -1,11 +1,10 @@
 #include "render/meshes.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace quadplan::render {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void add_vertex(Mesh& m, double x, double y, double z, double nx, double ny, double nz) {
   for (double v : {x, y, z, nx, ny, nz}) m.vertices.push_back(static_cast<float>(v));
@@ -25,7 +24,7 @@ Mesh unit_cylinder(int slices, bool caps) {
   Mesh m;
   // The side: its own vertices, so normals are radial there and axial on the caps.
   for (int j = 0; j <= slices; ++j) {
-    const double phi = 2 * kPi * j / slices, x = std::cos(phi), y = std::sin(phi);
+    const double phi = 2 * std::numbers::pi * j / slices, x = std::cos(phi), y = std::sin(phi);
     add_vertex(m, x, y, 0, x, y, 0);
     add_vertex(m, x, y, 1, x, y, 0);
   }
@@ -38,7 +37,7 @@ Mesh unit_cylinder(int slices, bool caps) {
     const std::uint32_t centre = vertex_count(m);
     add_vertex(m, 0, 0, cap, 0, 0, nz);
     for (int j = 0; j <= slices; ++j) {
-      const double phi = 2 * kPi * j / slices;
+      const double phi = 2 * std::numbers::pi * j / slices;
       add_vertex(m, std::cos(phi), std::sin(phi), cap, 0, 0, nz);
     }
     for (int j = 0; j < slices; ++j) {

@@ -56,7 +56,8 @@ if(NOT QUADPLAN_GIT_REVISION)
 elseif(QUADPLAN_GIT_CHANGES)
   string(APPEND QUADPLAN_GIT_REVISION "-modified")
 endif()
-set_source_files_properties(run_record.cpp PROPERTIES COMPILE_DEFINITIONS
+# Out of the unity batches: its definitions are its own, and they change with every commit.
+set_source_files_properties(run_record.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_DEFINITIONS
   "QUADPLAN_VERSION=\"${PROJECT_VERSION}\";QUADPLAN_GIT_REVISION=\"${QUADPLAN_GIT_REVISION}\";QUADPLAN_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";QUADPLAN_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"")
 
 add_executable(quadplan main.cpp)

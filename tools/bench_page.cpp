@@ -9,17 +9,12 @@
 #include "render/scene_renderer.hpp"
 #include "tools/outputs.hpp"
 #include "tools/render_command.hpp"
+#include "tools/result_table.hpp"
 #include "tools/run_folder.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
 namespace {
-
-std::string fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, value);
-  return text;
-}
 
 // A relative link: each path component percent-encoded where a URL would misread it
 // (a swept folder is "key.path=value", which may hold spaces, brackets or '#').

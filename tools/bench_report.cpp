@@ -18,18 +18,14 @@ namespace {
 
 constexpr std::uintmax_t kMaxBenchJson = 64u << 20;  // bytes: 1000s of planners x values
 
-[[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
-  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
-}
-
 // The field `key` of `object`, of the JSON type `is` accepts; `where` names it in messages.
 const nlohmann::json& field(const nlohmann::json& object, const char* key, const fs::path& file,
                             int line, bool (nlohmann::json::*is)() const noexcept,
                             const char* expected, const std::string& where = "") {
   const std::string name = where.empty() ? key : where + "." + key;
-  if (!object.is_object() || !object.contains(key)) bad(file, line, name + ": missing");
+  if (!object.is_object() || !object.contains(key)) bad_input(file, line, name + ": missing");
   const nlohmann::json& value = object[key];
-  if (!(value.*is)()) bad(file, line, name + ": expected " + expected);
+  if (!(value.*is)()) bad_input(file, line, name + ": expected " + expected);
   return value;
 }
 
@@ -65,7 +61,7 @@ std::string checked_text(std::string value, const std::string& name, const fs::p
 nlohmann::json checked_record(const nlohmann::json& json, const fs::path& file) {
   if (!json.contains("record")) return nlohmann::json::object();
   nlohmann::json record = json["record"];
-  if (!record.is_object()) bad(file, 0, "record: expected an object");
+  if (!record.is_object()) bad_input(file, 0, "record: expected an object");
   for (auto& [key, value] : record.items()) {
     if (value.is_string()) value = printable(value.get<std::string>());
   }
@@ -79,7 +75,7 @@ nlohmann::json checked_parameters(const nlohmann::json& planner, const fs::path&
   if (!planner.contains("parameters")) return nlohmann::json::object();
   const nlohmann::json& parameters = planner["parameters"];
   const std::string at = where + ".parameters";
-  if (!parameters.is_object()) bad(file, 0, at + ": expected an object");
+  if (!parameters.is_object()) bad_input(file, 0, at + ": expected an object");
   for (const auto& [key, value] : parameters.items()) {
     checked_text(key, at, file, 0);
     if (value.is_string()) checked_text(value.get<std::string>(), at + "." + key, file, 0);
@@ -95,12 +91,12 @@ std::string optional_text(const nlohmann::json& o, const char* key, const fs::pa
 
 nlohmann::json read_json_file(const fs::path& file, const std::string& missing_hint) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing" + missing_hint);
+  if (!fs::is_regular_file(file, ec)) bad_input(file, 0, "missing" + missing_hint);
   const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec || size > kMaxBenchJson) bad(file, 0, "cannot read, or larger than 64 MiB");
+  if (ec || size > kMaxBenchJson) bad_input(file, 0, "cannot read, or larger than 64 MiB");
   std::ifstream in(file);
   nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) bad(file, 0, "not a JSON object");
+  if (json.is_discarded() || !json.is_object()) bad_input(file, 0, "not a JSON object");
   return json;
 }
 
@@ -108,7 +104,7 @@ nlohmann::json read_json_file(const fs::path& file, const std::string& missing_h
 void check_relative(const std::string& name, const fs::path& file, const std::string& where) {
   const fs::path p(name);
   if (p.is_absolute() || name.find("..") != std::string::npos || name.find('\0') != name.npos) {
-    bad(file, 0, where + ": '" + name + "' does not name a folder inside the bench");
+    bad_input(file, 0, where + ": '" + name + "' does not name a folder inside the bench");
   }
 }
 
@@ -129,14 +125,14 @@ std::vector<BenchPlanner> read_planners(const nlohmann::json& list, const fs::pa
     const auto& ci =
         field(p, "success_ci95", file, 0, &nlohmann::json::is_array, "[low, high]", at);
     if (ci.size() != 2 || !ci[0].is_number() || !ci[1].is_number()) {
-      bad(file, 0, at + ".success_ci95: expected [low, high]");
+      bad_input(file, 0, at + ".success_ci95: expected [low, high]");
     }
     planner.ci_low = ci[0].get<double>();
     planner.ci_high = ci[1].get<double>();
     if (planner.episodes == 0 || planner.successes > planner.episodes ||
         !(planner.ci_low <= planner.success_fraction &&
           planner.success_fraction <= planner.ci_high)) {
-      bad(file, 0, at + ": episodes, successes and success_ci95 disagree");
+      bad_input(file, 0, at + ": episodes, successes and success_ci95 disagree");
     }
     planner.mean_decision_time = number(p, "mean_decision_time_s", file, 0, at);
     planner.wall_time = number(p, "wall_time_s", file, 0, at);
@@ -157,13 +153,13 @@ bool is_bench_folder(const fs::path& dir) {
 
 std::vector<EpisodeRecord> read_episode_records(const fs::path& file, int expected) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) bad(file, 0, "missing");
+  if (!fs::is_regular_file(file, ec)) bad_input(file, 0, "missing");
   // The run folder's own reader, bounded by its scenario.yaml.
   const Scenario scenario = load_run_scenario(file.parent_path());
   std::vector<EpisodeRecord> records;
   for_each_episode_line(file, scenario, [&](const EpisodeLine& line) {
     if (static_cast<int>(records.size()) >= expected) {
-      bad(file, line.line, "more than the " + std::to_string(expected) + " episodes counted");
+      bad_input(file, line.line, "more than the " + std::to_string(expected) + " episodes counted");
     }
     const EpisodeResult& e = line.episode;
     EpisodeRecord r;
@@ -183,9 +179,9 @@ std::vector<EpisodeRecord> read_episode_records(const fs::path& file, int expect
     records.push_back(std::move(r));
   });
   if (static_cast<int>(records.size()) != expected) {
-    bad(file, 0,
-        "holds " + std::to_string(records.size()) + " episodes, its summary counts " +
-            std::to_string(expected));
+    bad_input(file, 0,
+              "holds " + std::to_string(records.size()) + " episodes, its summary counts " +
+                  std::to_string(expected));
   }
   std::sort(records.begin(), records.end(),
             [](const EpisodeRecord& a, const EpisodeRecord& b) { return a.index < b.index; });
@@ -200,7 +196,7 @@ BenchLayout read_bench_layout(const fs::path& dir) {
   const auto add = [&](std::string value, std::string folder, const nlohmann::json& planners,
                        const std::string& where) {
     if (!planners.is_array() || planners.empty()) {
-      bad(file, 0, where + ": expected a non-empty array");
+      bad_input(file, 0, where + ": expected a non-empty array");
     }
     for (std::size_t i = 0; i < planners.size(); ++i) {
       const std::string at = where + "[" + std::to_string(i) + "]";
@@ -212,11 +208,11 @@ BenchLayout read_bench_layout(const fs::path& dir) {
     const nlohmann::json& sweep = json["sweep"];
     const auto& results =
         field(sweep, "results", file, 0, &nlohmann::json::is_array, "an array", "sweep");
-    if (results.empty()) bad(file, 0, "sweep.results: empty");
+    if (results.empty()) bad_input(file, 0, "sweep.results: empty");
     for (std::size_t i = 0; i < results.size(); ++i) {
       const std::string at = "sweep.results[" + std::to_string(i) + "]";
       if (!results[i].is_object() || !results[i].contains("value"))
-        bad(file, 0, at + ".value: missing");
+        bad_input(file, 0, at + ".value: missing");
       const nlohmann::json& value = results[i]["value"];
       const std::string folder = text(results[i], "folder", file, 0, at);
       check_relative(folder, file, at + ".folder");
@@ -225,7 +221,7 @@ BenchLayout read_bench_layout(const fs::path& dir) {
           folder, results[i].value("planners", nlohmann::json()), at + ".planners");
     }
   } else {
-    if (!json.contains("planners")) bad(file, 0, "planners: missing");
+    if (!json.contains("planners")) bad_input(file, 0, "planners: missing");
     add("", "", json["planners"], "planners");
   }
   return layout;
@@ -243,7 +239,8 @@ std::vector<fs::path> BenchLayout::run_folders() const {
 
 BenchData read_bench(const fs::path& given) {
   std::error_code ec;
-  if (!fs::is_directory(given, ec)) bad(given, 0, "no such folder (a quadplan bench --out folder)");
+  if (!fs::is_directory(given, ec))
+    bad_input(given, 0, "no such folder (a quadplan bench --out folder)");
   BenchData bench;
   bench.dir = fs::absolute(given).lexically_normal();
   const fs::path file = bench.dir / "bench.json";

@@ -77,7 +77,7 @@ std::vector<char> encode(const EpisodeResult& e) {
   return std::move(w.bytes);
 }
 
-EpisodeResult decode(const std::vector<char>& bytes) {
+EpisodeResult decode_episode(const std::vector<char>& bytes) {
   Reader r(bytes);
   EpisodeResult e;
   e.index = r.get<int>();
@@ -119,9 +119,10 @@ class RankHelpers final : public EpisodeHelpers {
     job.put_text(resolved_yaml(with_resolved_planners(scenario)));
     send_to_helpers(job.bytes, kJob);
     stop_ = stop;
-    coordinator_.start(
-        next, end, world_size * std::max(1, threads), stop,
-        [deliver = std::move(deliver)](const std::vector<char>& bytes) { deliver(decode(bytes)); });
+    coordinator_.start(next, end, world_size * std::max(1, threads), stop,
+                       [deliver = std::move(deliver)](const std::vector<char>& bytes) {
+                         deliver(decode_episode(bytes));
+                       });
   }
 
   void end() override {

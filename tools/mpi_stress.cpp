@@ -77,7 +77,7 @@ std::vector<char> encode(const StressEpisode& e) {
   return std::move(w.bytes);
 }
 
-StressEpisode decode(const std::vector<char>& bytes) {
+StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
   Reader r(bytes);
   StressEpisode e;
   e.index = r.get<int>();
@@ -120,9 +120,10 @@ class RankStressHelpers final : public StressHelpers {
     batch.put(first);
     put(batch, proposal);
     send_to_helpers(batch.bytes, kBatch);
-    coordinator_.start(
-        next, count, takers_, nullptr,
-        [deliver = std::move(deliver)](const std::vector<char>& bytes) { deliver(decode(bytes)); });
+    coordinator_.start(next, count, takers_, nullptr,
+                       [deliver = std::move(deliver)](const std::vector<char>& bytes) {
+                         deliver(decode_stress_episode(bytes));
+                       });
   }
 
   void wait() override { coordinator_.wait(); }

@@ -12,6 +12,7 @@
 #include "tools/bench_report.hpp"
 #include "tools/output_folder.hpp"
 #include "tools/plot.hpp"
+#include "tools/run_folder_input.hpp"
 #include "tools/signal_cleanup.hpp"
 
 namespace quadplan {
@@ -23,20 +24,17 @@ constexpr char kCurveHeader[] =
     "env_steps,episodes,mean_return,success_rate,loss,exploration,extra";
 constexpr std::uintmax_t kMaxCurveBytes = 64u << 20;
 
-[[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
-  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
-}
-
 // The curve's rows, checked: 7 numbers each (loss, exploration and extra may be empty), steps
 // increasing, success in [0, 1]. Returned as gnuplot data lines.
 std::string checked_curve(const fs::path& csv) {
   std::error_code ec;
-  if (!fs::is_regular_file(csv, ec)) bad(csv, 0, "missing (a quadplan train folder holds one)");
-  if (fs::file_size(csv, ec) > kMaxCurveBytes) bad(csv, 0, "larger than 64 MiB");
+  if (!fs::is_regular_file(csv, ec))
+    bad_input(csv, 0, "missing (a quadplan train folder holds one)");
+  if (fs::file_size(csv, ec) > kMaxCurveBytes) bad_input(csv, 0, "larger than 64 MiB");
   std::ifstream in(csv);
   std::string line;
   if (!std::getline(in, line) || line != kCurveHeader) {
-    bad(csv, 1, std::string("expected the header ") + kCurveHeader);
+    bad_input(csv, 1, std::string("expected the header ") + kCurveHeader);
   }
   static const char* const names[] = {"env_steps", "episodes",    "mean_return", "success_rate",
                                       "loss",      "exploration", "extra"};
@@ -51,22 +49,22 @@ std::string checked_curve(const fs::path& csv) {
     double values[7] = {};
     int column = 0;
     for (; std::getline(cells, cell, ','); ++column) {
-      if (column >= 7) bad(csv, number, "more than 7 columns");
+      if (column >= 7) bad_input(csv, number, "more than 7 columns");
       if (cell.empty() && column >= 4) continue;
       char* end = nullptr;
       values[column] = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0' || !std::isfinite(values[column])) {
-        bad(csv, number, std::string(names[column]) + ": not a number: '" + cell + "'");
+        bad_input(csv, number, std::string(names[column]) + ": not a number: '" + cell + "'");
       }
     }
-    if (column < 4) bad(csv, number, "fewer than 4 columns");
-    if (values[0] <= last_steps) bad(csv, number, "env_steps: not increasing");
-    if (values[3] < 0 || values[3] > 1) bad(csv, number, "success_rate: not in [0, 1]");
+    if (column < 4) bad_input(csv, number, "fewer than 4 columns");
+    if (values[0] <= last_steps) bad_input(csv, number, "env_steps: not increasing");
+    if (values[3] < 0 || values[3] > 1) bad_input(csv, number, "success_rate: not in [0, 1]");
     last_steps = values[0];
     data << values[0] << ' ' << values[2] << ' ' << values[3] << '\n';
     ++rows;
   }
-  if (rows == 0) bad(csv, 0, "no rows");
+  if (rows == 0) bad_input(csv, 0, "no rows");
   return data.str();
 }
 

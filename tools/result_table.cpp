@@ -7,12 +7,6 @@
 namespace quadplan {
 namespace {
 
-std::string fixed(double value, int digits) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.*f", digits, value);
-  return text;
-}
-
 struct ColumnSpec {
   ResultColumn column;
   const char* header;
@@ -93,6 +87,12 @@ std::string summary_table(const Scenario& scenario, const Summary& summary) {
                       {C::kEpisodes, C::kSuccess, C::kSuccessCi, C::kCollisions, C::kOutOfBounds,
                        C::kTimeLimits, C::kMeanDecision, C::kP99Decision, C::kMeanSteps, C::kWall},
                       {{{scenario.name, planner_kind(scenario)}, summary}});
+}
+
+std::string fixed(double value, int digits) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
 }
 
 }  // namespace quadplan

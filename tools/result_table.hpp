@@ -42,4 +42,7 @@ std::string result_table(const std::vector<std::string>& name_headers,
 // mean steps and wall time.
 std::string summary_table(const Scenario& scenario, const Summary& summary);
 
+// `value` with `digits` decimals, as every table and page shows a figure ("%.*f").
+std::string fixed(double value, int digits);
+
 }  // namespace quadplan

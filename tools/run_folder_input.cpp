@@ -46,6 +46,10 @@ const char* kind_of(mode_t mode) {
 
 }  // namespace
 
+void bad_input(const fs::path& file, int line, const std::string& what) {
+  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+}
+
 InputFile::InputFile(const fs::path& dir, const fs::path& relative) : path_(dir / relative) {
   int at = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (at < 0) open_failed(dir, errno, true);

@@ -43,6 +43,10 @@ class InputFile {
   std::uintmax_t size_ = 0;
 };
 
+// Throws InputError "FILE:LINE: what", or "FILE: what" where `line` is 0: how every file read
+// back names the place of a problem.
+[[noreturn]] void bad_input(const std::filesystem::path& file, int line, const std::string& what);
+
 // InputFile(dir, relative).text(max_bytes, holds).
 std::string read_input_file(const std::filesystem::path& dir, const std::filesystem::path& relative,
                             std::uintmax_t max_bytes, const std::string& holds);

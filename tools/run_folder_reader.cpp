@@ -22,10 +22,6 @@ namespace fs = std::filesystem;
 using namespace run_folder;
 namespace {
 
-[[noreturn]] void bad(const fs::path& file, int line, const std::string& what) {
-  throw InputError(file.string() + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
-}
-
 constexpr std::size_t kMaxCsvLine = 1024;  // characters; a recorded row takes about 150
 // Characters of an episodes.jsonl line: about 400, and up to 24 per decision time.
 std::size_t max_json_line(const Scenario& s) {
@@ -56,18 +52,18 @@ std::vector<std::string> lines_of(const fs::path& dir, const fs::path& relative,
   InputFile in(dir, relative);
   const fs::path& file = in.path();
   if (in.size() > limit.bytes()) {
-    bad(file, 0,
-        "too large: " + std::to_string(in.size()) + " bytes; it should hold " + limit.expected +
-            ", lines of at most " + std::to_string(limit.length) + " characters (at most " +
-            std::to_string(limit.bytes()) + " bytes)");
+    bad_input(file, 0,
+              "too large: " + std::to_string(in.size()) + " bytes; it should hold " +
+                  limit.expected + ", lines of at most " + std::to_string(limit.length) +
+                  " characters (at most " + std::to_string(limit.bytes()) + " bytes)");
   }
   std::vector<std::string> lines;
   std::uintmax_t filled = 0;
   std::string line;
   auto end_line = [&] {
     if (!line.empty() && ++filled > limit.lines) {
-      bad(file, static_cast<int>(lines.size()) + 1,
-          "more lines than expected: it should hold " + limit.expected);
+      bad_input(file, static_cast<int>(lines.size()) + 1,
+                "more lines than expected: it should hold " + limit.expected);
     }
     lines.push_back(std::move(line));
     line.clear();
@@ -77,15 +73,15 @@ std::vector<std::string> lines_of(const fs::path& dir, const fs::path& relative,
   char buffer[1 << 16];
   while (const std::size_t got = in.read(buffer, sizeof buffer)) {
     read += got;
-    if (read > limit.bytes()) bad(file, 0, "too large: it grew while being read");
+    if (read > limit.bytes()) bad_input(file, 0, "too large: it grew while being read");
     if (raw != nullptr) raw->append(buffer, got);
     for (std::size_t i = 0; i < got; ++i) {
       const char c = buffer[i];
       if (c == '\n') {
         end_line();
       } else if (line.size() >= limit.length) {
-        bad(file, static_cast<int>(lines.size()) + 1,
-            "line longer than " + std::to_string(limit.length) + " characters");
+        bad_input(file, static_cast<int>(lines.size()) + 1,
+                  "line longer than " + std::to_string(limit.length) + " characters");
       } else {
         line.push_back(c);
       }
@@ -132,7 +128,7 @@ struct Csv {
     const std::vector<std::string> lines =
         lines_of(dir, relative, {max_rows + 1, kMaxCsvLine, "a header and " + rows_are}, raw);
     if (lines.empty() || lines[0] != expected_header) {
-      bad(f, 1, "header: expected '" + expected_header + "'");
+      bad_input(f, 1, "header: expected '" + expected_header + "'");
     }
     header = split(expected_header);
     for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -140,9 +136,9 @@ struct Csv {
       rows.push_back(split(lines[i]));
       lines_.push_back(static_cast<int>(i) + 1);
       if (rows.back().size() != header.size()) {
-        bad(f, static_cast<int>(i) + 1,
-            "expected " + std::to_string(header.size()) + " fields, got " +
-                std::to_string(rows.back().size()));
+        bad_input(f, static_cast<int>(i) + 1,
+                  "expected " + std::to_string(header.size()) + " fields, got " +
+                      std::to_string(rows.back().size()));
       }
     }
   }
@@ -163,7 +159,7 @@ struct Csv {
       used = std::string::npos;
     }
     if (used != text.size() || !std::isfinite(v)) {
-      bad(file, line(row), header[column] + ": expected a number, got '" + text + "'");
+      bad_input(file, line(row), header[column] + ": expected a number, got '" + text + "'");
     }
     return v;
   }
@@ -226,14 +222,14 @@ void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e
               std::to_string(decisions) + " rows (steps + 1 in " + where + ")",
               texts ? &texts->trajectory : nullptr);
   if (t.rows.size() != decisions) {
-    bad(t.file, 0,
-        "expected " + std::to_string(decisions) + " rows (steps + 1 in " + jsonl.string() + ":" +
-            std::to_string(line) + "), got " + std::to_string(t.rows.size()));
+    bad_input(t.file, 0,
+              "expected " + std::to_string(decisions) + " rows (steps + 1 in " + jsonl.string() +
+                  ":" + std::to_string(line) + "), got " + std::to_string(t.rows.size()));
   }
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     TrajectoryRow row;
     if (t.number(r, 0) != static_cast<double>(r))
-      bad(t.file, t.line(r), "step: expected " + std::to_string(r));
+      bad_input(t.file, t.line(r), "step: expected " + std::to_string(r));
     row.time = t.number(r, 1);
     row.position = {t.number(r, 2), t.number(r, 3), t.number(r, 4)};
     row.velocity = {t.number(r, 5), t.number(r, 6), t.number(r, 7)};
@@ -241,7 +237,7 @@ void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e
     const bool last = r + 1 == t.rows.size();
     row.action = last ? -1 : action_index(t.rows[r][8]);
     if (!last && row.action < 0) {
-      bad(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
+      bad_input(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
     }
     if (!last) {
       row.reward = t.number(r, 9);
@@ -260,19 +256,19 @@ void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e
   const Csv o(dir, obstacles_file(e.index), kObstaclesHeader, expected, rows_are,
               texts ? &texts->obstacles : nullptr);
   if (o.rows.size() != expected) {
-    bad(o.file, 0, "expected " + rows_are + ", got " + std::to_string(o.rows.size()));
+    bad_input(o.file, 0, "expected " + rows_are + ", got " + std::to_string(o.rows.size()));
   }
   for (std::size_t r = 0; r < o.rows.size(); ++r) {
     if (o.number(r, 0) != static_cast<double>(r / n)) {
-      bad(o.file, o.line(r), "step: expected " + std::to_string(r / n));
+      bad_input(o.file, o.line(r), "step: expected " + std::to_string(r / n));
     }
     if (o.number(r, 2) != static_cast<double>(r % n)) {
-      bad(o.file, o.line(r), "obstacle: expected " + std::to_string(r % n));
+      bad_input(o.file, o.line(r), "obstacle: expected " + std::to_string(r % n));
     }
     e.obstacle_centers.push_back({o.number(r, 3), o.number(r, 4), o.number(r, 5)});
     if (r < n) {
       const double radius = o.number(r, 6);
-      if (!(radius > 0)) bad(o.file, o.line(r), "radius: must be > 0");
+      if (!(radius > 0)) bad_input(o.file, o.line(r), "radius: must be > 0");
       e.obstacle_radii.push_back(radius);
     }
   }
@@ -298,9 +294,10 @@ Scenario load_run_scenario(const fs::path& dir) {
   // A regular file inside the folder (no link, no FIFO), of a bounded size; read by its path.
   const InputFile in(dir, kScenarioFile);
   if (in.size() > kMaxScenarioBytes) {
-    bad(file, 0,
-        "too large: " + std::to_string(in.size()) + " bytes (a run's scenario.yaml is at most " +
-            std::to_string(kMaxScenarioBytes) + ")");
+    bad_input(file, 0,
+              "too large: " + std::to_string(in.size()) +
+                  " bytes (a run's scenario.yaml is at most " + std::to_string(kMaxScenarioBytes) +
+                  ")");
   }
   return load_scenario(file.string());
 }
@@ -318,12 +315,12 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
     if (lines[i].empty()) continue;
     nlohmann::json j = nlohmann::json::parse(lines[i], nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
-      bad(jsonl, static_cast<int>(i) + 1, "not a JSON object");
+      bad_input(jsonl, static_cast<int>(i) + 1, "not a JSON object");
     }
     j["_line"] = static_cast<int>(i) + 1;
     listed.push_back(std::move(j));
   }
-  if (listed.empty()) bad(jsonl, 0, "no episodes");
+  if (listed.empty()) bad_input(jsonl, 0, "no episodes");
   std::vector<EpisodeResult> episodes;
   if (indices.empty()) {
     std::map<int, int> seen;  // index -> line
@@ -332,9 +329,9 @@ std::vector<EpisodeResult> load_run_episodes(const fs::path& dir, const std::vec
       episodes.push_back(read_episode(dir, scenario, j, line));
       const auto [at, fresh] = seen.emplace(episodes.back().index, line);
       if (!fresh) {
-        bad(jsonl, line,
-            "index: " + std::to_string(at->first) + " is listed twice (also on line " +
-                std::to_string(at->second) + ")");
+        bad_input(jsonl, line,
+                  "index: " + std::to_string(at->first) + " is listed twice (also on line " +
+                      std::to_string(at->second) + ")");
       }
     }
     return episodes;
@@ -383,7 +380,7 @@ void for_each_episode_line(const fs::path& jsonl, const Scenario& scenario,
         break;
       }
       if (text.size() >= limit) {
-        bad(jsonl, line, "line longer than " + std::to_string(limit) + " characters");
+        bad_input(jsonl, line, "line longer than " + std::to_string(limit) + " characters");
       }
       text.push_back(static_cast<char>(c));
     }
@@ -393,12 +390,12 @@ void for_each_episode_line(const fs::path& jsonl, const Scenario& scenario,
     offset += text.size() + (ended ? 1 : 0);
     if (text.empty()) continue;
     if (++listed > scenario.episodes) {
-      bad(jsonl, line,
-          "more lines than expected: it should hold at most " + std::to_string(scenario.episodes) +
-              " (episodes in scenario.yaml)");
+      bad_input(jsonl, line,
+                "more lines than expected: it should hold at most " +
+                    std::to_string(scenario.episodes) + " (episodes in scenario.yaml)");
     }
     const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) bad(jsonl, line, "not a JSON object");
+    if (j.is_discarded() || !j.is_object()) bad_input(jsonl, line, "not a JSON object");
     entry.text = text;
     entry.episode = read_episode_line(jsonl, scenario, j, line);
     entry.line = line;

@@ -25,7 +25,7 @@ struct DqnParams {
   int checkpoint_every = 10000;  // steps between checkpoints
 };
 
-DqnParams read_params(const ConfigNode& p, long long steps) {
+DqnParams read_dqn_params(const ConfigNode& p, long long steps) {
   DqnParams d;
   d.steps = steps > 0 ? steps : d.steps;
   d.gamma = p.positive("gamma", d.gamma);
@@ -125,7 +125,7 @@ int greedy_action(const Model& model, const EncodedObservation& row) {
 }  // namespace
 
 int train_dqn(TrainSetup& setup) {
-  const DqnParams params = read_params(setup.params, setup.options.steps);
+  const DqnParams params = read_dqn_params(setup.params, setup.options.steps);
   const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model online = make_model(spec);
   torch::optim::Adam optimizer(online.net->parameters(),

@@ -28,7 +28,7 @@ struct PpoParams {
   int checkpoint_every = 20;    // rollouts between checkpoints
 };
 
-PpoParams read_params(const ConfigNode& p, long long steps) {
+PpoParams read_ppo_params(const ConfigNode& p, long long steps) {
   PpoParams d;
   d.steps = steps > 0 ? steps : d.steps;
   d.envs = p.positive_int("envs", d.envs);
@@ -79,7 +79,7 @@ struct Slot {
 }  // namespace
 
 int train_ppo(TrainSetup& setup) {
-  const PpoParams params = read_params(setup.params, setup.options.steps);
+  const PpoParams params = read_ppo_params(setup.params, setup.options.steps);
   const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
   Model model = make_model(spec);
   torch::optim::Adam optimizer(model.net->parameters(),
