@@ -1,7 +1,7 @@
 # A failure probability known in closed form: the vehicle hovers at the origin and one sphere
 # 8 m away flies off at 2 m/s in a uniformly drawn direction. It hits the vehicle exactly when
 # the direction lies within the cone of half-angle asin((0.8 + 0.3) / 8) round the line to it,
-# so P(collision) = (1 - cos(asin(1.1 / 8))) / 2 = 0.0047477.
+# so P(collision) = (1 - cos(asin(1.1 / 8))) / 2 = 0.0047491.
 name: cone
 seed: 5
 episodes: 10
