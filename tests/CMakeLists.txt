@@ -70,6 +70,8 @@ if(QUADPLAN_PYTHON_BUILD)
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;QUADPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};QUADPLAN_BINARY=$<TARGET_FILE:quadplan>;PYTHONDONTWRITEBYTECODE=1")
+    # A skipped unittest shows as a skip, not a pass ("... skipped 'why'"): tools/test fails on it.
+    set_tests_properties(python_${name} PROPERTIES SKIP_REGULAR_EXPRESSION "\\.\\.\\. skipped ")
   endforeach()
 endif()
 quadplan_test(tools_input_hardening_test tools/input_hardening_test.cpp quadplan_app)

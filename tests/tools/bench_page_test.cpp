@@ -40,9 +40,10 @@ class BenchPage : public quadplan::testing::TempDirTest {};
 
 TEST_F(BenchPage, LinksOnlyToFilesInTheFolderAndRunsNoScript) {
   const fs::path out = dir_ / "sweep";
-  const auto r = quadplan("bench " + data("tiny-bench.yaml") +
-                          " --quiet --plot --episodes 2 --sweep 'world.obstacles.speed=[0.2,0.5],1' --out " +
-                          out.string());
+  const auto r =
+      quadplan("bench " + data("tiny-bench.yaml") +
+               " --quiet --plot --episodes 2 --sweep 'world.obstacles.speed=[0.2,0.5],1' --out " +
+               out.string());
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string page = text_of(out / "index.html");
   EXPECT_EQ(page.find("<script"), std::string::npos);
@@ -73,11 +74,11 @@ TEST_F(BenchPage, ChromiumShowsThePlots) {
                               (dir_ / "profile").string() + " --screenshot=" + shot.string() +
                               " --window-size=1000,2600 --hide-scrollbars file://" +
                               (out / "index.html").string() + " 2>&1";
-  r = run_command("timeout 60 " + browser);
-  if (!fs::exists(shot)) {
-    GTEST_SKIP() << "chromium cannot start here (exit " << r.status
-                 << "): " << r.out.substr(0, 300);
-  }
+  // tools/install-deps installs chromium, so a missing or broken one is a failure, never a skip.
+  // The timeout only turns a hung browser into a failure.
+  r = run_command("timeout 300 " + browser);
+  ASSERT_TRUE(fs::exists(shot)) << "chromium wrote no screenshot (exit " << r.status
+                                << "; tools/install-deps installs it): " << r.out.substr(0, 300);
   const auto png = read_png_info(shot);
   ASSERT_TRUE(png.ok);
   EXPECT_EQ(png.width, 1000);
