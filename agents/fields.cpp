@@ -28,7 +28,8 @@ std::string join(const std::vector<std::string>& items) {
   return text;
 }
 
-std::string join_path(const std::string& parent, const std::string& key) {
+// "parent.key" (config_node.cpp's join_path does the same for its messages).
+std::string field_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
@@ -99,7 +100,8 @@ ReadFields::ReadFields(const ConfigNode& section, std::map<std::string, std::str
 std::optional<ConfigNode> ReadFields::field(const char* name) {
   auto node = section_.optional_child(name);
   if (locations_) {
-    (*locations_)[join_path(section_.path(), name)] = node ? node->location() : section_.location();
+    (*locations_)[field_path(section_.path(), name)] =
+        node ? node->location() : section_.location();
   }
   return node;
 }
@@ -454,7 +456,7 @@ void DocFields::optional(const char*, bool&, const char* unset_word, const char*
 
 void DocFields::section(const char* name, const char* doc, const DeclareFields& fields) {
   add(name, "", "", "map", doc);
-  DocFields nested(join_path(section_, name));
+  DocFields nested(field_path(section_, name));
   fields(nested);
   rows.insert(rows.end(), nested.rows.begin(), nested.rows.end());
 }
@@ -462,7 +464,7 @@ void DocFields::section(const char* name, const char* doc, const DeclareFields& 
 void DocFields::list(const char* name, const char* doc, ListFields& items) {
   add(name, "[]", "", "list of maps", doc);
   items.resize(1);
-  DocFields nested(join_path(section_, name));
+  DocFields nested(field_path(section_, name));
   items.visit(nested, 0);
   items.resize(0);
   rows.insert(rows.end(), nested.rows.begin(), nested.rows.end());
