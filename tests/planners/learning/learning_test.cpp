@@ -20,6 +20,17 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kStraight = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/straight.yaml";
+// straight.yaml with the whole way inside the safety distance of a sphere behind the goal: the
+// planning model's rewards are all 0 there, so a search alone hovers (see the file).
+const std::string kTrap = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/trap.yaml";
+constexpr std::uint64_t kUntrainedSeed = 1;  // torch's seed for the untrained networks
+
+NetSpec spec_of(const std::string& algo, const std::string& net) {
+  NetSpec spec;
+  spec.algo = algo;
+  spec.net = net;
+  return spec;
+}
 
 class LearningTest : public ::testing::Test {
  protected:
@@ -51,27 +62,58 @@ class LearningTest : public ::testing::Test {
     return dir_ / name;
   }
 
-  // Success fraction of a trained model flying the straight task's evaluation episodes.
-  double success_of(const fs::path& model, const std::string& kind) {
-    const Scenario scenario = load_scenario(
-        kStraight, {"planner.kind=" + kind, "planner.model=" + (model / "model.pt").string()});
+ public:
+  // How a planner flew a scenario's evaluation episodes: how many reached the goal, and how many
+  // different paths they flew (a success fraction over one episode repeated is one pass/fail).
+  struct Flown {
+    int episodes = 0;
+    int reached = 0;
+    std::set<std::vector<double>> paths;  // every decision's position, per episode
+    double fraction() const { return static_cast<double>(reached) / episodes; }
+  };
+
+ protected:
+  static Flown fly(const std::string& scenario_file, const std::vector<std::string>& sets) {
+    const Scenario scenario = load_scenario(scenario_file, sets);
     std::unique_ptr<Planner> planner = make_planner(scenario.planner, scenario);
     Environment env(scenario);
-    int successes = 0;
+    Flown flown;
     for (int i = 0; i < scenario.episodes; ++i) {
       const std::uint64_t seed = episode_seed(scenario.seed, i);
       planner->reset(seed);
       const Observation* obs = &env.reset(seed);
+      std::vector<double> path;
       for (;;) {
         const StepResult step = env.step(planner->decide(*obs));
         obs = &env.observation();
+        path.insert(path.end(), obs->vehicle.position.data(), obs->vehicle.position.data() + 3);
         if (step.terminated || step.truncated) {
-          successes += step.outcome == Outcome::kReached;
+          flown.reached += step.outcome == Outcome::kReached;
           break;
         }
       }
+      ++flown.episodes;
+      flown.paths.insert(std::move(path));
     }
-    return static_cast<double>(successes) / scenario.episodes;
+    return flown;
+  }
+  // A trained (or untrained) model of `kind` flying `scenario_file`.
+  static Flown fly_model(const fs::path& model_file, const std::string& kind,
+                         const std::string& scenario_file, std::vector<std::string> sets = {}) {
+    sets.push_back("planner.kind=" + kind);
+    sets.push_back("planner.model=" + model_file.string());
+    return fly(scenario_file, sets);
+  }
+  // Success fraction of a trained model flying the straight task's evaluation episodes.
+  static double success_of(const fs::path& model, const std::string& kind) {
+    return fly_model(model / "model.pt", kind, kStraight).fraction();
+  }
+  // A network as training starts (fixed seed), saved as a model file: what "untrained" means.
+  fs::path untrained(const std::string& algo, const std::string& net) {
+    torch::manual_seed(kUntrainedSeed);
+    const fs::path file = dir_ / ("untrained-" + algo + "-" + net + ".pt");
+    save_model(file.string(), make_model(spec_of(algo, net)));
+    return file;
   }
 
   static std::string read(const fs::path& file) {
@@ -95,13 +137,6 @@ Observation observation_with(int obstacles, std::uint64_t seed) {
          Eigen::Vector3d(rng.uniform(-1, 1), 0, 0), rng.uniform(0.5, 1.2)});
   }
   return o;
-}
-
-NetSpec spec_of(const std::string& algo, const std::string& net) {
-  NetSpec spec;
-  spec.algo = algo;
-  spec.net = net;
-  return spec;
 }
 
 TEST(Networks, EgoAttentionTakesAnyNumberOfObstacles) {
@@ -303,18 +338,33 @@ TEST_F(LearningTest, ModelPathsFromTheCommandLineAreRelativeToTheWorkingFolder) 
   fs::current_path(before);
 }
 
+// The trained network flies straight.yaml, and also trap.yaml, where the planning model's
+// rewards are 0 all the way: a look-ahead search hovers there and so does a network that learnt
+// nothing (it picks whatever its initial weights favour). A "learner" that does not learn, or a
+// planner that ignores the network, fails the trap. Its 10 episodes differ (friction drawn per
+// episode); straight.yaml's 10 are one episode repeated.
+void expect_learnt(const LearningTest::Flown& trained, const LearningTest::Flown& untrained) {
+  EXPECT_EQ(trained.paths.size(), static_cast<std::size_t>(trained.episodes));
+  EXPECT_GE(trained.fraction(), 0.9);
+  EXPECT_LE(untrained.fraction(), 0.1);
+}
+
 TEST_F(LearningTest, DqnLearnsTheStraightTask) {
   const fs::path out = train_on_straight("dqn", "mlp", 4000,
                                          {"lr=1e-3", "target_update=250", "learning_starts=500"});
   EXPECT_TRUE(fs::is_regular_file(out / "checkpoint.pt"));
   EXPECT_TRUE(fs::is_regular_file(out / "scenario.yaml"));
   EXPECT_GE(success_of(out, "dqn"), 0.9);
+  expect_learnt(fly_model(out / "model.pt", "dqn", kTrap),
+                fly_model(untrained("dqn", "mlp"), "dqn", kTrap));
 }
 
 TEST_F(LearningTest, PpoLearnsTheStraightTask) {
   const fs::path out =
       train_on_straight("ppo", "dueling", 16384, {"rollout=64", "lr=1e-3"}, "run", 2);
   EXPECT_GE(success_of(out, "ppo"), 0.9);
+  expect_learnt(fly_model(out / "model.pt", "ppo", kTrap),
+                fly_model(untrained("ppo", "dueling"), "ppo", kTrap));
 }
 
 TEST_F(LearningTest, VaeReconstructionLossFalls) {
@@ -496,18 +546,31 @@ TEST_F(LearningTest, BadTrainingInputsAreRejectedBeforeTraining) {
   EXPECT_NE(error_of([&] { train(options); }).find("--resume"), std::string::npos);
 }
 
+// On trap.yaml the planning model's rewards are all 0, so hybrid's choice is the network's: its
+// own search without the network (uniform, the same depth and gamma) hovers to the time limit,
+// hybrid with the trained network flies to the goal, and with an untrained one it does not. A
+// hybrid that dropped the leaf values, took the minimum, or valued the root instead of the leaves
+// fails one of these. (Straight ahead, greedy and uniform also pick +x and reach the goal, so
+// there success says nothing about the network.) The trap only asks for +x, which about half of
+// all random networks happen to value (seen with 6 seeds), so the network must also fly it on
+// its own as a dqn: an untrained one that happens to steer hybrid well does not pass.
 TEST_F(LearningTest, HybridSearchesWithTheNetworkAtTheLeaves) {
   const fs::path out = train_on_straight("dqn", "mlp", 4000,
                                          {"lr=1e-3", "target_update=250", "learning_starts=500"});
-  const Scenario scenario = load_scenario(
-      kStraight,
-      {"planner.kind=hybrid", "planner.depth=2", "planner.model=" + (out / "model.pt").string()});
+  const std::string model = (out / "model.pt").string();
+  const Scenario scenario =
+      load_scenario(kTrap, {"planner.kind=hybrid", "planner.depth=2", "planner.model=" + model});
   std::unique_ptr<Planner> planner = make_planner(scenario.planner, scenario);
   Environment env(scenario);
-  const int action = planner->decide(env.reset(episode_seed(scenario.seed, 0)));
+  planner->decide(env.reset(episode_seed(scenario.seed, 0)));
   EXPECT_EQ(planner->model_steps(), 7 + 49);
-  EXPECT_EQ(action, kPlusX);  // the goal is straight ahead along +x
-  EXPECT_GE(success_of(out, "hybrid"), 0.9);
+
+  const Flown search = fly(kTrap, {"planner={kind: uniform, depth: 2, gamma: 0.95}"});
+  EXPECT_EQ(search.reached, 0);  // the trap is one: without the network, no episode ends well
+  const std::vector<std::string> depth = {"planner.depth=2"};
+  expect_learnt(fly_model(model, "hybrid", kTrap, depth),
+                fly_model(untrained("dqn", "mlp"), "hybrid", kTrap, depth));
+  EXPECT_GE(fly_model(model, "dqn", kTrap).fraction(), 0.9);
 }
 
 }  // namespace
