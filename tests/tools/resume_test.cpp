@@ -32,7 +32,8 @@ const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-
 // tiny.yaml flown by greedy: each episode's flight differs (the spheres move it), unlike hover's.
 const std::string kRun = "run " + kTiny + " --set planner.kind=greedy";
 constexpr const char* kOwnerFile = ".quadplan-owner";
-constexpr const char* kForever = " --episodes 100000000";  // not finished within any test
+// A run stopped by a signal for its start files: it cannot finish first.
+constexpr const char* kForever = " --episodes 100000000";
 
 // Every regular file under `dir` (relative name -> bytes), the claim's PID file aside (a refused
 // --resume rewrites it with its own PID before it reads the folder).
@@ -135,17 +136,38 @@ class ResumeTest : public testing::TempDirTest {
     // Nothing more, nothing less than the stopped run's folder holds.
     EXPECT_EQ(names_in(partial), names_in(stopped));
   }
+  // NAME.partial: a 6-episode run with `options` as a kill leaves it after its first `kept`
+  // episodes: NAME-whole (the finished run) cut there, with the start files of a real run with
+  // those options stopped by SIGINT (NAME-real.partial).
+  void killed_run(const std::string& name, const std::string& options, int kept) {
+    const fs::path whole = dir_ / (name + "-whole"), partial = dir_ / (name + ".partial");
+    ASSERT_EQ(in_dir(kRun + " --quiet --episodes 6" + options + " --out " + name + "-whole").status,
+              0);
+    ASSERT_NO_FATAL_FAILURE(
+        stop_after(kRun + " --quiet" + kForever + options + " --out " + name + "-real",
+                   dir_ / (name + "-real.partial") / run_folder::kEpisodesFile, 1));
+    as_killed(whole, partial, dir_ / (name + "-real.partial"));
+    const auto episodes = testing::episodes_without_times(whole);
+    ASSERT_GT(episodes.size(), static_cast<std::size_t>(kept));
+    std::ofstream(partial / run_folder::kEpisodesFile, std::ios::trunc)
+        << first_lines(whole / run_folder::kEpisodesFile, kept);
+    for (std::size_t k = kept; k < episodes.size(); ++k) {
+      const int index = episodes[k]["index"];
+      fs::remove(partial / run_folder::trajectory_file(index));
+      fs::remove(partial / run_folder::obstacles_file(index));
+    }
+  }
 };
 
 // A broken --resume that compared only the scenario (or any one field fewer) would continue a
-// folder another build or other options wrote: here it would exit 0 or 130, not 2, or name
-// another difference. Each refusal must leave every file as it was; and the same command is
-// then accepted and appends to the kept lines, so the refusals are not of every resume.
+// folder another build or other options wrote: it would exit 0 (the run is short, so a resume
+// that goes ahead finishes at once), not 2, or name another difference. Each refusal must leave
+// every file as it was; the same command then resumes it into the uninterrupted run's folder,
+// so the refusals are not of every resume.
 TEST_F(ResumeTest, RefusesAnotherShardTrajectoriesVersionOrRevisionAndKeepsTheFolder) {
-  const std::string run = kRun + " --quiet" + kForever + " --out r";
+  ASSERT_NO_FATAL_FAILURE(killed_run("r", "", 3));
   const fs::path partial = dir_ / "r.partial";
-  ASSERT_NO_FATAL_FAILURE(stop_after(run, partial / run_folder::kEpisodesFile, 2));
-  ASSERT_TRUE(fs::exists(partial / kResumeFile));
+  const std::string run = kRun + " --quiet --episodes 6 --out r";
   const auto before = files_of(partial);
   const std::string state_text = text_of(partial / kResumeFile);
   const nlohmann::json state = nlohmann::json::parse(state_text);
@@ -182,30 +204,29 @@ TEST_F(ResumeTest, RefusesAnotherShardTrajectoriesVersionOrRevisionAndKeepsTheFo
     std::ofstream(partial / kResumeFile, std::ios::trunc) << state_text;
   }
 
-  // The same command continues after the kept lines, and leaves them as they were.
-  const int kept = lines_in(partial / run_folder::kEpisodesFile);
-  const std::string kept_text = text_of(partial / run_folder::kEpisodesFile);
-  ASSERT_NO_FATAL_FAILURE(
-      stop_after(run + " --resume", partial / run_folder::kEpisodesFile, kept + 2));
-  EXPECT_EQ(first_lines(partial / run_folder::kEpisodesFile, kept), kept_text);
-  EXPECT_GE(lines_in(partial / run_folder::kEpisodesFile), kept + 2);
+  const auto r = in_dir(run + " --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  expect_same_run(dir_ / "r-whole", dir_ / "r");
 }
 
-// A folder stopped with --shard or --trajectories none is refused to a command without them.
+// A folder stopped with --shard or --trajectories none is refused to a command without them, and
+// resumed by the command with both.
 TEST_F(ResumeTest, RefusesTheWholeRunOrAllTrajectoriesForAShardOrNone) {
-  const std::string run = kRun + " --quiet" + kForever;
-  ASSERT_NO_FATAL_FAILURE(stop_after(run + " --shard 1/3 --trajectories none --out s",
-                                     dir_ / "s.partial" / run_folder::kEpisodesFile, 1));
+  ASSERT_NO_FATAL_FAILURE(killed_run("s", " --shard 1/3 --trajectories none", 1));
+  const std::string run = kRun + " --quiet --episodes 6 --out s";
   const auto before = files_of(dir_ / "s.partial");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {" --trajectories none", "--shard differs: [1,3] there, [0,1] now"},
            {" --shard 1/3", "--trajectories differs: \"none\" there, \"all\" now"}}) {
     SCOPED_TRACE(args);
-    const auto r = in_dir(run + args + " --out s --resume");
+    const auto r = in_dir(run + args + " --resume");
     EXPECT_EQ(r.status, 2) << r.out;
     EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
     EXPECT_TRUE(files_of(dir_ / "s.partial") == before);
   }
+  const auto r = in_dir(run + " --shard 1/3 --trajectories none --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  expect_same_run(dir_ / "s-whole", dir_ / "s");
 }
 
 // A kill while an episode is written leaves its episodes.jsonl line cut, or (its files come
