@@ -5,6 +5,7 @@
 // stopped by SIGINT once its N-th line appeared (a run of 10^8 episodes, which cannot finish).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/tools/background_process.hpp"
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/run_folder_compare.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
@@ -22,10 +23,15 @@
 namespace quadplan {
 namespace {
 namespace fs = std::filesystem;
-using testing::Background;
-using testing::lines_in;
+using testing::BackgroundRun;
 using testing::run_command;
 using testing::text_of;
+
+// Lines ended by a newline in `file` (0 when it cannot be read).
+int lines_in(const fs::path& file) {
+  const std::string text = text_of(file);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 const std::string kTiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
 const std::string kBench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
@@ -109,19 +115,19 @@ class ResumeTest : public testing::TempDirTest {
   testing::CommandResult in_dir(const std::string& args) {
     return run_command("cd '" + dir_.string() + "' && " + QUADPLAN_BINARY + " " + args + " 2>&1");
   }
-  // Starts `args` in dir_, waits until `lines_file` holds `lines` lines, stops it with SIGINT and
-  // expects the status of a stop (130) and the command that continues it.
+  // Starts `args` in dir_, holds it still (SIGSTOP) once `lines_file` holds `lines` lines, sends
+  // SIGINT then, so the run cannot have finished meanwhile, and expects the status of a stop (130)
+  // and the command that continues it.
   void stop_after(const std::string& args, const fs::path& lines_file, int lines) {
-    Background command(dir_, args, dir_ / "stopped.log");
-    ASSERT_TRUE(command.wait_until([&] { return lines_in(lines_file) >= lines; }))
-        << text_of(dir_ / "stopped.log");
-    command.signal(SIGINT);
-    const int status = command.wait();
-    const std::string log = text_of(dir_ / "stopped.log");
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130)
-        << testing::describe_status(status) << "\n"
-        << log;
-    EXPECT_NE(log.find("continue with: "), std::string::npos) << log;
+    BackgroundRun command({.dir = dir_, .args = args, .log = dir_ / "stopped.log"});
+    ASSERT_TRUE(command.stop_when([&] { return lines_in(lines_file) >= lines; }))
+        << command.ending() << "\n"
+        << command.log();
+    command.send(SIGINT);
+    command.resume();
+    const testing::Ending ending = command.wait();
+    ASSERT_TRUE(ending.exited_with(130)) << ending << "\n" << command.log();
+    EXPECT_NE(command.log().find("continue with: "), std::string::npos) << command.log();
   }
   // A temporary folder as a kill leaves it: `finished`'s files without what a run writes at its
   // end (summary.json, the marker), with the claim and start files of `stopped` (a real one;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/tools/background_process.hpp"
+#include "tests/tools/background_run.hpp"
 #include "tests/tools/image_check.hpp"
 #include "tests/tools/run_quadplan.hpp"
 #include "tools/output_folder.hpp"
@@ -45,17 +45,18 @@ TEST_F(StressCommandTest, ASignalRemovesThePartialFolderAndTheFoldersMadeForIt) 
   for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
     SCOPED_TRACE(::strsignal(sig));
     const fs::path partial = dir_ / "new" / "deeper" / "s.partial";
-    testing::Background stress(
-        dir_, "stress " + kCone + " --episodes 10000000 --quiet --out new/deeper/s",
-        dir_ / "stress.log");
-    ASSERT_TRUE(stress.wait_until([&] { return fs::exists(partial / ".quadplan-owner"); }))
-        << text_of(dir_ / "stress.log");
-    stress.signal(sig);
-    const int status = stress.wait();
-    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig)
-        << testing::describe_status(status) << "\n"
-        << text_of(dir_ / "stress.log");
-    EXPECT_FALSE(fs::exists(dir_ / "new")) << text_of(dir_ / "stress.log");
+    testing::BackgroundRun stress(
+        {.dir = dir_,
+         .args = "stress " + kCone + " --episodes 10000000 --quiet --out new/deeper/s",
+         .log = dir_ / "stress.log"});
+    ASSERT_TRUE(stress.stop_when([&] { return fs::exists(partial / ".quadplan-owner"); }))
+        << stress.ending() << "\n"
+        << stress.log();
+    stress.send(sig);
+    stress.resume();
+    const testing::Ending ending = stress.wait();
+    EXPECT_TRUE(ending.ended_by(sig)) << ending << "\n" << stress.log();
+    EXPECT_FALSE(fs::exists(dir_ / "new")) << stress.log();
     fs::remove_all(dir_ / "new");
   }
 }
