@@ -211,6 +211,15 @@ TEST_F(Cli, ValidatePrintsTheResolvedScenario) {
   EXPECT_NE(r.out.find("physics_rate"), std::string::npos) << r.out;
 }
 
+// tools/build refuses a QUADPLAN_UNITY that is neither ON nor OFF before it installs, configures
+// or builds anything: CMake would read such a value as OFF without a word.
+TEST_F(Cli, BuildRefusesAnUnknownUnitySetting) {
+  const auto r = quadplan::testing::run_command(
+      "QUADPLAN_UNITY=maybe " + std::string(QUADPLAN_SOURCE_DIR) + "/tools/build 2>&1");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(r.out, "tools/build: QUADPLAN_UNITY: expected ON or OFF, got 'maybe'\n");
+}
+
 TEST_F(Cli, HelpExitsZero) {
   EXPECT_EQ(quadplan("--help").status, 0);
   EXPECT_EQ(quadplan("run --help").status, 0);
