@@ -4,7 +4,7 @@
 
 #include "agents/quadrotor.hpp"
 #include "planners/registry.hpp"
-#include "tools/render_command.hpp"
+#include "tools/frames/render_command.hpp"
 #include "world/obstacles.hpp"
 #include "world/random.hpp"
 

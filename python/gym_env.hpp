@@ -12,7 +12,7 @@
 #include "agents/scenario.hpp"
 #include "render/scene.hpp"
 #include "render/scene_renderer.hpp"
-#include "tools/runner.hpp"
+#include "tools/runs/runner.hpp"
 
 namespace quadplan::python {
 

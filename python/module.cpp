@@ -15,11 +15,11 @@
 #include "planners/registry.hpp"
 #include "python/gym_env.hpp"
 #include "python/vector_env.hpp"
-#include "tools/bench_command.hpp"
-#include "tools/learning_loader.hpp"
-#include "tools/outputs.hpp"
-#include "tools/run_folder.hpp"
-#include "tools/runner.hpp"
+#include "tools/bench/bench_command.hpp"
+#include "tools/runs/learning_loader.hpp"
+#include "tools/runs/outputs.hpp"
+#include "tools/runs/run_folder.hpp"
+#include "tools/runs/runner.hpp"
 
 namespace py = pybind11;
 

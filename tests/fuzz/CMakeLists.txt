@@ -1,5 +1,5 @@
 # libFuzzer harnesses (QUADPLAN_FUZZ=ON, clang only; the root CMakeLists.txt instruments the
-# project libraries). Run them with tools/fuzz; tests/tools/fuzz_regression_test.cpp replays
+# project libraries). Run them with tools/fuzz; tests/tools/cli/fuzz_regression_test.cpp replays
 # their corpora and saved findings in the normal suite.
 
 # quadplan_fuzzer(NAME LIBS...): fuzz_NAME from NAME.cpp.

@@ -1,6 +1,6 @@
 // What the fuzz harnesses (tests/fuzz/) and their regression test
-// (tests/tools/fuzz_regression_test.cpp) share: how one input is split into files and lines, and
-// the per-process scratch folder those files are written to.
+// (tests/tools/cli/fuzz_regression_test.cpp) share: how one input is split into files and lines,
+// and the per-process scratch folder those files are written to.
 //
 // A multi-file input is text in the format `head` prints for several files: a line
 // `==> NAME <==` starts the section for file NAME, up to the next such line. Only the names a

@@ -1,5 +1,5 @@
 // The code paths the fuzz harnesses drive, one function per harness, shared with the regression
-// test that replays saved inputs (tests/tools/fuzz_regression_test.cpp). Each returns how the
+// test that replays saved inputs (tests/tools/cli/fuzz_regression_test.cpp). Each returns how the
 // input ended; any exception other than InputError escapes and is a finding.
 #pragma once
 
@@ -14,16 +14,16 @@
 #include "planners/learning/checkpoint_file.hpp"
 #include "planners/registry.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
-#include "tools/ompl_format.hpp"
-#include "tools/outputs.hpp"
-#include "tools/render_command.hpp"
-#include "tools/run_folder.hpp"
-#include "tools/run_folder_input.hpp"
+#include "tools/bench/ompl_format.hpp"
+#include "tools/frames/render_command.hpp"
+#include "tools/runs/outputs.hpp"
+#include "tools/runs/run_folder.hpp"
+#include "tools/runs/run_folder_input.hpp"
 
 namespace quadplan::fuzz {
 
 // `scenario` harness: the YAML text, then optionally a line `==> --set <==` followed by one
-// --set string per line, checked as `quadplan validate` checks them (tools/commands.cpp).
+// --set string per line, checked as `quadplan validate` checks them (tools/cli/commands.cpp).
 inline const std::string kSetSection = "--set";
 
 inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scratch) {
@@ -48,7 +48,7 @@ inline Outcome run_scenario_input(std::string_view input, const ScratchDir& scra
 }
 
 // `run_folder` harness: the files of a `quadplan run` output folder, read as `quadplan render
-// --from` reads them (tools/run_folder.hpp), then turned into the scenes it would draw (every
+// --from` reads them (tools/runs/run_folder.hpp), then turned into the scenes it would draw (every
 // decision frame of every episode, and the overlay), without drawing them. Files the input has no
 // section for are missing from the folder. The sections are named by the files' paths in the
 // folder: scenario.yaml, episodes.jsonl, trajectories/0000/episode-0000000.csv and
@@ -97,9 +97,9 @@ inline Outcome run_checkpoint_input(std::string_view input, const ScratchDir& sc
 
 // `results` harness: a bench folder (bench.json, and one planner's run folder `a/`) or a run
 // folder (summary.json beside its scenario.yaml and episodes.jsonl), read as `quadplan db`,
-// `export` and `plot` read them (tools/ompl_format.hpp, tools/bench_report.hpp), then written as
-// OMPL's log. The text read must come out as data: a log line holds no control character, so no
-// field can start a line of its own.
+// `export` and `plot` read them (tools/bench/ompl_format.hpp, tools/bench/bench_report.hpp), then
+// written as OMPL's log. The text read must come out as data: a log line holds no control
+// character, so no field can start a line of its own.
 inline const std::vector<std::string> kResultsFiles = {
     "bench.json",    "a/scenario.yaml", "a/episodes.jsonl", "a/summary.json",
     "scenario.yaml", "episodes.jsonl",  "summary.json"};

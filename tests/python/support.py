@@ -98,7 +98,7 @@ def read_png(path):
 
 
 class TrajectoryHash:
-    """The runner's trajectory_hash (tools/runner.cpp): FNV-1a over every value rounded to
+    """The runner's trajectory_hash (tools/runs/runner.cpp): FNV-1a over every value rounded to
     micrometres, rows (time, position, velocity, action) first, then every obstacle centre."""
 
     def __init__(self):

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "tests/tools/run_quadplan.hpp"
-#include "tools/run_folder.hpp"
+#include "tools/runs/run_folder.hpp"
 
 namespace quadplan::testing {
 

@@ -83,8 +83,8 @@ TEST(Layout, TooManyObstaclesGivesUpWithTheFieldToBlame) {
 
 // The placement grid: no two of 10^4 random spheres overlap each other or a placed one, however
 // wide the placed ones are. How fast they place (the old all-pairs search took seconds) is
-// measured by BM_Layout in tools/bench.cpp, not here: a loaded machine or the sanitizers would
-// make a time limit fail for the wrong reason.
+// measured by BM_Layout in tools/perf/benchmarks.cpp, not here: a loaded machine or the sanitizers
+// would make a time limit fail for the wrong reason.
 TEST(Layout, TenThousandSpheresPlaceWithoutOverlap) {
   WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
   w.bounds.min = {-100, -100, 0};
@@ -109,7 +109,8 @@ TEST(Layout, HopelessPlacementGivesUpAtTheFirstSphereThatCannotFit) {
   // 10^4 spheres of 1.5 m in a 20 m box with 10^5 tries each: the first that cannot fit ends it,
   // after its own 10^5 tries. A search that went on to the next spheres would run into the
   // overall budget of sphere tests instead, and say so ("placement budget"); one that never
-  // gave up would hang (ctest's timeout). The time it takes is BM_Layout's (tools/bench.cpp).
+  // gave up would hang (ctest's timeout). The time it takes is BM_Layout's
+  // (tools/perf/benchmarks.cpp).
   WorldConfig w = field(10000, MotionKind::kStatic, {0, 0});
   w.obstacles.radius = {1.5, 1.5};
   w.obstacles.placement_tries = 100000;

@@ -1,0 +1,2 @@
+add_library(quadplan_tools_frames render_command.cpp)
+target_link_libraries(quadplan_tools_frames PUBLIC quadplan_tools_runs quadplan_render)

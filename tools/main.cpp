@@ -1,5 +1,0 @@
-#include "tools/commands.hpp"
-
-int main(int argc, char** argv) {
-  return quadplan::main_command(argc, argv);
-}

@@ -1,0 +1,2 @@
+add_library(quadplan_tools_plots plot.cpp)
+target_link_libraries(quadplan_tools_plots PUBLIC quadplan_agents)

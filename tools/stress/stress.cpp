@@ -1,0 +1,413 @@
+#include "tools/stress/stress.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unsupported/Eigen/SpecialFunctions>
+
+#include "planners/registry.hpp"
+
+namespace quadplan {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Phi^-1 of a uniform in [0, 1): the ends moved in by 2^-54, so x stays finite (|x| < 8.3).
+double normal_of(double u) {
+  const double eps = 0x1.0p-54;
+  return Eigen::numext::ndtri(std::clamp(u, eps, 1.0 - eps));
+}
+
+// Phi, kept below 1 (a uniform is in [0, 1)).
+double uniform_of(double x) {
+  return std::min(0.5 * std::erfc(-x / std::sqrt(2.0)), std::nextafter(1.0, 0.0));
+}
+
+// The margin of `p` to the box the vehicle's centre must stay in.
+double bounds_margin(const Bounds& bounds, double radius, const Eigen::Vector3d& p) {
+  const Eigen::Array3d low = p.array() - radius - bounds.min.array();
+  const Eigen::Array3d high = bounds.max.array() - (p.array() + radius);
+  return std::min(low.minCoeff(), high.minCoeff());
+}
+
+}  // namespace
+
+bool FailureKinds::contains(Outcome outcome) const {
+  return (collision && outcome == Outcome::kCollision) ||
+         (out_of_bounds && outcome == Outcome::kOutOfBounds) ||
+         (time_limit && outcome == Outcome::kTimeLimit);
+}
+
+std::string FailureKinds::text() const {
+  std::string text;
+  const auto add = [&](bool on, const char* name) {
+    if (!on) return;
+    if (!text.empty()) text += ",";
+    text += name;
+  };
+  add(collision, "collision");
+  add(out_of_bounds, "out_of_bounds");
+  add(time_limit, "time_limit");
+  return text;
+}
+
+FailureKinds parse_failure_kinds(const std::string& text) {
+  FailureKinds kinds{false, false, false};
+  std::stringstream in(text);
+  std::string item;
+  bool any = false;
+  while (std::getline(in, item, ',')) {
+    bool* flag = item == "collision"       ? &kinds.collision
+                 : item == "out_of_bounds" ? &kinds.out_of_bounds
+                 : item == "time_limit"    ? &kinds.time_limit
+                                           : nullptr;
+    if (flag == nullptr) {
+      throw InputError("--failure " + text + ": unknown failure kind '" + printable(item) +
+                       "' (known: collision, out_of_bounds, time_limit)");
+    }
+    *flag = true;
+    any = true;
+  }
+  if (!any)
+    throw InputError("--failure: give at least one of collision, out_of_bounds, time_limit");
+  return kinds;
+}
+
+double robustness(const Scenario& scenario, const EpisodeResult& episode,
+                  const FailureKinds& failure) {
+  double margin = kInf;
+  if (failure.collision) margin = std::min(margin, episode.min_clearance);
+  if (failure.out_of_bounds) {
+    for (const TrajectoryRow& row : episode.trajectory) {
+      margin = std::min(
+          margin, bounds_margin(scenario.world.bounds, scenario.vehicle.radius, row.position));
+    }
+  }
+  if (failure.time_limit && !episode.trajectory.empty()) {
+    const TrajectoryRow& last = episode.trajectory.back();
+    if (episode.outcome == Outcome::kReached) {
+      const double limit = scenario.task.max_steps / scenario.task.decision_rate;
+      const double speed = last.time > 0 ? episode.path_length / last.time : 0.0;
+      margin = std::min(margin, (limit - last.time) * speed);
+    } else if (episode.outcome == Outcome::kTimeLimit) {
+      margin =
+          std::min(margin, scenario.task.goal_tolerance - (last.position - episode.goal).norm());
+    }
+  }
+  // The outcome decides; the margins only grade. A failure may end a hair from its line (a
+  // collision at clearance 0, a decision before the wall) and a success can graze it.
+  const double tiny = 1e-9;
+  return failure.contains(episode.outcome) ? std::min(margin, 0.0) : std::max(margin, tiny);
+}
+
+bool CulpritTilt::active() const {
+  return slots > 0 && std::any_of(by_quantity.begin(), by_quantity.end(),
+                                  [](const SiteGaussian& g) { return !g.is_prior(); });
+}
+
+const SiteGaussian& Proposal::at(std::uint64_t site) const {
+  static const SiteGaussian prior;
+  const auto found = sites.find(site);
+  return found == sites.end() ? prior : found->second;
+}
+
+namespace {
+
+// Its own stream of the episode seed, apart from the layout's.
+constexpr std::uint64_t kCulpritChoiceStream = 77;
+
+// log N(x; mean, sd) - log N(x; 0, 1)
+double log_ratio(const SiteGaussian& g, double x) {
+  const double z = (x - g.mean) / g.sd;
+  return -0.5 * z * z + 0.5 * x * x - std::log(g.sd);
+}
+
+}  // namespace
+
+ProposalVariates::ProposalVariates(std::uint64_t episode_seed, const Proposal& proposal)
+    : seeded_(episode_seed), proposal_(proposal) {
+  draws_.reserve(512);
+  Rng choice(episode_seed, kCulpritChoiceStream);
+  from_prior_ = proposal.defensive > 0 && choice.uniform() < proposal.defensive;
+  if (proposal.culprit.active()) {
+    culprit_ = choice.below(proposal.culprit.slots);
+    culprit_log_ratio_.assign(proposal.culprit.slots, 0.0);
+  }
+}
+
+double ProposalVariates::tilted(const DrawSite& site, double z) {
+  const bool random_sphere = culprit_ >= 0 && site.stream == kLayoutStream &&
+                             site.slot < static_cast<int>(culprit_log_ratio_.size());
+  const SiteGaussian& tilt =
+      random_sphere ? proposal_.culprit.by_quantity[static_cast<std::size_t>(site.quantity)]
+                    : proposal_.at(site.key());
+  const SiteGaussian prior;
+  const bool untilted = from_prior_ || (random_sphere && site.slot != culprit_);
+  const SiteGaussian& g = untilted ? prior : tilt;
+  const double x = g.mean + g.sd * z;
+  // The tilt's density at x whether or not it drew x: the mixtures' densities need both.
+  if (random_sphere) {
+    culprit_log_ratio_[site.slot] += log_ratio(tilt, x);
+  } else if (!tilt.is_prior()) {
+    sites_log_ratio_ += log_ratio(tilt, x);
+  }
+  // Only the accepted draw of each site is kept (what a refit reads): a placement try that is
+  // refused draws its sphere's sites again, and an episode may make millions of tries. The tries
+  // of one sphere come one after another, so the site is found among the last few draws. The
+  // weight above already counts every draw made.
+  for (auto d = draws_.rbegin();
+       d != draws_.rend() && d->site.stream == site.stream && d->site.slot == site.slot; ++d) {
+    if (d->site.quantity == site.quantity) {
+      d->x = x;
+      return x;
+    }
+  }
+  draws_.push_back({site, x});
+  return x;
+}
+
+double ProposalVariates::uniform(const DrawSite& site) {
+  const double u = seeded_.uniform(site);
+  const double z = normal_of(u);
+  const double x = tilted(site, z);
+  return x == z ? u : uniform_of(x);  // untilted: the stream's number itself
+}
+
+double ProposalVariates::normal(const DrawSite& site) {
+  return tilted(site, seeded_.normal(site));
+}
+
+double ProposalVariates::log_weight() const {
+  // log tilted / prior of the draws: the per-site part, times the culprit mixture's mean ratio
+  // over which sphere it chose (by log-sum-exp).
+  double log_ratio = sites_log_ratio_;
+  if (!culprit_log_ratio_.empty()) {
+    const double top = *std::max_element(culprit_log_ratio_.begin(), culprit_log_ratio_.end());
+    double sum = 0.0;
+    for (const double r : culprit_log_ratio_) sum += std::exp(r - top);
+    log_ratio += top + std::log(sum / static_cast<double>(culprit_log_ratio_.size()));
+  }
+  // prior / (a prior + (1 - a) tilted), in logs.
+  const double a = proposal_.defensive;
+  if (a <= 0) return -log_ratio;
+  const double b = std::log1p(-a) + log_ratio;
+  const double top = std::max(std::log(a), b);
+  return -(top + std::log(std::exp(std::log(a) - top) + std::exp(b - top)));
+}
+
+bool more_severe(const StressEpisode& a, const StressEpisode& b) {
+  if (a.robustness != b.robustness) return a.robustness < b.robustness;
+  return a.index < b.index;
+}
+
+namespace {
+
+StressHelpers* stress_helpers = nullptr;
+
+// The random sphere nearest the vehicle at the decision it came closest to any sphere (the
+// spheres placed by hand come first in the layout).
+int culprit_of(const EpisodeResult& r, int placed) {
+  const std::size_t n = r.obstacle_radii.size();
+  if (n == 0 || r.trajectory.size() < 2) return -1;
+  // Row k's clearance is at the end of its step, where row k + 1 is; the last row has none.
+  std::size_t step = 0;
+  for (std::size_t k = 0; k + 1 < r.trajectory.size(); ++k) {
+    if (r.trajectory[k].clearance < r.trajectory[step].clearance) step = k;
+  }
+  const std::size_t row = step + 1;
+  int nearest = -1;
+  double gap = kInf;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d =
+        (r.obstacle_centers[row * n + i] - r.trajectory[row].position).norm() - r.obstacle_radii[i];
+    if (d < gap) {
+      gap = d;
+      nearest = static_cast<int>(i);
+    }
+  }
+  return nearest >= placed ? nearest - placed : -1;
+}
+
+}  // namespace
+
+void set_stress_helpers(StressHelpers* helpers) {
+  stress_helpers = helpers;
+}
+
+EpisodeLayout stress_layout(const Scenario& scenario, int index, const Proposal& proposal) {
+  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
+  return make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+}
+
+StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& failure, int index,
+                                 const Proposal& proposal, Environment& env, Planner& planner) {
+  StressEpisode e;
+  e.index = index;
+  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
+  EpisodeLayout layout;
+  try {
+    layout =
+        make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+  } catch (const LayoutError&) {
+    // The proposal's draws found no room for the spheres: no episode, never a failure (under
+    // the prior this has probability ~0: the loader checked the first episodes).
+    e.layout_refused = true;
+    e.robustness = kInf;
+    e.log_weight = variates.log_weight();
+    e.draws = std::move(variates.draws());
+    return e;
+  }
+  const EpisodeResult r = fly_episode(scenario, index, layout, env, planner);
+  e.outcome = r.outcome;
+  e.robustness = robustness(scenario, r, failure);
+  e.failed = failure.contains(r.outcome);
+  e.log_weight = variates.log_weight();
+  e.trajectory_hash = r.trajectory_hash;
+  e.obstacles = static_cast<int>(layout.obstacles.size());
+  e.draws = std::move(variates.draws());
+  e.culprit = culprit_of(r, static_cast<int>(scenario.world.obstacles.placed.size()));
+  if (e.failed) e.layout = std::move(layout);
+  return e;
+}
+
+namespace {
+
+// The budget and its bookkeeping: episodes flown in index order, the failures kept.
+class Search final : public StressSearch {
+ public:
+  Search(const Scenario& scenario, const StressOptions& options)
+      : scenario_(scenario), options_(options) {
+    threads_ = std::max(1, std::min(options.threads, options.episodes));
+    for (int t = 0; t < threads_; ++t)
+      planners_.push_back(make_planner(scenario.planner, scenario, threads_));  // trees in all
+    check_resources(scenario, planners_[0]->clearance_source() == ClearanceSource::kMap);
+    for (int t = 0; t < threads_; ++t) {
+      envs_.push_back(std::make_unique<Environment>(scenario));
+      envs_.back()->set_clearance_source(planners_[t]->clearance_source());
+    }
+    if (stress_helpers != nullptr) stress_helpers->begin(scenario, options.failure, threads_);
+  }
+  ~Search() override {
+    if (stress_helpers != nullptr) stress_helpers->end();
+  }
+
+  int remaining() const override { return options_.episodes - result_.episodes_simulated; }
+  int random_spheres() const override { return scenario_.world.obstacles.count; }
+
+  std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
+    count = std::clamp(count, 0, remaining());
+    const int first = result_.episodes_simulated;
+    std::vector<StressEpisode> batch(count);
+    std::atomic<int> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const auto done = [&] {
+      if (options_.on_episode_done) options_.on_episode_done(++done_, options_.episodes);
+    };
+    auto work = [&](int t) {
+      try {
+        for (int k = next++; k < count; k = next++) {
+          batch[k] = fly_stress_episode(scenario_, options_.failure, first + k, proposal, *envs_[t],
+                                        *planners_[t]);
+          done();
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = count;
+      }
+    };
+    if (stress_helpers != nullptr && count > 0) {
+      // An episode flown elsewhere comes without its layout: a failure's is drawn again here.
+      stress_helpers->fly(proposal, first, count, next, [&](StressEpisode&& e) {
+        if (e.failed) e.layout = stress_layout(scenario_, e.index, proposal);
+        batch[e.index - first] = std::move(e);
+        done();
+      });
+    }
+    std::vector<std::thread> workers;
+    for (int t = 1; t < std::min(threads_, count); ++t) workers.emplace_back(work, t);
+    work(0);
+    for (auto& w : workers) w.join();
+    if (stress_helpers != nullptr && count > 0) {
+      try {
+        stress_helpers->wait();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    account(batch);
+    return batch;
+  }
+
+  void note_level(double level) override {
+    if (!result_.progress.empty()) result_.progress.back().level = level;
+  }
+
+  StressResult finish(FailureEstimate estimate) {
+    result_.estimate = std::move(estimate);
+    return std::move(result_);
+  }
+
+ private:
+  // In index order, so the bookkeeping is the same for any thread count.
+  void account(const std::vector<StressEpisode>& batch) {
+    for (const StressEpisode& e : batch) {
+      ++result_.episodes_simulated;
+      result_.layouts_refused += e.layout_refused;
+      best_ = std::min(best_, e.robustness);
+      if (!e.failed) continue;
+      ++result_.failures_found;
+      if (result_.episodes_to_first_failure == 0) {
+        result_.episodes_to_first_failure = result_.episodes_simulated;
+      }
+      keep(e);
+    }
+    result_.progress.push_back({result_.episodes_simulated, result_.failures_found, best_,
+                                std::numeric_limits<double>::quiet_NaN()});
+  }
+
+  // The `keep` most severe failures with distinct trajectories.
+  void keep(const StressEpisode& e) {
+    std::vector<StressEpisode>& kept = result_.kept;
+    for (StressEpisode& k : kept) {
+      if (k.trajectory_hash != e.trajectory_hash) continue;
+      if (more_severe(e, k)) k = e;
+      return;
+    }
+    if (static_cast<int>(kept.size()) >= options_.keep &&
+        (kept.empty() || !more_severe(e, kept.back()))) {
+      return;
+    }
+    StressEpisode copy = e;
+    copy.draws.clear();  // the layout is what a kept failure needs
+    kept.insert(std::upper_bound(kept.begin(), kept.end(), copy, more_severe), std::move(copy));
+    if (static_cast<int>(kept.size()) > options_.keep) kept.pop_back();
+  }
+
+  const Scenario& scenario_;
+  const StressOptions& options_;
+  int threads_ = 1;
+  std::vector<std::unique_ptr<Planner>> planners_;
+  std::vector<std::unique_ptr<Environment>> envs_;
+  std::atomic<int> done_{0};
+  double best_ = kInf;
+  StressResult result_;
+};
+
+}  // namespace
+
+StressResult run_stress(const Scenario& scenario, StressMethod& method,
+                        const StressOptions& options) {
+  Search search(scenario, options);
+  FailureEstimate estimate = method.search(search);
+  return search.finish(std::move(estimate));
+}
+
+}  // namespace quadplan
