@@ -1,6 +1,7 @@
 # The command line over every room; tests link it to drive the commands in process.
 add_library(quadplan_app
   commands.cpp
+  usage.cpp
   schema_command.cpp
   train_command.cpp)
 target_link_libraries(quadplan_app PUBLIC quadplan_tools_runs quadplan_tools_frames

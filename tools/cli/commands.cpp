@@ -16,6 +16,7 @@
 #include "tools/bench/results_db.hpp"
 #include "tools/cli/schema_command.hpp"
 #include "tools/cli/train_command.hpp"
+#include "tools/cli/usage.hpp"
 #include "tools/frames/render_command.hpp"
 #include "tools/mpi/mpi_runner.hpp"
 #include "tools/runs/extract_command.hpp"
@@ -161,6 +162,8 @@ int run_command_line(int argc, char** argv) {
   record_command_line(argc, argv);
   CLI::App app{"quadplan: quadrotor path planning among moving sphere obstacles"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", version_line,
+                       "Print the version and the git revision and exit");
   RunArgs args;
 
   CLI::App* run = app.add_subcommand("run", "run a scenario's episodes headless");
@@ -219,13 +222,22 @@ int run_command_line(int argc, char** argv) {
   CLI::App* train = add_train_command(app, train_options);
   install_learned_planners();
 
+  // No command, as git: the list of them, and a non-zero status since nothing ran.
+  if (argc == 1) {
+    std::cout << command_list(app);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // A first word that is no command (CLI11 says only "A subcommand is required"). A first word
+    // with a dash is left to CLI11: the app has no options of its own but --help and --version.
+    if (argv[1][0] != '-' && !names_command(app, argv[1])) {
+      std::cerr << unknown_command_message(app, argv[1]) << "\n";
+      return 2;
+    }
     std::cerr << "quadplan: " << e.what() << " (see quadplan --help)\n";
     return 2;
   }

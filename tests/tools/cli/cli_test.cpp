@@ -7,9 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "tests/tools/run_quadplan.hpp"
+#include "tools/cli/usage.hpp"
 #include "tools/runs/run_folder.hpp"
 
 namespace {
@@ -110,7 +114,7 @@ TEST_F(Cli, BadInputsExitTwoWithOneMessageAndWriteNothing) {
       {"run " + tiny() + " --episodes 0", "--episodes"},
       {"run " + tiny() + " --threads zero", "--threads"},
       {"run " + tiny() + " --bogus", "bogus"},
-      {"launch " + tiny(), "subcommand"},
+      {"launch " + tiny(), "unknown command 'launch'"},
   };
   for (const Case& c : cases) {
     const fs::path out = dir_ / "out";
@@ -223,6 +227,113 @@ TEST_F(Cli, BuildRefusesAnUnknownUnitySetting) {
 TEST_F(Cli, HelpExitsZero) {
   EXPECT_EQ(quadplan("--help").status, 0);
   EXPECT_EQ(quadplan("run --help").status, 0);
+}
+
+// stdout alone, stderr alone (the other thrown away): quadplan() gives both together.
+Result stdout_of(const std::string& args) {
+  return quadplan::testing::run_command(std::string(QUADPLAN_BINARY) + " " + args + " 2>/dev/null");
+}
+Result stderr_of(const std::string& args) {
+  return quadplan::testing::run_command(std::string(QUADPLAN_BINARY) + " " + args +
+                                        " 2>&1 >/dev/null");
+}
+
+// The version is CMake's project() version, read here from CMakeLists.txt, so a version typed
+// into the code (or a stale one) fails; the revision is the one a run records in summary.json,
+// so --version cannot print a revision of its own (or none: the old "A subcommand is required").
+TEST_F(Cli, VersionPrintsTheProjectVersionAndTheRevisionRunsRecord) {
+  const std::string cmake =
+      quadplan::testing::text_of(fs::path(QUADPLAN_SOURCE_DIR) / "CMakeLists.txt");
+  std::smatch project;
+  ASSERT_TRUE(
+      std::regex_search(cmake, project, std::regex(R"(project\(quadplan VERSION ([0-9.]+))")))
+      << cmake.substr(0, 200);
+  const Result r = stdout_of("--version");
+  EXPECT_EQ(r.status, 0) << r.out;
+  std::smatch line;
+  ASSERT_TRUE(
+      std::regex_match(r.out, line, std::regex(R"(quadplan ([0-9.]+) \(revision (\S+)\)\n)")))
+      << r.out;
+  EXPECT_EQ(line[1].str(), project[1].str()) << r.out;
+
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(quadplan("run " + tiny() + " --episodes 1 --quiet --out " + out.string()).status, 0);
+  std::ifstream summary_file(out / "summary.json");
+  const nlohmann::json record = nlohmann::json::parse(summary_file)["record"];
+  EXPECT_EQ(line[2].str(), record["git_revision"].get<std::string>()) << r.out;
+  EXPECT_EQ(line[1].str(), record["quadplan_version"].get<std::string>()) << r.out;
+}
+
+// A mistyped command is named with the nearest one, on stderr, one line, exit 2, whatever
+// follows it. An implementation that suggested nothing, or the first command, or one command
+// for every typo, fails one of the three; one that named any command however far (no cut-off)
+// fails on the unrelated words, which must get the pointer to --help instead.
+TEST_F(Cli, MistypedCommandNamesTheNearestOne) {
+  const std::vector<std::pair<std::string, std::string>> typos = {
+      {"rnu x", "rnu', did you mean 'run'?"},
+      {"bnech " + tiny(), "bnech', did you mean 'bench'?"},
+      {"strss --episodes 3", "strss', did you mean 'stress'?"},
+      {"xyz", "xyz'; 'quadplan --help' lists the commands"},
+      {"planify " + tiny(), "planify'; 'quadplan --help' lists the commands"},
+  };
+  for (const auto& [args, message] : typos) {
+    const Result err = stderr_of(args);
+    EXPECT_EQ(err.status, 2) << args;
+    EXPECT_EQ(err.out, "quadplan: unknown command '" + message + "\n") << args;
+    EXPECT_EQ(stdout_of(args).out, "") << args;
+  }
+  // A first word with a dash is still CLI11's to judge (there are no options before a command
+  // but --help and --version), and a real command's own errors keep their messages.
+  EXPECT_EQ(stderr_of("--threads 2 run").out,
+            "quadplan: scenario is required (see quadplan --help)\n");
+  EXPECT_EQ(quadplan("rnu --help").status, 0);
+}
+
+// Optimal string alignment: a swap of neighbours is one edit ("rnu"), but an edit is never
+// undone by a later one, so "ca" is 3 from "abc" (true Damerau-Levenshtein says 2). Plain
+// Levenshtein (no swaps) says 2 for "rnu" and fails here.
+TEST(CliUsage, EditDistanceIsOptimalStringAlignment) {
+  EXPECT_EQ(quadplan::edit_distance("rnu", "run"), 1);
+  EXPECT_EQ(quadplan::edit_distance("bnech", "bench"), 1);
+  EXPECT_EQ(quadplan::edit_distance("strss", "stress"), 1);
+  EXPECT_EQ(quadplan::edit_distance("ca", "abc"), 3);
+  EXPECT_EQ(quadplan::edit_distance("", "db"), 2);
+  EXPECT_EQ(quadplan::edit_distance("run", "run"), 0);
+}
+
+// `quadplan` alone: a usage line, then every command --help lists, in its order, each with the
+// description --help gives it, on stdout; exit 2 as nothing ran. A hand-kept list that missed a
+// command, a listing without descriptions, or exit 0 fails; so does printing nothing, since the
+// names are compared with --help's (which must hold run and stress for the test to count).
+TEST_F(Cli, BareQuadplanListsEveryCommand) {
+  const auto commands_of = [](const std::string& text, const std::string& after) {
+    std::vector<std::pair<std::string, std::string>> commands;
+    std::istringstream lines(text.substr(text.find(after) + after.size()));
+    const std::regex row(R"(  (\S+) +(\S.*))");
+    std::smatch m;
+    for (std::string line; std::getline(lines, line) && !line.empty();) {
+      if (std::regex_match(line, m, row)) commands.emplace_back(m[1], m[2]);
+    }
+    return commands;
+  };
+  const Result help = stdout_of("--help");
+  ASSERT_EQ(help.status, 0);
+  ASSERT_NE(help.out.find("Subcommands:\n"), std::string::npos) << help.out;
+  const auto listed_by_help = commands_of(help.out, "Subcommands:\n");
+  ASSERT_GE(listed_by_help.size(), 2u) << help.out;
+  EXPECT_EQ(listed_by_help.front().first, "run") << help.out;
+  EXPECT_NE(help.out.find("  stress "), std::string::npos) << help.out;
+
+  const Result bare = stdout_of("");
+  EXPECT_EQ(bare.status, 2) << bare.out;
+  ASSERT_EQ(bare.out.rfind("usage: quadplan ", 0), 0u) << bare.out;
+  const std::string first_line = bare.out.substr(0, bare.out.find('\n') + 1);
+  EXPECT_EQ(commands_of(bare.out, first_line), listed_by_help) << bare.out;
+  // One line per command, nothing else.
+  EXPECT_EQ(static_cast<std::size_t>(std::count(bare.out.begin(), bare.out.end(), '\n')),
+            listed_by_help.size() + 1)
+      << bare.out;
+  EXPECT_EQ(stderr_of("").out, "");
 }
 
 }  // namespace
