@@ -42,10 +42,13 @@ int size();
 
 class Writer {
  public:
+  // Grown then copied into: GCC 12 takes insert(end, p, p + n) into an empty vector<char> for an
+  // overflow (-Wstringop-overflow; a known false positive, GCC PR106199).
   template <class T>
   void put(const T& x) {
-    const auto* p = reinterpret_cast<const char*>(&x);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
+    const std::size_t at = bytes.size();
+    bytes.resize(at + sizeof(T));
+    std::memcpy(bytes.data() + at, &x, sizeof(T));
   }
   void put(const Eigen::Vector3d& v) {
     for (int a = 0; a < 3; ++a) put(v[a]);

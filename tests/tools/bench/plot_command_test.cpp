@@ -179,7 +179,7 @@ TEST_F(Plot, GnuplotRunsNoCommandFromText) {
 // An output path with a line break is refused before anything runs, as names are: nothing is
 // written, inside or outside the working folder.
 TEST_F(Plot, OutputPathsWithControlCharactersAreRefused) {
-  for (const std::string command :
+  for (const std::string& command :
        {"bench " + data("tiny-bench.yaml") + " --plot",
         "stress " + data("cone.yaml") + " --episodes 10", "run " + data("tiny.yaml")}) {
     const auto r = quadplan::testing::run_command(

@@ -73,8 +73,8 @@ TEST_F(InputHardening, SeedIsUnsigned64Bit) {
   }
   EXPECT_FALSE(fs::exists(dir_ / "never"));
   // stress and train read --seed the same way (stress saturated at 2^63 - 1 before).
-  for (const std::string command : {"stress " + tiny() + " --episodes 2",
-                                    "train " + tiny() + " --algo dqn --net mlp --steps 10"}) {
+  for (const std::string& command : {"stress " + tiny() + " --episodes 2",
+                                     "train " + tiny() + " --algo dqn --net mlp --steps 10"}) {
     for (const std::string bad : {"18446744073709551616", "1e23", "-1"}) {
       const Result r = quadplan(command + " --seed " + bad + " --out " + (dir_ / "never").string());
       EXPECT_EQ(r.status, 2) << command << " --seed " << bad << ": " << r.out;

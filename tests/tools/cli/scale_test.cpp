@@ -32,6 +32,14 @@ std::vector<nlohmann::json> episodes_of(const fs::path& dir) {
   return testing::episodes_without_times(dir);
 }
 
+// PREFIX then N ("k12"), appended: GCC 12 at -O2 takes the insert inside "k" + std::to_string(12)
+// for an overlapping memcpy (-Wrestrict; a known false positive, GCC PR105651).
+std::string numbered(const char* prefix, int n) {
+  std::string name = prefix;
+  name += std::to_string(n);
+  return name;
+}
+
 nlohmann::json summary_of(const fs::path& dir) {
   nlohmann::json j = nlohmann::json::parse(text_of(dir / run_folder::kSummaryFile));
   for (const char* key : {"mean_decision_time_s", "p50_decision_time_s", "p99_decision_time_s",
@@ -180,7 +188,7 @@ TEST_F(ScaleTest, ARunKilledAtAnyMomentAndResumedEqualsAnUninterruptedRun) {
   ASSERT_EQ(in_dir(run + "whole").status, 0);
   for (const int after : {1, 12, 30}) {
     SCOPED_TRACE("killed after " + std::to_string(after) + " episodes");
-    const std::string out = "k" + std::to_string(after);
+    const std::string out = numbered("k", after);
     const auto killed = start(run + out, /*nice=*/true);
     ASSERT_TRUE(killed->stop_when([&] { return written(out) >= after; }))
         << "not held before it ended: " << killed->ending() << "\n"
@@ -271,7 +279,7 @@ TEST_F(ScaleTest, SigintAndSigtermExitWith130And143) {
   for (const auto& [signal, expected] :
        std::vector<std::pair<int, int>>{{SIGINT, 130}, {SIGTERM, 143}}) {
     SCOPED_TRACE(::strsignal(signal));
-    const std::string out = "s" + std::to_string(signal);
+    const std::string out = numbered("s", signal);
     const auto stopped = start("run " + kDefault + " --quiet --episodes 3000 --out " + out);
     ASSERT_TRUE(stopped->stop_when([&] { return fs::exists(dir_ / (out + ".partial")); }))
         << stopped->ending();

@@ -254,7 +254,7 @@ class KeptTrajectoriesTest : public testing::TempDirTest {};
 TEST_F(KeptTrajectoriesTest, NoneWritesNoTrajectoryFiles) {
   const std::string tiny = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny.yaml";
   const std::string bench = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/tiny-bench.yaml";
-  for (const std::string& kept : {"none", "all"}) {
+  for (const std::string kept : {"none", "all"}) {
     SCOPED_TRACE(kept);
     const fs::path run = dir_ / ("run-" + kept), b = dir_ / ("bench-" + kept);
     auto r = testing::quadplan("run " + tiny + " --set planner.kind=greedy --episodes 3 --quiet " +
@@ -268,7 +268,9 @@ TEST_F(KeptTrajectoriesTest, NoneWritesNoTrajectoryFiles) {
     EXPECT_EQ(lines_of(run / run_folder::kEpisodesFile).size(), 3u);
     const nlohmann::json summary = nlohmann::json::parse(bytes_of(run / run_folder::kSummaryFile));
     EXPECT_EQ(summary.contains("trajectories"), none);  // written when not all
-    if (none) EXPECT_EQ(summary["trajectories"], "none");
+    if (none) {
+      EXPECT_EQ(summary["trajectories"], "none");
+    }
     for (const char* label : {"hover", "greedy", "uniform2"}) {
       EXPECT_EQ(files_under(b / label / run_folder::kTrajectoriesFolder), none ? 0 : 2 * 2)
           << label;
