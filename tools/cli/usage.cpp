@@ -4,6 +4,7 @@
 #include <cctype>
 #include <vector>
 
+#include "agents/message_text.hpp"
 #include "tools/runs/run_record.hpp"
 
 namespace quadplan {
@@ -92,10 +93,13 @@ std::string nearest_command(const CLI::App& app, const std::string& word) {
 
 std::string unknown_command_message(const CLI::App& app, const std::string& word) {
   const std::string nearest = nearest_command(app, word);
+  // The word as typed, but a control character or invalid UTF-8 as \xNN: the message stays
+  // one line whatever the shell passed.
+  const std::string shown = printable(word);
   if (nearest.empty()) {
-    return "quadplan: unknown command '" + word + "'; 'quadplan --help' lists the commands";
+    return "quadplan: unknown command '" + shown + "'; 'quadplan --help' lists the commands";
   }
-  return "quadplan: unknown command '" + word + "', did you mean '" + nearest + "'?";
+  return "quadplan: unknown command '" + shown + "', did you mean '" + nearest + "'?";
 }
 
 }  // namespace quadplan

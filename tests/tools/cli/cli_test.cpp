@@ -275,6 +275,8 @@ TEST_F(Cli, MistypedCommandNamesTheNearestOne) {
       {"strss --episodes 3", "strss', did you mean 'stress'?"},
       {"xyz", "xyz'; 'quadplan --help' lists the commands"},
       {"planify " + tiny(), "planify'; 'quadplan --help' lists the commands"},
+      // A newline in the word is shown as \x0a: one line still (echoed raw, it made two).
+      {"\"$(printf 'xy\\nzw')\"", "xy\\x0azw'; 'quadplan --help' lists the commands"},
   };
   for (const auto& [args, message] : typos) {
     const Result err = stderr_of(args);
