@@ -44,34 +44,36 @@ Eigen::Matrix4d cylinder_between(const Eigen::Vector3d& a, const Eigen::Vector3d
   return m;
 }
 
-// A framebuffer object: a colour texture (so the box filter can read it) and a depth buffer.
-struct Target {
-  GLuint fbo = 0, color = 0, depth = 0;
-  void create(int w, int h, bool with_depth) {
-    glGenFramebuffers(1, &fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glGenTextures(1, &color);
-    glBindTexture(GL_TEXTURE_2D, color);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
-    if (with_depth) {
-      glGenRenderbuffers(1, &depth);
-      glBindRenderbuffer(GL_RENDERBUFFER, depth);
-      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-    }
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("OpenGL: cannot make a " + std::to_string(w) + "x" +
-                               std::to_string(h) + " framebuffer");
-    }
-  }
-};
-
 }  // namespace
 
 struct SceneRenderer::Gl {
+  // Nested, not in the anonymous namespace: members of such a type make GCC warn
+  // (-Wsubobject-linkage) when a unity build includes this file.
+  // A framebuffer object: a colour texture (so the box filter can read it) and a depth buffer.
+  struct Target {
+    GLuint fbo = 0, color = 0, depth = 0;
+    void create(int w, int h, bool with_depth) {
+      glGenFramebuffers(1, &fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      glGenTextures(1, &color);
+      glBindTexture(GL_TEXTURE_2D, color);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+      if (with_depth) {
+        glGenRenderbuffers(1, &depth);
+        glBindRenderbuffer(GL_RENDERBUFFER, depth);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+      }
+      if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        throw std::runtime_error("OpenGL: cannot make a " + std::to_string(w) + "x" +
+                                 std::to_string(h) + " framebuffer");
+      }
+    }
+  };
+
   // All drawing goes to framebuffer objects, so OSMesa's own buffer stays tiny: it is copied
   // out at every flush.
   GlContext context{16, 16};

@@ -19,16 +19,18 @@ constexpr int kFirst = 32, kLast = 126;  // printable ASCII
 constexpr int kAtlasWidth = 512;         // px
 constexpr int kSolid = 4;                // px: the solid corner boxes and swatches sample
 
-struct Glyph {
-  int width = 0, height = 0;  // px of its bitmap
-  int left = 0, top = 0;      // px: bitmap offset from the pen, top above the baseline
-  int advance = 0;            // px
-  float u0 = 0, v0 = 0, u1 = 0, v1 = 0;
-};
-
 }  // namespace
 
 struct TextOverlay::Impl {
+  // Nested, not in the anonymous namespace: members of such a type make GCC warn
+  // (-Wsubobject-linkage) when a unity build includes this file.
+  struct Glyph {
+    int width = 0, height = 0;  // px of its bitmap
+    int left = 0, top = 0;      // px: bitmap offset from the pen, top above the baseline
+    int advance = 0;            // px
+    float u0 = 0, v0 = 0, u1 = 0, v1 = 0;
+  };
+
   TextParams params;
   std::array<Glyph, kLast - kFirst + 1> glyphs;
   int ascender = 0, line = 0;  // px
@@ -78,7 +80,7 @@ TextOverlay::TextOverlay(const TextParams& params) : impl_(std::make_unique<Impl
   std::vector<std::vector<unsigned char>> bitmaps(m.glyphs.size());
   std::vector<std::pair<int, int>> at(m.glyphs.size(), {-1, -1});
   for (int c = kFirst; c <= kLast; ++c) {
-    Glyph& g = m.glyphs[c - kFirst];
+    Impl::Glyph& g = m.glyphs[c - kFirst];
     if (FT_Load_Char(face, static_cast<FT_ULong>(c), FT_LOAD_RENDER) != 0) continue;
     const FT_Bitmap& b = face->glyph->bitmap;
     g.width = static_cast<int>(b.width);
@@ -105,7 +107,7 @@ TextOverlay::TextOverlay(const TextParams& params) : impl_(std::make_unique<Impl
     for (int c = 0; c < kSolid; ++c) atlas[r * kAtlasWidth + c] = 255;
   }
   for (std::size_t i = 0; i < m.glyphs.size(); ++i) {
-    Glyph& g = m.glyphs[i];
+    Impl::Glyph& g = m.glyphs[i];
     const auto [px, py] = at[i];
     if (px < 0) continue;
     for (int r = 0; r < g.height; ++r) {
@@ -176,7 +178,7 @@ void TextOverlay::draw(const std::vector<Scene::Label>& labels, int width, int h
     float pen = x0 + swatch + gap;
     const float baseline = y0 + m.ascender;
     for (const char c : label.text) {
-      const Glyph& g = m.glyph(c);
+      const Impl::Glyph& g = m.glyph(c);
       if (g.width > 0 && g.height > 0) {
         const float gx = pen + g.left, gy = baseline - g.top;
         m.quad(gx, gy, gx + g.width, gy + g.height, g.u0, g.v0, g.u1, g.v1, label.color, 1.0f);

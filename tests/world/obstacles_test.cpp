@@ -90,10 +90,12 @@ TEST(Layout, TenThousandSpheresPlaceWithoutOverlap) {
   w.bounds.min = {-100, -100, 0};
   w.bounds.max = {100, 100, 100};
   w.obstacles.radius = {0.2, 0.6};
-  PlacedObstacle wide;
+  // Built in place: GCC 12 at -O1 with ASan takes the copy of a variant holding StaticMotion for a
+  // read of the other alternatives' fields (-Wmaybe-uninitialized, a false positive).
+  w.obstacles.placed.clear();
+  PlacedObstacle& wide = w.obstacles.placed.emplace_back();
   wide.center = {0, 50, 50};
   wide.radius = 30;
-  w.obstacles.placed = {wide};
   const EpisodeLayout layout = make_layout(w, fixed_goal(), 3);
   ASSERT_EQ(layout.obstacles.size(), 10001u);
   for (std::size_t i = 1; i < layout.obstacles.size(); ++i) {
@@ -170,9 +172,11 @@ INSTANTIATE_TEST_SUITE_P(AllMotions, MotionStaysInside,
 
 TEST(Motion, OrbitKeepsItsRadiusAndSpeed) {
   WorldConfig w;
-  OrbitMotion orbit;
-  orbit.speed = 1.0;
-  w.obstacles.placed.push_back({Eigen::Vector3d(0, 0, 5), 0.5, orbit});
+  // Built in place, as above: a copied OrbitMotion's unset optionals read as uninitialized.
+  PlacedObstacle& placed = w.obstacles.placed.emplace_back();
+  placed.center = Eigen::Vector3d(0, 0, 5);
+  placed.radius = 0.5;
+  placed.motion.emplace<OrbitMotion>().speed = 1.0;
   w.obstacles.orbit_radius = 2.0;
   VehicleConfig v = fixed_goal();
   EpisodeLayout layout = make_layout(w, v, 1);

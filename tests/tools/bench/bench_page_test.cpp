@@ -1,5 +1,9 @@
 // The bench's index.html: relative links to files that exist, no script, nothing from the network,
 // and a real browser (headless Chromium) that shows its plots.
+// std::regex at -O1 with ASan: GCC 12 warns inside libstdc++, a known false positive (PR105616).
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>

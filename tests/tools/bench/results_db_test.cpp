@@ -1,5 +1,9 @@
 // `quadplan db` and `quadplan export --ompl-log` end to end: the database read back with the
 // sqlite3 CLI, the log checked line by line against the EBNF of OMPL's doc/markdown/benchmark.md.
+// std::regex at -O1 with ASan: GCC 12 warns inside libstdc++, a known false positive (PR105616).
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 
 #include <filesystem>

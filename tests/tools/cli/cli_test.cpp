@@ -1,4 +1,8 @@
 // The quadplan binary end to end: exit statuses, messages and the files a run writes.
+// std::regex at -O1 with ASan: GCC 12 warns inside libstdc++, a known false positive (PR105616).
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -3,6 +3,10 @@
 // must end in success or an InputError. Findings whose bug is not fixed yet wait in
 // tests/data/fuzz/HARNESS/known/ when a finding is saved before its fix (not replayed: add a
 // DISABLED_ test for it then); move the file up out of known/ with the fix.
+// std::regex at -O1 with ASan: GCC 12 warns inside libstdc++, a known false positive (PR105616).
+#if defined(__SANITIZE_ADDRESS__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <gtest/gtest.h>
 
 #include <algorithm>
