@@ -19,10 +19,15 @@ option(QUADPLAN_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang only; s
 # (nlohmann/json, yaml-cpp, Eigen, libtorch) are parsed and their templates compiled once per
 # batch, not once per file. Halves a cold build; an edit then recompiles its whole batch.
 option(QUADPLAN_UNITY "Compile each library in batches of sources (faster cold builds)" OFF)
+# Off by default so that a newer compiler's new warnings do not block a user; CI sets it.
+option(QUADPLAN_WERROR "Make warnings errors in the project's own code (CI builds with ON)" OFF)
 # The learning module links the project's static libraries into a shared object.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 add_compile_options(-Wall -Wextra)
+if(QUADPLAN_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(QUADPLAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
