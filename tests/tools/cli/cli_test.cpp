@@ -228,6 +228,19 @@ TEST_F(Cli, BuildRefusesAnUnknownUnitySetting) {
   EXPECT_EQ(r.out, "tools/build: QUADPLAN_UNITY: expected ON or OFF, got 'maybe'\n");
 }
 
+// tools/build and tools/fuzz refuse a QUADPLAN_WERROR that is neither ON nor OFF, the same way,
+// before anything runs: CMake would read a typo such as "yes please" as OFF, and CI would then
+// build without -Werror and say nothing.
+TEST_F(Cli, BuildAndFuzzRefuseAnUnknownWerrorSetting) {
+  for (const char* script : {"build", "fuzz"}) {
+    const auto r = quadplan::testing::run_command(
+        "QUADPLAN_WERROR=maybe " + std::string(QUADPLAN_SOURCE_DIR) + "/tools/" + script + " 2>&1");
+    EXPECT_EQ(r.status, 2) << script << ": " << r.out;
+    EXPECT_EQ(r.out, "tools/" + std::string(script) +
+                         ": QUADPLAN_WERROR: expected ON or OFF, got 'maybe'\n");
+  }
+}
+
 TEST_F(Cli, HelpExitsZero) {
   EXPECT_EQ(quadplan("--help").status, 0);
   EXPECT_EQ(quadplan("run --help").status, 0);
