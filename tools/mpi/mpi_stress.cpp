@@ -39,6 +39,11 @@ void put(Writer& w, const Proposal& p) {
   w.put(p.culprit.by_quantity.size());
   for (const SiteGaussian& g : p.culprit.by_quantity) put(w, g);
   w.put(p.defensive);
+  w.put(p.point.size());
+  for (const auto& [key, x] : p.point) {
+    w.put(key);
+    w.put(x);
+  }
 }
 
 Proposal get_proposal(Reader& r) {
@@ -52,6 +57,11 @@ Proposal get_proposal(Reader& r) {
   p.culprit.by_quantity.resize(r.get<std::size_t>());
   for (SiteGaussian& g : p.culprit.by_quantity) g = get_gaussian(r);
   p.defensive = r.get<double>();
+  const auto points = r.get<std::size_t>();
+  for (std::size_t i = 0; i < points; ++i) {
+    const auto key = r.get<std::uint64_t>();
+    p.point[key] = r.get<double>();
+  }
   return p;
 }
 
@@ -62,6 +72,7 @@ std::vector<char> encode(const StressEpisode& e) {
   w.put(static_cast<int>(e.outcome));
   w.put(e.robustness);
   w.put(e.log_weight);
+  w.put(e.log_likelihood);
   w.put(e.failed);
   w.put(e.layout_refused);
   w.put(e.trajectory_hash);
@@ -73,6 +84,7 @@ std::vector<char> encode(const StressEpisode& e) {
     w.put(d.site.slot);
     w.put(static_cast<int>(d.site.quantity));
     w.put(d.x);
+    w.put(d.first);
   }
   return std::move(w.bytes);
 }
@@ -84,6 +96,7 @@ StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
   e.outcome = static_cast<Outcome>(r.get<int>());
   e.robustness = r.get<double>();
   e.log_weight = r.get<double>();
+  e.log_likelihood = r.get<double>();
   e.failed = r.get<bool>();
   e.layout_refused = r.get<bool>();
   e.trajectory_hash = r.get<std::uint64_t>();
@@ -95,6 +108,7 @@ StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
     d.site.slot = r.get<int>();
     d.site.quantity = static_cast<DrawQuantity>(r.get<int>());
     d.x = r.get<double>();
+    d.first = r.get<double>();
   }
   return e;
 }
@@ -114,11 +128,12 @@ class RankStressHelpers final : public StressHelpers {
     takers_ = size() * std::max(1, threads);
   }
 
-  void fly(const Proposal& proposal, int first, int count, std::atomic<int>& next,
+  void fly(const std::vector<Proposal>& proposals, int first, int count, std::atomic<int>& next,
            std::function<void(StressEpisode&&)> deliver) override {
     Writer batch;
     batch.put(first);
-    put(batch, proposal);
+    batch.put(proposals.size());
+    for (const Proposal& p : proposals) put(batch, p);
     send_to_helpers(batch.bytes, kBatch);
     coordinator_.start(next, count, takers_, nullptr,
                        [deliver = std::move(deliver)](const std::vector<char>& bytes) {
@@ -171,8 +186,10 @@ void serve_stress_job(const std::vector<char>& job) {
     }
     Reader batch(bytes);
     const int first = batch.get<int>();
-    const Proposal proposal = get_proposal(batch);
+    std::vector<Proposal> proposals(batch.get<std::size_t>());
+    for (Proposal& p : proposals) p = get_proposal(batch);
     serve_blocks(threads, [&](int t, int k) {
+      const Proposal& proposal = proposals.size() == 1 ? proposals[0] : proposals.at(k);
       return encode(fly_stress_episode(*fliers.scenario, failure, first + k, proposal,
                                        *fliers.envs[t], *fliers.planners[t]));
     });

@@ -6,8 +6,10 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <sstream>
 #include <thread>
+#include <unordered_set>
 #include <unsupported/Eigen/SpecialFunctions>
 
 #include "planners/registry.hpp"
@@ -141,6 +143,24 @@ ProposalVariates::ProposalVariates(std::uint64_t episode_seed, const Proposal& p
 }
 
 double ProposalVariates::tilted(const DrawSite& site, double z) {
+  // Only the accepted draw of each site is kept (what a refit reads): a placement try that is
+  // refused draws its sphere's sites again, and an episode may make millions of tries. The tries
+  // of one sphere come one after another, so the site is found among the last few draws.
+  SiteDraw* record = nullptr;
+  for (auto d = draws_.rbegin();
+       d != draws_.rend() && d->site.stream == site.stream && d->site.slot == site.slot; ++d) {
+    if (d->site.quantity == site.quantity) {
+      record = &*d;
+      break;
+    }
+  }
+  if (record == nullptr && !proposal_.point.empty()) {
+    const auto fixed = proposal_.point.find(site.key());
+    if (fixed != proposal_.point.end()) {
+      draws_.push_back({site, fixed->second, fixed->second});
+      return fixed->second;
+    }
+  }
   const bool random_sphere = culprit_ >= 0 && site.stream == kLayoutStream &&
                              site.slot < static_cast<int>(culprit_log_ratio_.size());
   const SiteGaussian& tilt =
@@ -150,24 +170,18 @@ double ProposalVariates::tilted(const DrawSite& site, double z) {
   const bool untilted = from_prior_ || (random_sphere && site.slot != culprit_);
   const SiteGaussian& g = untilted ? prior : tilt;
   const double x = g.mean + g.sd * z;
-  // The tilt's density at x whether or not it drew x: the mixtures' densities need both.
+  // The tilt's density at x whether or not it drew x (the mixtures' densities need both), for
+  // every draw made: the weight counts refused tries too.
   if (random_sphere) {
     culprit_log_ratio_[site.slot] += log_ratio(tilt, x);
   } else if (!tilt.is_prior()) {
     sites_log_ratio_ += log_ratio(tilt, x);
   }
-  // Only the accepted draw of each site is kept (what a refit reads): a placement try that is
-  // refused draws its sphere's sites again, and an episode may make millions of tries. The tries
-  // of one sphere come one after another, so the site is found among the last few draws. The
-  // weight above already counts every draw made.
-  for (auto d = draws_.rbegin();
-       d != draws_.rend() && d->site.stream == site.stream && d->site.slot == site.slot; ++d) {
-    if (d->site.quantity == site.quantity) {
-      d->x = x;
-      return x;
-    }
+  if (record != nullptr) {
+    record->x = x;
+  } else {
+    draws_.push_back({site, x, x});
   }
-  draws_.push_back({site, x});
   return x;
 }
 
@@ -198,6 +212,13 @@ double ProposalVariates::log_weight() const {
   const double b = std::log1p(-a) + log_ratio;
   const double top = std::max(std::log(a), b);
   return -(top + std::log(std::exp(std::log(a) - top) + std::exp(b - top)));
+}
+
+double prior_log_density(const std::vector<SiteDraw>& draws) {
+  const double log_sqrt_2pi = 0.5 * std::log(2 * std::numbers::pi);
+  double sum = 0.0;
+  for (const SiteDraw& d : draws) sum -= 0.5 * d.x * d.x + log_sqrt_2pi;
+  return sum;
 }
 
 bool more_severe(const StressEpisode& a, const StressEpisode& b) {
@@ -260,6 +281,7 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
     e.robustness = kInf;
     e.log_weight = variates.log_weight();
     e.draws = std::move(variates.draws());
+    e.log_likelihood = prior_log_density(e.draws);
     return e;
   }
   const EpisodeResult r = fly_episode(scenario, index, layout, env, planner);
@@ -270,6 +292,7 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
   e.trajectory_hash = r.trajectory_hash;
   e.obstacles = static_cast<int>(layout.obstacles.size());
   e.draws = std::move(variates.draws());
+  e.log_likelihood = prior_log_density(e.draws);
   e.culprit = culprit_of(r, static_cast<int>(scenario.world.obstacles.placed.size()));
   if (e.failed) e.layout = std::move(layout);
   return e;
@@ -299,8 +322,34 @@ class Search final : public StressSearch {
   int remaining() const override { return options_.episodes - result_.episodes_simulated; }
   int random_spheres() const override { return scenario_.world.obstacles.count; }
 
+  std::uint64_t seed() const override { return scenario_.seed; }
+
   std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
-    count = std::clamp(count, 0, remaining());
+    return fly_batch(std::clamp(count, 0, remaining()), {proposal});
+  }
+
+  std::vector<StressEpisode> fly_each(const std::vector<Proposal>& proposals) override {
+    const int count = std::min(static_cast<int>(proposals.size()), remaining());
+    return fly_batch(count, proposals);
+  }
+
+  void note_level(double level) override {
+    if (!result_.progress.empty()) result_.progress.back().level = level;
+  }
+
+  StressResult finish(FailureEstimate estimate) {
+    result_.distinct_failures = static_cast<int>(failure_hashes_.size());
+    result_.estimate = std::move(estimate);
+    return std::move(result_);
+  }
+
+ private:
+  // Episodes first, first + 1, ... of the budget, episode k from proposals[k] (or proposals[0]
+  // for all), in this process's threads and the helpers'.
+  std::vector<StressEpisode> fly_batch(int count, const std::vector<Proposal>& proposals) {
+    const auto proposal_of = [&](int k) -> const Proposal& {
+      return proposals.size() == 1 ? proposals[0] : proposals[k];
+    };
     const int first = result_.episodes_simulated;
     std::vector<StressEpisode> batch(count);
     std::atomic<int> next{0};
@@ -312,8 +361,8 @@ class Search final : public StressSearch {
     auto work = [&](int t) {
       try {
         for (int k = next++; k < count; k = next++) {
-          batch[k] = fly_stress_episode(scenario_, options_.failure, first + k, proposal, *envs_[t],
-                                        *planners_[t]);
+          batch[k] = fly_stress_episode(scenario_, options_.failure, first + k, proposal_of(k),
+                                        *envs_[t], *planners_[t]);
           done();
         }
       } catch (...) {
@@ -324,9 +373,10 @@ class Search final : public StressSearch {
     };
     if (stress_helpers != nullptr && count > 0) {
       // An episode flown elsewhere comes without its layout: a failure's is drawn again here.
-      stress_helpers->fly(proposal, first, count, next, [&](StressEpisode&& e) {
-        if (e.failed) e.layout = stress_layout(scenario_, e.index, proposal);
-        batch[e.index - first] = std::move(e);
+      stress_helpers->fly(proposals, first, count, next, [&](StressEpisode&& e) {
+        const int k = e.index - first;
+        if (e.failed) e.layout = stress_layout(scenario_, e.index, proposal_of(k));
+        batch[k] = std::move(e);
         done();
       });
     }
@@ -346,16 +396,6 @@ class Search final : public StressSearch {
     return batch;
   }
 
-  void note_level(double level) override {
-    if (!result_.progress.empty()) result_.progress.back().level = level;
-  }
-
-  StressResult finish(FailureEstimate estimate) {
-    result_.estimate = std::move(estimate);
-    return std::move(result_);
-  }
-
- private:
   // In index order, so the bookkeeping is the same for any thread count.
   void account(const std::vector<StressEpisode>& batch) {
     for (const StressEpisode& e : batch) {
@@ -364,6 +404,7 @@ class Search final : public StressSearch {
       best_ = std::min(best_, e.robustness);
       if (!e.failed) continue;
       ++result_.failures_found;
+      failure_hashes_.insert(e.trajectory_hash);
       if (result_.episodes_to_first_failure == 0) {
         result_.episodes_to_first_failure = result_.episodes_simulated;
       }
@@ -398,6 +439,7 @@ class Search final : public StressSearch {
   std::vector<std::unique_ptr<Environment>> envs_;
   std::atomic<int> done_{0};
   double best_ = kInf;
+  std::unordered_set<std::uint64_t> failure_hashes_;
   StressResult result_;
 };
 

@@ -74,6 +74,11 @@ struct Proposal {
   // which bounds every likelihood ratio by 1 / defensive (finite variance however narrow a
   // Gaussian gets: a Gaussian narrower than sd 0.71 alone gives weights of infinite variance).
   double defensive = 0.0;
+  // An explicit point of the search space (subset simulation's Markov chains): the first draw of
+  // each site listed takes this x. A refused placement's later tries and the sites not listed
+  // come from the episode seed's stream (as `sites` tilts them). A point is not a density: its sites add
+  // nothing to log_weight (a method that flies points does not weight them).
+  std::unordered_map<std::uint64_t, double> point;
 
   const SiteGaussian& at(std::uint64_t site) const;
 };
@@ -81,8 +86,12 @@ struct Proposal {
 // One draw of an episode: its site and its standard-normal value.
 struct SiteDraw {
   DrawSite site;
-  double x = 0.0;
+  double x = 0.0;      // the accepted placement try's (what the layout holds)
+  double first = 0.0;  // the first try's: with the seed's stream for the rest, the episode's point
 };
+
+// The prior's log density of the draws, sum of log N(x; 0, 1).
+double prior_log_density(const std::vector<SiteDraw>& draws);
 
 // An episode's draws from a proposal. Each site's standard normal z comes from the episode seed's
 // stream (Phi^-1 of a uniform, or a direction's Box-Muller normal) and, where the proposal tilts
@@ -121,6 +130,9 @@ struct StressEpisode {
   Outcome outcome = Outcome::kRunning;
   double robustness = 0.0;  // m; <= 0 exactly for a failure
   double log_weight = 0.0;  // log prior / proposal of its draws; 0 under the prior
+  // The prior's log density of its layout's draws (prior_log_density); the random walkers'
+  // noise, drawn while flying, is not a draw of the search and is not counted.
+  double log_likelihood = 0.0;
   bool failed = false;
   bool layout_refused = false;  // the proposal's draws gave no layout (placement gave up)
   std::uint64_t trajectory_hash = 0;
@@ -147,9 +159,12 @@ class StressSearch {
   virtual ~StressSearch() = default;
   virtual int remaining() const = 0;       // episodes of the budget not flown yet
   virtual int random_spheres() const = 0;  // world.obstacles.count, the culprit tilt's slots
+  virtual std::uint64_t seed() const = 0;  // the scenario's, for a method's own random numbers
   // Flies the next `count` (at most remaining()) episodes from `proposal`, in parallel, with the
   // same result for any thread count; appends a row to the progress table.
   virtual std::vector<StressEpisode> fly(int count, const Proposal& proposal) = 0;
+  // The same with one proposal per episode (as many episodes as proposals, up to remaining()).
+  virtual std::vector<StressEpisode> fly_each(const std::vector<Proposal>& proposals) = 0;
   // The elite threshold of the batch flown last (m), for the progress table.
   virtual void note_level(double level) = 0;
 };
@@ -198,6 +213,7 @@ struct StressResult {
   FailureEstimate estimate;
   int episodes_simulated = 0;
   int failures_found = 0;             // episodes of the failure kinds among those flown
+  int distinct_failures = 0;          // of those, with distinct trajectories (hash)
   int episodes_to_first_failure = 0;  // the count flown up to the first failure; 0: none
   int layouts_refused = 0;
   std::vector<StressEpisode> kept;  // the `keep` most severe distinct failures, most severe first
@@ -219,10 +235,11 @@ class StressHelpers {
   virtual ~StressHelpers() = default;
   // A search starts; its planner and failure kinds hold until end().
   virtual void begin(const Scenario& scenario, const FailureKinds& failure, int threads) = 0;
-  // Helpers fly batch offsets taken from `next` (below `count`) as episodes first + offset from
-  // `proposal`, handing each to `deliver` (on a thread of theirs) until the counter runs out.
-  virtual void fly(const Proposal& proposal, int first, int count, std::atomic<int>& next,
-                   std::function<void(StressEpisode&&)> deliver) = 0;
+  // Helpers fly batch offsets k taken from `next` (below `count`) as episodes first + k from
+  // proposals[k] (proposals[0] when there is one for all), handing each to `deliver` (on a
+  // thread of theirs) until the counter runs out.
+  virtual void fly(const std::vector<Proposal>& proposals, int first, int count,
+                   std::atomic<int>& next, std::function<void(StressEpisode&&)> deliver) = 0;
   // Waits until every episode of the batch they took is delivered; throws what failed there.
   virtual void wait() = 0;
   virtual void end() = 0;

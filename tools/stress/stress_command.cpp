@@ -126,9 +126,10 @@ std::string table(const std::string& method, const StressResult& r, double wall)
     std::snprintf(p, sizeof p, "%.3g (%.3g-%.3g)", r.estimate.estimate, r.estimate.ci_low,
                   r.estimate.ci_high);
   }
-  out << "| method | episodes | failures | first failure at | P(failure) (95% CI) | estimator | "
-         "wall (s) |\n|---|---|---|---|---|---|---|\n"
+  out << "| method | episodes | failures | distinct | first failure at | P(failure) (95% CI) | "
+         "estimator | wall (s) |\n|---|---|---|---|---|---|---|---|\n"
       << "| " << method << " | " << r.episodes_simulated << " | " << r.failures_found << " | "
+      << r.distinct_failures << " | "
       << (r.episodes_to_first_failure > 0 ? std::to_string(r.episodes_to_first_failure) : "-")
       << " | " << p << " | " << r.estimate.estimator << " | "
       << format_number(std::round(wall * 100) / 100) << " |\n";
@@ -142,7 +143,7 @@ CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
       "stress",
       "search for the episodes where the scenario's planner fails; save them as scenarios");
   cmd->add_option("scenario", args.scenario, "scenario file (YAML)")->required();
-  cmd->add_option("--method", args.method, "random or cem (see scenarios/README.md)");
+  cmd->add_option("--method", args.method, "random, cem or subset (see docs/stress-testing.md)");
   cmd->add_option("--episodes", args.episodes, "simulation budget: episodes flown, shrinking apart")
       ->check(CLI::Range(1, 10000000));
   cmd->add_option("--seed", args.seed, "scenario seed (0 to 2^64 - 1)")->check(seed_validator());
@@ -312,6 +313,7 @@ int command_stress(const StressArgs& args) {
                           {"episode", e.index},
                           {"outcome", outcome_name(e.outcome)},
                           {"robustness", e.robustness},
+                          {"log_likelihood", e.log_likelihood},
                           {"obstacles", e.obstacles},
                           {"trajectory_hash", hash_hex(e.trajectory_hash)},
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
@@ -335,6 +337,7 @@ int command_stress(const StressArgs& args) {
       {"episodes_simulated", result.episodes_simulated},
       {"shrink_episodes", shrink_episodes},
       {"failures_found", result.failures_found},
+      {"distinct_failures", result.distinct_failures},
       {"episodes_to_first_failure", result.episodes_to_first_failure > 0
                                         ? nlohmann::json(result.episodes_to_first_failure)
                                         : nlohmann::json(nullptr)},

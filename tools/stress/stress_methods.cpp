@@ -1,35 +1,18 @@
-// The stress methods, one row each: `random` (Monte Carlo from the prior) and `cem` (the
-// cross-entropy method for rare events, with an importance-sampling estimate).
+// The stress methods, one row each: `random` (Monte Carlo from the prior), `cem` (the
+// cross-entropy method for rare events, with an importance-sampling estimate) and `subset`
+// (subset simulation, tools/stress/subset.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <optional>
 
-#include "tools/stress/stress.hpp"
+#include "tools/stress/method_row.hpp"
 
 namespace quadplan {
 namespace {
 
 constexpr double kZ95 = 1.959963984540054;
-
-template <class Params, class Method>
-StressMethodKind declared_method(std::string name, std::string doc) {
-  const auto read = [](const ConfigNode& section) {
-    Params params = read_params<Params>(section);
-    section.finish("method " + std::string(Method::kName));
-    return params;
-  };
-  StressMethodKind row;
-  row.name = std::move(name);
-  row.doc = std::move(doc);
-  row.make = [read](const ConfigNode& section) -> std::unique_ptr<StressMethod> {
-    return std::make_unique<Method>(read(section));
-  };
-  row.resolve = [read](const ConfigNode& section) { return written_params(read(section)); };
-  row.parameters = documented_params<Params>;
-  return row;
-}
 
 FailureEstimate monte_carlo(int failures, int episodes) {
   FailureEstimate e;
@@ -323,6 +306,7 @@ const std::vector<StressMethodKind>& stress_methods() {
           "cem",
           "cross-entropy method for rare events on the draws, then an importance-sampling "
           "estimate from the final proposal"),
+      subset_method(),
   };
   return rows;
 }

@@ -161,6 +161,7 @@ TEST_F(MpiTest, AStressSearchOverThreeRanksIsTheOneProcessSearch) {
     int failures_at_least;
   };
   for (const Case& c : {Case{cone + " --method cem --episodes 300 --keep 3 --shrink", 3},
+                        Case{cone + " --method subset --episodes 300 --keep 3", 3},
                         Case{std::string(QUADPLAN_SOURCE_DIR) +
                                  "/scenarios/moving.yaml --method cem --episodes 300 --keep 3",
                              20}}) {

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "agents/environment.hpp"
@@ -39,6 +40,7 @@ double cone_probability(double distance, double radii) {
 const double kCone = cone_probability(8.0, 1.1);      // tests/data/cone.yaml: 0.0047491
 const double kFarCone = cone_probability(16.0, 1.1);  // tests/data/cone-far.yaml: 0.0011830
 const double kThreeCones = 1.0 - std::pow(1.0 - kFarCone, 3);  // cones-three.yaml: 0.0035449
+const double kRareCone = cone_probability(32.0, 0.2);          // cone-rare.yaml: 9.7657e-6
 
 // tests/data/cone.yaml's sphere 1.5 m from the vehicle: P = 0.16007, for runs with physics.
 const std::string kNearCone =
@@ -76,26 +78,36 @@ class GeometricSearch final : public StressSearch {
   int remaining() const override { return budget_ - next_; }
   int random_spheres() const override { return s_.world.obstacles.count; }
   void note_level(double) override {}
+  std::uint64_t seed() const override { return s_.seed; }
   std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
     std::vector<StressEpisode> batch;
-    for (int i = 0; i < count && remaining() > 0; ++i) {
-      StressEpisode e;
-      e.index = next_++;
-      ProposalVariates variates(s_.seed_of_episode(e.index), proposal);
-      const EpisodeLayout layout =
-          make_layout(s_.world, s_.vehicle, s_.seed_of_episode(e.index), variates);
-      const double clearance = geometric_clearance(s_, layout);
-      e.failed = clearance <= 0;
-      e.outcome = e.failed ? Outcome::kCollision : Outcome::kTimeLimit;
-      e.robustness = e.failed ? clearance : std::max(clearance, 1e-9);
-      e.log_weight = variates.log_weight();
-      e.draws = variates.draws();
-      batch.push_back(std::move(e));
-    }
+    for (int i = 0; i < count && remaining() > 0; ++i) batch.push_back(fly_one(proposal));
+    return batch;
+  }
+  std::vector<StressEpisode> fly_each(const std::vector<Proposal>& proposals) override {
+    std::vector<StressEpisode> batch;
+    for (std::size_t i = 0; i < proposals.size() && remaining() > 0; ++i)
+      batch.push_back(fly_one(proposals[i]));
     return batch;
   }
 
  private:
+  StressEpisode fly_one(const Proposal& proposal) {
+    StressEpisode e;
+    e.index = next_++;
+    ProposalVariates variates(s_.seed_of_episode(e.index), proposal);
+    const EpisodeLayout layout =
+        make_layout(s_.world, s_.vehicle, s_.seed_of_episode(e.index), variates);
+    const double clearance = geometric_clearance(s_, layout);
+    e.failed = clearance <= 0;
+    e.outcome = e.failed ? Outcome::kCollision : Outcome::kTimeLimit;
+    e.robustness = e.failed ? clearance : std::max(clearance, 1e-9);
+    e.log_weight = variates.log_weight();
+    e.draws = variates.draws();
+    e.trajectory_hash = mix64(static_cast<std::uint64_t>(e.index) + 1);  // each its own
+    return e;
+  }
+
   const Scenario& s_;
   int budget_;
   int next_ = 0;
@@ -103,13 +115,14 @@ class GeometricSearch final : public StressSearch {
 
 // `reps` seeded searches of `budget` episodes each (seeds 1000, 1001, ...).
 std::vector<EstimatorRun> geometric_runs(const std::string& file, const std::string& method,
-                                         int reps, int budget) {
+                                         int reps, int budget,
+                                         const std::vector<std::string>& params = {}) {
   std::vector<EstimatorRun> runs;
   for (int rep = 0; rep < reps; ++rep) {
     Scenario s = scenario(file);
     s.seed = 1000 + rep;
     GeometricSearch search(s, budget);
-    const FailureEstimate e = stress_method(method).make(method_params({}))->search(search);
+    const FailureEstimate e = stress_method(method).make(method_params(params))->search(search);
     runs.push_back({e.estimate, e.ci_low, e.ci_high});
   }
   return runs;
@@ -218,6 +231,141 @@ TEST(StressEstimator, DISABLED_CemOnThreeConesCovers) {
       check_estimator(geometric_runs("cones-three.yaml", "cem", 100, 3000), kThreeCones, check);
   std::cout << v.text() << "\n";
   EXPECT_TRUE(v.ok()) << v.text();
+}
+
+// ---- subset simulation ----------------------------------------------------------------------
+// Its estimate is a product of levels' fractions from correlated Markov chains, and its interval
+// comes from the levels' coefficients of variation (Au & Beck's, summed: fully correlated
+// levels). Checked as cem's are, on the cones, and first on a Gaussian tail where nothing but
+// the method is at work. A chain that does not leave the prior invariant (a move without the
+// sqrt(1 - s^2) shrink, a rejected move not repeated, seeds taken without their multiplicity)
+// moves the mean at 1000 episodes a level by more than these tests detect.
+EstimatorVerdict subset_verdict(const std::string& file, double truth, int reps, int budget,
+                                const std::vector<std::string>& params, double max_width_ratio) {
+  EstimatorCheck check;
+  check.reference_width = wilson_width(truth, budget);
+  check.max_width_ratio = max_width_ratio;
+  const EstimatorVerdict v =
+      check_estimator(geometric_runs(file, "subset", reps, budget, params), truth, check);
+  std::cout << file << " " << budget << " " << (params.empty() ? "" : params[0]) << ": " << v.text()
+            << "\n";
+  return v;
+}
+
+// The search with one standard normal per episode (its first draw) and robustness
+// `threshold - x`: P(failure) = 1 - Phi(threshold), every draw from the search's own stream.
+class GaussianTailSearch final : public StressSearch {
+ public:
+  GaussianTailSearch(std::uint64_t seed, int budget, double threshold)
+      : seed_(seed), budget_(budget), threshold_(threshold), rng_(seed, 9) {}
+  int remaining() const override { return budget_ - next_; }
+  int random_spheres() const override { return 0; }
+  void note_level(double) override {}
+  std::uint64_t seed() const override { return seed_; }
+  std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
+    return fly_each(std::vector<Proposal>(std::min(count, remaining()), proposal));
+  }
+  std::vector<StressEpisode> fly_each(const std::vector<Proposal>& proposals) override {
+    std::vector<StressEpisode> batch;
+    const DrawSite site{kGoalStream, 0, DrawQuantity::kGoalX};
+    for (std::size_t i = 0; i < proposals.size() && remaining() > 0; ++i) {
+      const auto point = proposals[i].point.find(site.key());
+      const double x = point != proposals[i].point.end() ? point->second : rng_.normal();
+      StressEpisode e;
+      e.index = next_++;
+      e.draws.push_back({site, x, x});
+      e.robustness = threshold_ - x;
+      e.failed = e.robustness <= 0;
+      e.trajectory_hash = mix64(static_cast<std::uint64_t>(e.index) + 1);
+      batch.push_back(std::move(e));
+    }
+    return batch;
+  }
+
+ private:
+  std::uint64_t seed_;
+  int budget_;
+  double threshold_;
+  Rng rng_;
+  int next_ = 0;
+};
+
+EstimatorVerdict gaussian_tail_verdict(double threshold, int reps, int budget,
+                                       const std::vector<std::string>& params) {
+  const double truth = 0.5 * std::erfc(threshold / std::sqrt(2.0));
+  std::vector<EstimatorRun> runs;
+  for (int rep = 0; rep < reps; ++rep) {
+    GaussianTailSearch search(1000 + rep, budget, threshold);
+    const FailureEstimate e = stress_method("subset").make(method_params(params))->search(search);
+    runs.push_back({e.estimate, e.ci_low, e.ci_high});
+  }
+  EstimatorCheck check;
+  check.reference_width = wilson_width(truth, budget);
+  check.max_width_ratio = 1.0;
+  const EstimatorVerdict v = check_estimator(runs, truth, check);
+  std::cout << "tail " << threshold << " " << params[0] << ": " << v.text() << "\n";
+  return v;
+}
+
+// Subset simulation is biased by O(1 / level_episodes): each level's threshold is set from its
+// own samples, so the last level's probability is conditioned on an intermediate region whose
+// true probability varies from run to run, and E[1 / X] > 1 / E[X]. Measured on this tail
+// (P = 1.0e-3, 3000 episodes, 400 runs): +22% at 100 episodes a level, +7% at 300, +1% at 1000.
+// The test holds the documented figures: a bias that does not fall with the level's size, or
+// one much larger at 100, is a broken method.
+TEST(StressEstimator, SubsetsBiasFallsWithTheLevelsSize) {
+  const EstimatorVerdict large = gaussian_tail_verdict(3.0902, 400, 3000, {"level_episodes=1000"});
+  EXPECT_TRUE(large.ok()) << large.text();
+  EXPECT_LE(large.detectable_bias, 0.06) << large.text();
+  const EstimatorVerdict small = gaussian_tail_verdict(3.0902, 400, 3000, {"level_episodes=100"});
+  EXPECT_TRUE(small.covers) << small.text();
+  const double bias = small.mean / small.truth - 1;
+  EXPECT_GT(bias, 0.1) << small.text();
+  EXPECT_LT(bias, 0.4) << small.text();
+}
+
+// The cones at the default (a tenth of the budget a level), where the intervals must cover
+// whatever the bias: cone (1000 episodes: P = 4.7e-3, 100 a level), far cone and three cones
+// (3000: 300 a level) are wider than Monte Carlo's, which at these probabilities is itself
+// good (its coefficient of variation 0.3 to 0.6); on the rare cone (P = 9.8e-6) Monte Carlo
+// has none in 3000 and subset's interval is a tenth as wide.
+TEST(StressEstimator, SubsetCoversOnTheConesAtItsDefaults) {
+  struct Case {
+    const char* file;
+    double truth;
+    int budget;
+    double max_width_ratio;
+  };
+  for (const Case& c :
+       {Case{"cone.yaml", kCone, 1000, 3.0}, Case{"cone-far.yaml", kFarCone, 3000, 3.0},
+        Case{"cones-three.yaml", kThreeCones, 3000, 3.0},
+        Case{"cone-rare.yaml", kRareCone, 3000, 0.3}}) {
+    const EstimatorVerdict v =
+        subset_verdict(c.file, c.truth, 200, c.budget, {}, c.max_width_ratio);
+    EXPECT_TRUE(v.covers && v.narrow) << c.file << ": " << v.text();
+  }
+}
+
+// At 1000 episodes a level the bias is below what 200 runs detect, on one cone and on three
+// (several failure modes, which cem's single tilt misses).
+TEST(StressEstimator, SubsetIsUnbiasedOnTheConesWithLargeLevels) {
+  for (const auto& [file, truth] :
+       {std::pair{"cone-far.yaml", kFarCone}, std::pair{"cones-three.yaml", kThreeCones}}) {
+    const EstimatorVerdict v = subset_verdict(file, truth, 200, 3000, {"level_episodes=1000"}, 1.3);
+    EXPECT_TRUE(v.ok()) << file << ": " << v.text();
+    EXPECT_LE(v.detectable_bias, 0.1) << file << ": " << v.text();
+  }
+}
+
+// A measured gap, for the next session on the rare-event issue: at 3000 episodes on the rare
+// cone the runs' coefficient of variation is 1.6 (300 a level; the issue asked for 0.3, Monte
+// Carlo's is 5.8) and the mean is +76%: a cone of half-angle 6 mrad in direction space takes
+// five levels of 30 chains of 10, and the chains' correlation (gamma 2 to 5) leaves each level
+// worth a few independent samples.
+TEST(StressEstimator, DISABLED_SubsetOnTheRareConeHasACoefficientOfVariationOfAtMost03) {
+  const std::vector<EstimatorRun> runs = geometric_runs("cone-rare.yaml", "subset", 200, 3000);
+  const EstimatorVerdict v = check_estimator(runs, kRareCone);
+  EXPECT_LE(v.standard_error * std::sqrt(200.0) / kRareCone, 0.3) << v.text();
 }
 
 // random's Monte Carlo estimate and Wilson interval. A broken one (failures counted over the

@@ -14,6 +14,7 @@
 #include "tests/tools/run_quadplan.hpp"
 #include "tests/tools/stress/estimator_check.hpp"
 #include "tools/stress/stress_shrink.hpp"
+#include "tools/stress/subset.hpp"
 
 namespace quadplan {
 namespace {
@@ -238,22 +239,140 @@ TEST(Stress, ImportanceSamplingCoversAKnownProbability) {
 }
 
 TEST(Stress, TheSameSearchForOneAndTwoThreads) {
-  const StressResult a = stress(cone(), "cem", 300, 1);
-  const StressResult b = stress(cone(), "cem", 300, 2);
-  EXPECT_EQ(a.failures_found, b.failures_found);
-  EXPECT_EQ(a.estimate.estimate, b.estimate.estimate);
-  ASSERT_EQ(a.progress.size(), b.progress.size());
-  for (std::size_t i = 0; i < a.progress.size(); ++i) {
-    EXPECT_EQ(a.progress[i].best_robustness, b.progress[i].best_robustness);
-    EXPECT_EQ(std::isnan(a.progress[i].level), std::isnan(b.progress[i].level));
-    if (!std::isnan(a.progress[i].level)) {
-      EXPECT_EQ(a.progress[i].level, b.progress[i].level);
+  for (const std::string method : {"cem", "subset"}) {
+    SCOPED_TRACE(method);
+    const StressResult a = stress(cone(), method, 300, 1);
+    const StressResult b = stress(cone(), method, 300, 2);
+    EXPECT_EQ(a.distinct_failures, b.distinct_failures);
+    EXPECT_EQ(a.failures_found, b.failures_found);
+    EXPECT_EQ(a.estimate.estimate, b.estimate.estimate);
+    ASSERT_EQ(a.progress.size(), b.progress.size());
+    for (std::size_t i = 0; i < a.progress.size(); ++i) {
+      EXPECT_EQ(a.progress[i].best_robustness, b.progress[i].best_robustness);
+      EXPECT_EQ(std::isnan(a.progress[i].level), std::isnan(b.progress[i].level));
+      if (!std::isnan(a.progress[i].level)) {
+        EXPECT_EQ(a.progress[i].level, b.progress[i].level);
+      }
+    }
+    ASSERT_EQ(a.kept.size(), b.kept.size());
+    for (std::size_t i = 0; i < a.kept.size(); ++i) {
+      EXPECT_EQ(a.kept[i].trajectory_hash, b.kept[i].trajectory_hash);
+      EXPECT_EQ(a.kept[i].log_likelihood, b.kept[i].log_likelihood);
     }
   }
-  ASSERT_EQ(a.kept.size(), b.kept.size());
-  for (std::size_t i = 0; i < a.kept.size(); ++i) {
-    EXPECT_EQ(a.kept[i].trajectory_hash, b.kept[i].trajectory_hash);
+}
+
+// ---- subset simulation's pieces -------------------------------------------------------------
+
+// The move leaves N(0, 1) invariant with lag-one correlation sqrt(1 - s^2). A move without the
+// shrink (x + s z) has variance 1 + s^2 = 1.09, 9 standard errors off here.
+TEST(Subset, ThePcnMoveKeepsTheStandardNormal) {
+  Rng rng(3, 4);
+  const int n = 20000;
+  const double step = 0.3;
+  double sum = 0, sum_sq = 0, cross = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.normal();
+    const double moved = pcn_move(x, rng.normal(), step);
+    sum += moved;
+    sum_sq += moved * moved;
+    cross += x * moved;
   }
+  EXPECT_NEAR(sum / n, 0.0, 4 / std::sqrt(n));
+  EXPECT_NEAR(sum_sq / n, 1.0, 4 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(cross / n, std::sqrt(1 - step * step), 4 * std::sqrt(2.0 / n));
+}
+
+// Au & Beck's coefficient of variation worked by hand: chains (1, 1, 0, 0) and (0, 0, 0, 0):
+// p = 1/4, R(0) = 3/16; lag 1: 1 of 6 pairs both set, rho = (1/6 - 1/16) / (3/16) = 5/9; lags 2
+// and 3: none, rho = -1/3 each; gamma = 2 (3/4 5/9 - 1/2 1/3 - 1/4 1/3) = 1/3, so
+// cov^2 = (3/4) / (8 / 4) (4/3) = 1/2. Chains of one sample are independent: gamma 0.
+TEST(Subset, LevelStatisticsAreAuAndBecks) {
+  const LevelStatistics s =
+      level_statistics({{true, true, false, false}, {false, false, false, false}});
+  EXPECT_EQ(s.samples, 8);
+  EXPECT_DOUBLE_EQ(s.probability, 0.25);
+  EXPECT_NEAR(s.correlation_factor, 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s.cov_squared, 0.5, 1e-12);
+  const LevelStatistics iid = level_statistics({{true}, {false}, {false}, {false}});
+  EXPECT_EQ(iid.correlation_factor, 0.0);
+  EXPECT_NEAR(iid.cov_squared, 0.75 / (4 * 0.25), 1e-12);
+  // Negative correlation is floored: it would claim more than independent samples know.
+  const LevelStatistics alternating = level_statistics({{true, false, true, false, true, false}});
+  EXPECT_EQ(alternating.correlation_factor, 0.0);
+}
+
+TEST(Subset, LevelsCombineIntoAProductWithALognormalInterval) {
+  std::vector<LevelStatistics> levels(3);
+  const double p[] = {0.1, 0.1, 0.5}, cov_squared[] = {0.09, 0.16, 0.04};
+  for (int i = 0; i < 3; ++i) {
+    levels[i].probability = p[i];
+    levels[i].cov_squared = cov_squared[i];
+  }
+  const SubsetEstimate e = combine_levels(levels, 10);
+  EXPECT_NEAR(e.estimate, 0.005, 1e-15);
+  EXPECT_NEAR(e.cov, 0.3 + 0.4 + 0.2, 1e-12);  // the levels fully correlated
+  EXPECT_NEAR(e.cov_uncorrelated, std::sqrt(0.29), 1e-12);
+  const double sigma = std::sqrt(std::log(1 + 0.81));
+  EXPECT_NEAR(e.ci_low, 0.005 * std::exp(-1.959963984540054 * sigma), 1e-12);
+  EXPECT_NEAR(e.ci_high, 0.005 * std::exp(1.959963984540054 * sigma), 1e-12);
+  // No failure at the last level: 0, bounded by Wilson's interval over its 10 chains.
+  levels[2].probability = 0.0;
+  const SubsetEstimate none = combine_levels(levels, 10);
+  EXPECT_EQ(none.estimate, 0.0);
+  EXPECT_NEAR(none.ci_high, 0.01 * wilson_interval(0, 10).second, 1e-15);
+}
+
+// A point's sites take its values at their first draw; the rest come from the episode's stream.
+// The point of an episode's own first tries, flown with its own seed, is that episode (placement
+// refusals included: tiny.yaml with 40 spheres refuses many tries); a site moved elsewhere
+// draws the moved value.
+TEST(Subset, APointDrawsItsValuesAtTheFirstTry) {
+  const Scenario s =
+      load_scenario(kSource + "/tests/data/tiny.yaml",
+                    {"world.obstacles.count=40", "world.obstacles.radius=[0.8, 1.2]"});
+  const std::uint64_t seed = s.seed_of_episode(3);
+  const Proposal prior;
+  ProposalVariates original(seed, prior);
+  const EpisodeLayout layout = make_layout(s.world, s.vehicle, seed, original);
+  Proposal same;
+  int refused = 0;
+  for (const SiteDraw& d : original.draws()) {
+    same.point[d.site.key()] = d.first;
+    refused += d.first != d.x;
+  }
+  EXPECT_GT(refused, 3) << "no refused try: the test shows nothing";
+  ProposalVariates again(seed, same);
+  const EpisodeLayout replayed = make_layout(s.world, s.vehicle, seed, again);
+  ASSERT_EQ(replayed.obstacles.size(), layout.obstacles.size());
+  for (std::size_t i = 0; i < layout.obstacles.size(); ++i) {
+    EXPECT_EQ(replayed.obstacles[i].center, layout.obstacles[i].center) << i;
+  }
+  EXPECT_EQ(again.log_weight(), 0.0);
+  const DrawSite goal = original.draws().front().site;
+  Proposal moved = same;
+  moved.point[goal.key()] = 1.5;
+  ProposalVariates variates(seed, moved);
+  make_layout(s.world, s.vehicle, seed, variates);
+  const auto found = std::find_if(variates.draws().begin(), variates.draws().end(),
+                                  [&](const SiteDraw& d) { return d.site.key() == goal.key(); });
+  ASSERT_NE(found, variates.draws().end());
+  EXPECT_EQ(found->first, 1.5);
+}
+
+// The target, with physics: on the cone (P = 0.0047) subset finds at least 10x the
+// distinct failures random finds in 1000 episodes, and its first failure sooner than random's
+// mean 1 / P = 211. Measured: 321 distinct against 4, the first at 125.
+TEST(Subset, FindsTenTimesRandomsDistinctFailuresOnTheCone) {
+  const StressResult subset = stress(cone(), "subset", 1000, 2);
+  const StressResult random = stress(cone(), "random", 1000, 2);
+  EXPECT_EQ(subset.estimate.estimator, "subset_simulation");
+  EXPECT_GE(subset.distinct_failures, 10 * std::max(1, random.distinct_failures))
+      << subset.distinct_failures << " against " << random.distinct_failures;
+  EXPECT_LE(subset.distinct_failures, subset.failures_found);
+  EXPECT_GT(subset.episodes_to_first_failure, 0);
+  EXPECT_LT(subset.episodes_to_first_failure, 1.0 / kConeProbability);
+  for (const StressEpisode& e : subset.kept) EXPECT_LT(e.log_likelihood, 0.0);
 }
 
 TEST(Stress, ShrinkingKeepsTheFailureAndDropsWhatDoesNotMatter) {
@@ -335,6 +454,30 @@ TEST_F(StressCli, HandsBackFailuresThatReplayAndAPlot) {
   EXPECT_TRUE(fs::exists(out / ".quadplan-output"));
 }
 
+// subset's failures are files like any method's: each replays under `quadplan run` with its
+// hash (the stress command checks it: `replays`), carries its log-likelihood, and summary.json
+// counts distinct trajectories beside the failures flown (a chain revisits its state).
+TEST_F(StressCli, SubsetHandsBackDistinctFailuresThatReplay) {
+  const fs::path out = dir_ / "stress";
+  const auto r = quadplan("stress " + kSource +
+                          "/tests/data/cone.yaml --method subset --episodes 400 --keep 5 "
+                          "--threads 2 --quiet --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("| subset | 400 |"), std::string::npos) << r.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["failure_probability"]["estimator"], "subset_simulation");
+  EXPECT_LE(summary["distinct_failures"].get<int>(), summary["failures_found"].get<int>());
+  EXPECT_GE(summary["distinct_failures"].get<int>(), 5);
+  EXPECT_TRUE(summary["failure_probability"]["details"]["reached_failure"]);
+  ASSERT_EQ(summary["failures"].size(), 5u);
+  for (const auto& f : summary["failures"]) {
+    EXPECT_TRUE(f["replays"]) << f;
+    EXPECT_LT(f["log_likelihood"].get<double>(), 0.0) << f;
+  }
+}
+
 // A shrink step whose rounded numbers leave the limits is a step not taken, never an error: here
 // the goal (unused by a hovering vehicle) rounds from z 29.66 to 29.7, past the 29.68 that the
 // bounds and the vehicle radius allow. Before, the search flew and then exited 2, its folder gone.
@@ -386,7 +529,7 @@ TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
     std::string args, message;
   } cases[] = {
       {cone_file + " --method annealing",
-       "--method annealing: unknown method (known: random, cem)"},
+       "--method annealing: unknown method (known: random, cem, subset)"},
       {cone_file + " --episodes 0", "--episodes"},
       {moving, "pick one with --planner LABEL"},
       {moving + " --planner opd-9", "compares no planner of that label"},
@@ -395,6 +538,9 @@ TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
       {cone_file + " --method cem --param elite=0.2", "elite"},
       {cone_file + " --method cem --episodes 150", "cem needs at least two batches"},
       {cone_file + " --render 5 --keep 2", "--render 5"},
+      {cone_file + " --method subset --episodes 50", "subset needs at least one level"},
+      {cone_file + " --method subset --param level_episodes=5", "a level needs at least 10"},
+      {cone_file + " --method subset --param p0=0.7", "--param p0=0.7"},
   };
   for (const auto& c : cases) {
     const auto r = quadplan("stress " + c.args + " --quiet --out " + out.string());
