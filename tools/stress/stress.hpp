@@ -76,8 +76,8 @@ struct Proposal {
   double defensive = 0.0;
   // An explicit point of the search space (subset simulation's Markov chains): the first draw of
   // each site listed takes this x. A refused placement's later tries and the sites not listed
-  // come from the episode seed's stream (as `sites` tilts them). A point is not a density: its sites add
-  // nothing to log_weight (a method that flies points does not weight them).
+  // come from the episode seed's stream (as `sites` tilts them). A point is not a density: its
+  // sites add nothing to log_weight (a method that flies points does not weight them).
   std::unordered_map<std::uint64_t, double> point;
 
   const SiteGaussian& at(std::uint64_t site) const;
