@@ -82,6 +82,7 @@ StepResult Environment::step(int action) {
   const Eigen::Vector3d accel = world_->vehicle_config().beta * action_direction(action);
   const Eigen::Vector3d& goal = world_->goal();
   result.min_clearance = world_->clearance();
+  world_->begin_decision(static_cast<std::size_t>(observation_.step));
   for (int i = 0; i < physics_steps_ && outcome_ == Outcome::kRunning; ++i) {
     world_->step(accel);
     if (world_->vehicle_collides()) {

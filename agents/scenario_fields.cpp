@@ -105,6 +105,28 @@ void visit_fields(FieldVisitor& v, RandomWalkMotion& m) {
                    [](FieldVisitor& w, std::uint64_t& value) {
                      w.seed("noise_seed", value, "names the stream of its random accelerations");
                    });
+  // A list of maps ({seed: N} each), written only when a search chose some.
+  class IntervalSeeds final : public ListFields {
+   public:
+    explicit IntervalSeeds(std::vector<std::uint64_t>& seeds) : seeds_(seeds) {}
+    std::size_t size() const override { return seeds_.size(); }
+    void resize(std::size_t size) override { seeds_.resize(size); }
+    void visit(FieldVisitor& v, std::size_t index) override {
+      v.seed("seed", seeds_[index], "names the noise stream of this decision interval");
+    }
+
+   private:
+    std::vector<std::uint64_t>& seeds_;
+  };
+  bool chosen = !m.noise_seeds.empty();
+  IntervalSeeds seeds(m.noise_seeds);
+  v.optional("noise_seeds", chosen, nullptr, "noise_seed's stream throughout",
+             [&](FieldVisitor& w) {
+               w.list("noise_seeds",
+                      "per decision interval from t = 0, the stream of its random accelerations "
+                      "(chosen by stress --method ast); past the list the last stream goes on",
+                      seeds);
+             });
   const ConfigNode* node = v.reading();
   if (node && m.velocity && m.velocity->norm() > m.speed * (1 + 1e-9)) {
     node->child("velocity")

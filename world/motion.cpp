@@ -1,11 +1,14 @@
 #include "world/motion.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "world/world_config.hpp"
 
 namespace quadplan {
 namespace {
+
+const double kLogSqrt2Pi = 0.5 * std::log(2 * std::numbers::pi);
 
 // Reflects a coordinate and its velocity back into [lo, hi].
 void reflect(double& x, double& v, double lo, double hi) {
@@ -46,7 +49,11 @@ void RandomWalkMotion::advance(MotionFrame frame, double dt) {
   const double sigma = 0.5 * speed * std::sqrt(2.0 / tau);
   const double sqrt_dt = std::sqrt(dt);
   Eigen::Vector3d& v = frame.velocity;
-  for (int a = 0; a < 3; ++a) v[a] += -v[a] / tau * dt + sigma * sqrt_dt * noise.normal();
+  for (int a = 0; a < 3; ++a) {
+    const double z = noise.normal();
+    noise_log_density -= 0.5 * z * z + kLogSqrt2Pi;
+    v[a] += -v[a] / tau * dt + sigma * sqrt_dt * z;
+  }
   const double norm = v.norm();
   if (norm > speed) v *= speed / norm;
   move_straight(frame, dt);

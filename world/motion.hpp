@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <variant>
+#include <vector>
 
 #include "world/random.hpp"
 
@@ -53,9 +54,18 @@ struct RandomWalkMotion {
   double speed = 0.0;                       // m/s, the cap
   std::optional<Eigen::Vector3d> velocity;  // m/s at t = 0; unset: drawn
   std::optional<std::uint64_t> noise_seed;  // the noise stream (Rng::from_key); unset: drawn
-  double time_constant = 1.0;               // s, world.obstacles.walk_time_constant
-  Rng noise = Rng();                        // state: the stream noise_seed starts
+  // A stress search's choice (adaptive stress testing): per decision interval from t = 0, the
+  // noise stream of that interval (Rng::from_key). Any stream's normals are the prior's, so a
+  // chosen seed is a legal draw. Past the list the last stream goes on; empty: noise_seed's.
+  std::vector<std::uint64_t> noise_seeds;
+  double time_constant = 1.0;      // s, world.obstacles.walk_time_constant
+  Rng noise = Rng();               // state: the stream noise_seed starts
+  double noise_log_density = 0.0;  // state: sum of log N(z; 0, 1) over the normals drawn
 
+  // At decision `k`: interval k's stream, where noise_seeds names one.
+  void begin_interval(std::size_t k) {
+    if (k < noise_seeds.size()) noise = Rng::from_key(noise_seeds[k]);
+  }
   void advance(MotionFrame frame, double dt);
 };
 

@@ -55,6 +55,20 @@ void World::step(const Eigen::Vector3d& accel_command) {
   time_ += dt;
 }
 
+void World::begin_decision(std::size_t k) {
+  for (Obstacle& o : obstacles_) {
+    if (auto* walk = std::get_if<RandomWalkMotion>(&o.motion)) walk->begin_interval(k);
+  }
+}
+
+double World::noise_log_density() const {
+  double sum = 0.0;
+  for (const Obstacle& o : obstacles_) {
+    if (const auto* walk = std::get_if<RandomWalkMotion>(&o.motion)) sum += walk->noise_log_density;
+  }
+  return sum;
+}
+
 void World::sync_map() {
   physics_.sync_obstacles(obstacles_);
   map_obstacles_.assign(obstacles_.begin(), obstacles_.end());  // same size: no allocation

@@ -25,6 +25,11 @@ class World {
   // Holds `accel_command` (m/s^2, beta u) for one physics step: moves the obstacles, steps
   // Bullet under the friction model, moves them in FCL (collision is decided every step).
   void step(const Eigen::Vector3d& accel_command);
+  // Before decision k's physics steps: each random walk takes interval k's noise stream where
+  // it names one (RandomWalkMotion::noise_seeds).
+  void begin_decision(std::size_t k);
+  // Sum of the random walks' noise log densities so far (RandomWalkMotion::noise_log_density).
+  double noise_log_density() const;
 
   // At the decision rate: brings Bullet's obstacle poses and, where something reads it at
   // decisions (the distance map, or sensor.source: map), the occupancy map (and distance map)

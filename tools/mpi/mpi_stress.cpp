@@ -44,6 +44,9 @@ void put(Writer& w, const Proposal& p) {
     w.put(key);
     w.put(x);
   }
+  w.put(p.noise_seeds.size());
+  for (const std::uint64_t seed : p.noise_seeds) w.put(seed);
+  w.put(p.layout_episode);
 }
 
 Proposal get_proposal(Reader& r) {
@@ -62,6 +65,9 @@ Proposal get_proposal(Reader& r) {
     const auto key = r.get<std::uint64_t>();
     p.point[key] = r.get<double>();
   }
+  p.noise_seeds.resize(r.get<std::size_t>());
+  for (std::uint64_t& seed : p.noise_seeds) seed = r.get<std::uint64_t>();
+  p.layout_episode = r.get<int>();
   return p;
 }
 
@@ -73,6 +79,7 @@ std::vector<char> encode(const StressEpisode& e) {
   w.put(e.robustness);
   w.put(e.log_weight);
   w.put(e.log_likelihood);
+  w.put(e.noise_log_likelihood);
   w.put(e.failed);
   w.put(e.layout_refused);
   w.put(e.trajectory_hash);
@@ -97,6 +104,7 @@ StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
   e.robustness = r.get<double>();
   e.log_weight = r.get<double>();
   e.log_likelihood = r.get<double>();
+  e.noise_log_likelihood = r.get<double>();
   e.failed = r.get<bool>();
   e.layout_refused = r.get<bool>();
   e.trajectory_hash = r.get<std::uint64_t>();

@@ -2,6 +2,7 @@ add_library(quadplan_tools_stress
   stress.cpp
   stress_methods.cpp
   subset.cpp
+  ast.cpp
   stress_shrink.cpp
   stress_command.cpp)
 target_link_libraries(quadplan_tools_stress PUBLIC quadplan_tools_runs quadplan_tools_frames

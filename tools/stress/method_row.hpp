@@ -30,5 +30,6 @@ StressMethodKind declared_method(std::string name, std::string doc) {
 
 // The rows defined in files of their own.
 StressMethodKind subset_method();  // tools/stress/subset.cpp
+StressMethodKind ast_method();     // tools/stress/ast.cpp
 
 }  // namespace quadplan

@@ -260,20 +260,46 @@ void set_stress_helpers(StressHelpers* helpers) {
   stress_helpers = helpers;
 }
 
+void apply_noise_seeds(const Proposal& proposal, EpisodeLayout& layout) {
+  std::size_t walk = 0;
+  for (Obstacle& o : layout.obstacles) {
+    auto* m = std::get_if<RandomWalkMotion>(&o.motion);
+    if (m == nullptr) continue;
+    if (!proposal.noise_seeds.empty()) {
+      m->noise_seeds.clear();
+      for (const std::uint64_t seed : proposal.noise_seeds)
+        m->noise_seeds.push_back(Rng::key(seed, walk));
+    }
+    ++walk;
+  }
+}
+
+namespace {
+
+// The seed an episode's layout is drawn with.
+std::uint64_t layout_seed(const Scenario& scenario, int index, const Proposal& proposal) {
+  return scenario.seed_of_episode(proposal.layout_episode >= 0 ? proposal.layout_episode : index);
+}
+
+}  // namespace
+
 EpisodeLayout stress_layout(const Scenario& scenario, int index, const Proposal& proposal) {
-  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
-  return make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+  const std::uint64_t seed = layout_seed(scenario, index, proposal);
+  ProposalVariates variates(seed, proposal);
+  EpisodeLayout layout = make_layout(scenario.world, scenario.vehicle, seed, variates);
+  apply_noise_seeds(proposal, layout);
+  return layout;
 }
 
 StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& failure, int index,
                                  const Proposal& proposal, Environment& env, Planner& planner) {
   StressEpisode e;
   e.index = index;
-  ProposalVariates variates(scenario.seed_of_episode(index), proposal);
+  const std::uint64_t seed = layout_seed(scenario, index, proposal);
+  ProposalVariates variates(seed, proposal);
   EpisodeLayout layout;
   try {
-    layout =
-        make_layout(scenario.world, scenario.vehicle, scenario.seed_of_episode(index), variates);
+    layout = make_layout(scenario.world, scenario.vehicle, seed, variates);
   } catch (const LayoutError&) {
     // The proposal's draws found no room for the spheres: no episode, never a failure (under
     // the prior this has probability ~0: the loader checked the first episodes).
@@ -284,6 +310,7 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
     e.log_likelihood = prior_log_density(e.draws);
     return e;
   }
+  apply_noise_seeds(proposal, layout);
   const EpisodeResult r = fly_episode(scenario, index, layout, env, planner);
   e.outcome = r.outcome;
   e.robustness = robustness(scenario, r, failure);
@@ -292,7 +319,8 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
   e.trajectory_hash = r.trajectory_hash;
   e.obstacles = static_cast<int>(layout.obstacles.size());
   e.draws = std::move(variates.draws());
-  e.log_likelihood = prior_log_density(e.draws);
+  e.noise_log_likelihood = env.world().noise_log_density();
+  e.log_likelihood = prior_log_density(e.draws) + e.noise_log_likelihood;
   e.culprit = culprit_of(r, static_cast<int>(scenario.world.obstacles.placed.size()));
   if (e.failed) e.layout = std::move(layout);
   return e;
@@ -323,6 +351,7 @@ class Search final : public StressSearch {
   int random_spheres() const override { return scenario_.world.obstacles.count; }
 
   std::uint64_t seed() const override { return scenario_.seed; }
+  int decisions() const override { return scenario_.task.max_steps; }
 
   std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
     return fly_batch(std::clamp(count, 0, remaining()), {proposal});
@@ -339,6 +368,15 @@ class Search final : public StressSearch {
 
   StressResult finish(FailureEstimate estimate) {
     result_.distinct_failures = static_cast<int>(failure_hashes_.size());
+    if (most_likely_ && options_.keep > 0) {
+      std::vector<StressEpisode>& kept = result_.kept;
+      const auto found = std::find_if(kept.begin(), kept.end(), [&](const StressEpisode& k) {
+        return k.trajectory_hash == most_likely_->trajectory_hash;
+      });
+      if (found == kept.end()) kept.push_back(std::move(*most_likely_));
+      result_.most_likely = found == kept.end() ? static_cast<int>(kept.size()) - 1
+                                                : static_cast<int>(found - kept.begin());
+    }
     result_.estimate = std::move(estimate);
     return std::move(result_);
   }
@@ -405,6 +443,10 @@ class Search final : public StressSearch {
       if (!e.failed) continue;
       ++result_.failures_found;
       failure_hashes_.insert(e.trajectory_hash);
+      if (!most_likely_ || e.log_likelihood > most_likely_->log_likelihood) {
+        most_likely_ = e;
+        most_likely_->draws.clear();
+      }
       if (result_.episodes_to_first_failure == 0) {
         result_.episodes_to_first_failure = result_.episodes_simulated;
       }
@@ -440,6 +482,7 @@ class Search final : public StressSearch {
   std::atomic<int> done_{0};
   double best_ = kInf;
   std::unordered_set<std::uint64_t> failure_hashes_;
+  std::optional<StressEpisode> most_likely_;  // the failure of the highest log_likelihood
   StressResult result_;
 };
 

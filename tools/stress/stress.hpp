@@ -79,6 +79,14 @@ struct Proposal {
   // come from the episode seed's stream (as `sites` tilts them). A point is not a density: its
   // sites add nothing to log_weight (a method that flies points does not weight them).
   std::unordered_map<std::uint64_t, double> point;
+  // The random walks' noise (adaptive stress testing's seed actions): per decision interval k,
+  // a seed; random walk w (in layout order) draws interval k's noise from the stream
+  // Rng::key(noise_seeds[k], w) (RandomWalkMotion::noise_seeds). Not a density either: any
+  // stream's normals are the prior's.
+  std::vector<std::uint64_t> noise_seeds;
+  // >= 0: the layout is drawn with this episode's seed, whichever episode is flown (adaptive
+  // stress testing flies one layout under many noises).
+  int layout_episode = -1;
 
   const SiteGaussian& at(std::uint64_t site) const;
 };
@@ -130,9 +138,10 @@ struct StressEpisode {
   Outcome outcome = Outcome::kRunning;
   double robustness = 0.0;  // m; <= 0 exactly for a failure
   double log_weight = 0.0;  // log prior / proposal of its draws; 0 under the prior
-  // The prior's log density of its layout's draws (prior_log_density); the random walkers'
-  // noise, drawn while flying, is not a draw of the search and is not counted.
+  // The prior's log density of all its draws: the layout's (prior_log_density) and the random
+  // walks' noise (World::noise_log_density).
   double log_likelihood = 0.0;
+  double noise_log_likelihood = 0.0;  // the random walks' part of it
   bool failed = false;
   bool layout_refused = false;  // the proposal's draws gave no layout (placement gave up)
   std::uint64_t trajectory_hash = 0;
@@ -160,6 +169,7 @@ class StressSearch {
   virtual int remaining() const = 0;       // episodes of the budget not flown yet
   virtual int random_spheres() const = 0;  // world.obstacles.count, the culprit tilt's slots
   virtual std::uint64_t seed() const = 0;  // the scenario's, for a method's own random numbers
+  virtual int decisions() const = 0;       // task.max_steps: an episode's decision intervals
   // Flies the next `count` (at most remaining()) episodes from `proposal`, in parallel, with the
   // same result for any thread count; appends a row to the progress table.
   virtual std::vector<StressEpisode> fly(int count, const Proposal& proposal) = 0;
@@ -216,7 +226,10 @@ struct StressResult {
   int distinct_failures = 0;          // of those, with distinct trajectories (hash)
   int episodes_to_first_failure = 0;  // the count flown up to the first failure; 0: none
   int layouts_refused = 0;
-  std::vector<StressEpisode> kept;  // the `keep` most severe distinct failures, most severe first
+  // The `keep` most severe distinct failures, most severe first, then the most likely failure
+  // (the highest log_likelihood) when it is not one of them.
+  std::vector<StressEpisode> kept;
+  int most_likely = -1;  // its index in kept; -1: no failure (or keep 0)
   std::vector<ProgressRow> progress;
 };
 
@@ -225,6 +238,8 @@ struct StressResult {
 // proposal, so any thread or MPI rank may fly it. A failure keeps its layout.
 StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& failure, int index,
                                  const Proposal& proposal, Environment& env, Planner& planner);
+// Gives the layout's random walks the proposal's noise seeds.
+void apply_noise_seeds(const Proposal& proposal, EpisodeLayout& layout);
 // The layout fly_stress_episode flew, drawn again (for a failure flown elsewhere).
 EpisodeLayout stress_layout(const Scenario& scenario, int index, const Proposal& proposal);
 

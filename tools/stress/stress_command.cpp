@@ -156,7 +156,8 @@ CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--render", args.render, "draw the K most severe failures (PNG, MP4)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--keep", args.keep, "most severe distinct failures saved")
+  cmd->add_option("--keep", args.keep,
+                  "most severe distinct failures saved (and the most likely one besides)")
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--planner", args.planner, "the compare: row to test, by label");
   cmd->add_option("--param", args.params, "a method parameter: key=value (repeatable)");
@@ -314,6 +315,7 @@ int command_stress(const StressArgs& args) {
                           {"outcome", outcome_name(e.outcome)},
                           {"robustness", e.robustness},
                           {"log_likelihood", e.log_likelihood},
+                          {"noise_log_likelihood", e.noise_log_likelihood},
                           {"obstacles", e.obstacles},
                           {"trajectory_hash", hash_hex(e.trajectory_hash)},
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
@@ -344,6 +346,9 @@ int command_stress(const StressArgs& args) {
       {"layouts_refused", result.layouts_refused},
       {"failure_probability", estimate_json(result.estimate)},
       {"failures", failures},
+      {"most_likely_failure", result.most_likely >= 0
+                                  ? nlohmann::json(saved[result.most_likely].file)
+                                  : nlohmann::json(nullptr)},
       {"wall_time_s", wall},
       {"record", run_record()},
   };

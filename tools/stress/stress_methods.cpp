@@ -1,6 +1,7 @@
 // The stress methods, one row each: `random` (Monte Carlo from the prior), `cem` (the
 // cross-entropy method for rare events, with an importance-sampling estimate) and `subset`
-// (subset simulation, tools/stress/subset.cpp).
+// (subset simulation, tools/stress/subset.cpp) and `ast` (adaptive stress testing of the random
+// walks' noise, tools/stress/ast.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -307,6 +308,7 @@ const std::vector<StressMethodKind>& stress_methods() {
           "cross-entropy method for rare events on the draws, then an importance-sampling "
           "estimate from the final proposal"),
       subset_method(),
+      ast_method(),
   };
   return rows;
 }

@@ -59,7 +59,7 @@ LevelStatistics level_statistics(const std::vector<std::vector<bool>>& chains) {
   return s;
 }
 
-SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int last_level_chains) {
+SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int episodes) {
   constexpr double kZ95 = 1.959963984540054;
   SubsetEstimate e;
   if (levels.empty()) return e;
@@ -72,7 +72,7 @@ SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int la
   const LevelStatistics& last = levels.back();
   e.cov = e.cov_uncorrelated = std::numeric_limits<double>::infinity();
   if (last.probability <= 0) {
-    e.ci_high = std::min(1.0, above * wilson_interval(0, std::max(1, last_level_chains)).second);
+    e.ci_high = wilson_interval(0, std::max(1, episodes)).second;
     return e;
   }
   e.estimate = above * last.probability;
@@ -203,8 +203,8 @@ class SubsetMethod final : public StressMethod {
       pool = std::move(grown);
       chains = std::move(grown_chains);
     }
-    const SubsetEstimate combined = combine_levels(levels, static_cast<int>(chains.size()));
     const int estimate_episodes = search_episodes(search);
+    const SubsetEstimate combined = combine_levels(levels, budget_);
 
     // The rest of the budget: chains inside the failure region, from the failures found (or,
     // without one, below the last level until one is found).

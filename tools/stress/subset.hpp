@@ -39,8 +39,10 @@ LevelStatistics level_statistics(const std::vector<std::vector<bool>>& chains);
 // levels' (fully correlated), and the interval uses that bound, lognormal (the product of
 // positive factors is skewed). Measured on closed forms, the uncorrelated figure (the root of
 // the summed squares) under-covers: 175 of 200 on tests/data/cone-far.yaml. A last level with
-// no failure gives 0 with an upper bound from Wilson's interval over its chains (their starts
-// are the only independent samples it has).
+// no failure gives 0 with Monte Carlo's bound for no failure in all `episodes`: chains that did
+// not reach the failure region may also not have mixed (on paper-table1-moving's mcts-7000 the
+// product of ten levels claimed 1e-9 where 2000 episodes then found failures at 3.7e-4), so a
+// search that found none knows no more than Monte Carlo does.
 struct SubsetEstimate {
   double estimate = 0.0;
   double cov = 0.0;               // the bound: sum of the levels' (infinite with no failure)
@@ -48,6 +50,6 @@ struct SubsetEstimate {
   double ci_low = 0.0;
   double ci_high = 1.0;
 };
-SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int last_level_chains);
+SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int episodes);
 
 }  // namespace quadplan

@@ -79,6 +79,7 @@ class GeometricSearch final : public StressSearch {
   int random_spheres() const override { return s_.world.obstacles.count; }
   void note_level(double) override {}
   std::uint64_t seed() const override { return s_.seed; }
+  int decisions() const override { return s_.task.max_steps; }
   std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
     std::vector<StressEpisode> batch;
     for (int i = 0; i < count && remaining() > 0; ++i) batch.push_back(fly_one(proposal));
@@ -262,6 +263,7 @@ class GaussianTailSearch final : public StressSearch {
   int random_spheres() const override { return 0; }
   void note_level(double) override {}
   std::uint64_t seed() const override { return seed_; }
+  int decisions() const override { return 0; }
   std::vector<StressEpisode> fly(int count, const Proposal& proposal) override {
     return fly_each(std::vector<Proposal>(std::min(count, remaining()), proposal));
   }

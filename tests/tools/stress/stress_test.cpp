@@ -309,18 +309,18 @@ TEST(Subset, LevelsCombineIntoAProductWithALognormalInterval) {
     levels[i].probability = p[i];
     levels[i].cov_squared = cov_squared[i];
   }
-  const SubsetEstimate e = combine_levels(levels, 10);
+  const SubsetEstimate e = combine_levels(levels, 1000);
   EXPECT_NEAR(e.estimate, 0.005, 1e-15);
   EXPECT_NEAR(e.cov, 0.3 + 0.4 + 0.2, 1e-12);  // the levels fully correlated
   EXPECT_NEAR(e.cov_uncorrelated, std::sqrt(0.29), 1e-12);
   const double sigma = std::sqrt(std::log(1 + 0.81));
   EXPECT_NEAR(e.ci_low, 0.005 * std::exp(-1.959963984540054 * sigma), 1e-12);
   EXPECT_NEAR(e.ci_high, 0.005 * std::exp(1.959963984540054 * sigma), 1e-12);
-  // No failure at the last level: 0, bounded by Wilson's interval over its 10 chains.
+  // No failure at the last level: 0, bounded as Monte Carlo's no failure in the 1000 episodes.
   levels[2].probability = 0.0;
-  const SubsetEstimate none = combine_levels(levels, 10);
+  const SubsetEstimate none = combine_levels(levels, 1000);
   EXPECT_EQ(none.estimate, 0.0);
-  EXPECT_NEAR(none.ci_high, 0.01 * wilson_interval(0, 10).second, 1e-15);
+  EXPECT_NEAR(none.ci_high, wilson_interval(0, 1000).second, 1e-15);
 }
 
 // A point's sites take its values at their first draw; the rest come from the episode's stream.
