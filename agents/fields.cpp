@@ -449,9 +449,10 @@ void DocFields::vector_range(const char* name, Eigen::Vector3d& lo, std::optiona
 
 void DocFields::optional(const char*, bool&, const char* unset_word, const char* unset_doc,
                          const DeclareFields& declare) {
+  const std::size_t field = rows.size();  // the field's own row: a list adds its items' after
   declare(*this);
-  rows.back().default_text = unset_doc;
-  if (unset_word != nullptr) rows.back().range += ", or " + std::string(unset_word);
+  rows[field].default_text = unset_doc;
+  if (unset_word != nullptr) rows[field].range += ", or " + std::string(unset_word);
 }
 
 void DocFields::section(const char* name, const char* doc, const DeclareFields& fields) {

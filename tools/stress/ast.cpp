@@ -47,6 +47,7 @@ class AstMethod final : public StressMethod {
  public:
   static constexpr const char* kName = "ast";
   explicit AstMethod(const AstParams& params) : params_(params) {}
+  bool keeps_most_likely() const override { return true; }
 
   FailureEstimate search(StressSearch& search) override {
     const int probes = params_.probe_episodes;

@@ -366,9 +366,9 @@ class Search final : public StressSearch {
     if (!result_.progress.empty()) result_.progress.back().level = level;
   }
 
-  StressResult finish(FailureEstimate estimate) {
+  StressResult finish(FailureEstimate estimate, bool keep_most_likely) {
     result_.distinct_failures = static_cast<int>(failure_hashes_.size());
-    if (most_likely_ && options_.keep > 0) {
+    if (most_likely_ && options_.keep > 0 && keep_most_likely) {
       std::vector<StressEpisode>& kept = result_.kept;
       const auto found = std::find_if(kept.begin(), kept.end(), [&](const StressEpisode& k) {
         return k.trajectory_hash == most_likely_->trajectory_hash;
@@ -492,7 +492,7 @@ StressResult run_stress(const Scenario& scenario, StressMethod& method,
                         const StressOptions& options) {
   Search search(scenario, options);
   FailureEstimate estimate = method.search(search);
-  return search.finish(std::move(estimate));
+  return search.finish(std::move(estimate), method.keeps_most_likely());
 }
 
 }  // namespace quadplan

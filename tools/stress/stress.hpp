@@ -183,6 +183,9 @@ class StressMethod {
  public:
   virtual ~StressMethod() = default;
   virtual FailureEstimate search(StressSearch& search) = 0;
+  // Whether the failure of the highest log_likelihood is kept besides the most severe (a method
+  // that searches for likely failures, as ast does).
+  virtual bool keeps_most_likely() const { return false; }
 };
 
 // A method's row: its name, doc and declared parameters (agents/fields.hpp), as planners have.
@@ -226,10 +229,10 @@ struct StressResult {
   int distinct_failures = 0;          // of those, with distinct trajectories (hash)
   int episodes_to_first_failure = 0;  // the count flown up to the first failure; 0: none
   int layouts_refused = 0;
-  // The `keep` most severe distinct failures, most severe first, then the most likely failure
-  // (the highest log_likelihood) when it is not one of them.
+  // The `keep` most severe distinct failures, most severe first, then (for a method that
+  // keeps_most_likely) the most likely failure, the highest log_likelihood, if not one of them.
   std::vector<StressEpisode> kept;
-  int most_likely = -1;  // its index in kept; -1: no failure (or keep 0)
+  int most_likely = -1;  // its index in kept; -1: none kept as such
   std::vector<ProgressRow> progress;
 };
 

@@ -157,7 +157,7 @@ CLI::App* add_stress_command(CLI::App& app, StressArgs& args) {
   cmd->add_option("--render", args.render, "draw the K most severe failures (PNG, MP4)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--keep", args.keep,
-                  "most severe distinct failures saved (and the most likely one besides)")
+                  "most severe distinct failures saved (ast: and the most likely one)")
       ->check(CLI::Range(0, 10000));
   cmd->add_option("--planner", args.planner, "the compare: row to test, by label");
   cmd->add_option("--param", args.params, "a method parameter: key=value (repeatable)");

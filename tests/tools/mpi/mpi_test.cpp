@@ -163,6 +163,10 @@ TEST_F(MpiTest, AStressSearchOverThreeRanksIsTheOneProcessSearch) {
   for (const Case& c : {Case{cone + " --method cem --episodes 300 --keep 3 --shrink", 3},
                         Case{cone + " --method subset --episodes 300 --keep 3", 3},
                         Case{std::string(QUADPLAN_SOURCE_DIR) +
+                                 "/scenarios/walkers.yaml --method ast --episodes 150 --param "
+                                 "probe_episodes=30 --keep 3",
+                             3},
+                        Case{std::string(QUADPLAN_SOURCE_DIR) +
                                  "/scenarios/moving.yaml --method cem --episodes 300 --keep 3",
                              20}}) {
     SCOPED_TRACE(c.args);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "agents/environment.hpp"
 #include "agents/episode_scenario.hpp"
 #include "planners/registry.hpp"
 #include "tests/tools/run_quadplan.hpp"
@@ -454,6 +455,92 @@ TEST_F(StressCli, HandsBackFailuresThatReplayAndAPlot) {
   EXPECT_TRUE(fs::exists(out / ".quadplan-output"));
 }
 
+// ---- adaptive stress testing --------------------------------------------------------------
+
+Scenario walkers(std::vector<std::string> sets = {}) {
+  return load_scenario(kSource + "/scenarios/walkers.yaml", sets);
+}
+
+// The walks' noise is the search's: chosen seeds make the episode (the same seeds, the same
+// trajectory; others, another), its noise log-likelihood is counted, and a layout drawn for one
+// episode flies under another's index.
+TEST(Ast, ChosenNoiseSeedsDecideTheWalks) {
+  const Scenario s = walkers({"episodes=1", "task.max_steps=20"});
+  const auto planner = make_planner(s.planner, s);
+  Environment env(s);
+  Proposal a;
+  a.layout_episode = 7;
+  for (int k = 0; k < 20; ++k) a.noise_seeds.push_back(1000 + k);
+  Proposal b = a;
+  b.noise_seeds[0] = 5;
+  const StressEpisode first = fly_stress_episode(s, FailureKinds{}, 1, a, env, *planner);
+  const StressEpisode again = fly_stress_episode(s, FailureKinds{}, 2, a, env, *planner);
+  const StressEpisode other = fly_stress_episode(s, FailureKinds{}, 1, b, env, *planner);
+  const StressEpisode prior = fly_stress_episode(s, FailureKinds{}, 7, Proposal{}, env, *planner);
+  EXPECT_NE(first.trajectory_hash, other.trajectory_hash);
+  EXPECT_NE(first.trajectory_hash, prior.trajectory_hash);
+  EXPECT_LT(first.noise_log_likelihood, 0.0);
+  EXPECT_LT(first.log_likelihood, first.noise_log_likelihood);  // the layout's draws besides
+  // Index 2 flies the same layout and noise; only the planner's numbers may differ (opd draws
+  // none), so the trajectory is the same.
+  EXPECT_EQ(first.trajectory_hash, again.trajectory_hash);
+  const EpisodeLayout layout = stress_layout(s, 1, a);
+  int walks = 0;
+  for (const Obstacle& o : layout.obstacles) {
+    if (const auto* m = std::get_if<RandomWalkMotion>(&o.motion)) {
+      ++walks;
+      ASSERT_EQ(m->noise_seeds.size(), 20u);
+      EXPECT_EQ(m->noise_seeds[3], Rng::key(1003, walks - 1));
+    }
+  }
+  EXPECT_EQ(walks, 3);
+}
+
+TEST(Ast, TheSameSearchForOneAndTwoThreads) {
+  const Scenario s = walkers({"task.max_steps=40"});
+  const std::vector<std::string> params = {"probe_episodes=20"};
+  const StressResult a = stress(s, "ast", 100, 1, params);
+  const StressResult b = stress(s, "ast", 100, 2, params);
+  EXPECT_EQ(a.failures_found, b.failures_found);
+  EXPECT_EQ(a.most_likely, b.most_likely);
+  ASSERT_EQ(a.kept.size(), b.kept.size());
+  for (std::size_t i = 0; i < a.kept.size(); ++i) {
+    EXPECT_EQ(a.kept[i].trajectory_hash, b.kept[i].trajectory_hash);
+  }
+}
+
+// ast's failures replay from their files: each random walk's noise_seeds written out and read
+// back by `quadplan run`, hash for hash (the command's own replay: `replays`), the most likely
+// failure among them.
+class AstCli : public TempDirTest {};
+
+TEST_F(AstCli, FailuresReplayWithTheirNoiseSeeds) {
+  const fs::path out = dir_ / "stress";
+  const auto r = quadplan("stress " + kSource +
+                          "/scenarios/walkers.yaml --method ast --episodes 200 --param "
+                          "probe_episodes=50 --keep 3 --threads 2 --quiet --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  ASSERT_GE(summary["failures"].size(), 3u) << summary;
+  for (const auto& f : summary["failures"]) EXPECT_TRUE(f["replays"]) << f;
+  const std::string file = summary["most_likely_failure"].get<std::string>();
+  const std::string text = testing::text_of(out / file);
+  EXPECT_NE(text.find("noise_seeds"), std::string::npos) << text.substr(0, 2000);
+  const Scenario saved = load_scenario((out / file).string());
+  int chosen = 0;
+  for (const PlacedObstacle& o : saved.world.obstacles.placed) {
+    if (const auto* m = std::get_if<RandomWalkMotion>(&o.motion)) chosen += !m->noise_seeds.empty();
+  }
+  EXPECT_EQ(chosen, 3);
+  const nlohmann::json& most = summary["failure_probability"]["details"]["most_likely_failure"];
+  double best = -INFINITY;
+  for (const auto& f : summary["failures"])
+    best = std::max(best, f["log_likelihood"].get<double>());
+  EXPECT_EQ(most["log_likelihood"].get<double>(), best);
+}
+
 // subset's failures are files like any method's: each replays under `quadplan run` with its
 // hash (the stress command checks it: `replays`), carries its log-likelihood, and summary.json
 // counts distinct trajectories beside the failures flown (a chain revisits its state).
@@ -529,7 +616,7 @@ TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
     std::string args, message;
   } cases[] = {
       {cone_file + " --method annealing",
-       "--method annealing: unknown method (known: random, cem, subset)"},
+       "--method annealing: unknown method (known: random, cem, subset, ast)"},
       {cone_file + " --episodes 0", "--episodes"},
       {moving, "pick one with --planner LABEL"},
       {moving + " --planner opd-9", "compares no planner of that label"},
@@ -541,6 +628,7 @@ TEST_F(StressCli, BadInputExitsTwoAndWritesNothing) {
       {cone_file + " --method subset --episodes 50", "subset needs at least one level"},
       {cone_file + " --method subset --param level_episodes=5", "a level needs at least 10"},
       {cone_file + " --method subset --param p0=0.7", "--param p0=0.7"},
+      {cone_file + " --method ast --episodes 50", "ast needs more than its probe episodes"},
   };
   for (const auto& c : cases) {
     const auto r = quadplan("stress " + c.args + " --quiet --out " + out.string());
