@@ -141,6 +141,7 @@ class CemMethod final : public StressMethod {
     // The estimate: the rest of the budget from the final proposal, each failure weighted by its
     // likelihood ratio (plain importance sampling: both densities are normalised).
     double sum = 0.0, sum_sq = 0.0, weight_sum = 0.0, weight_sq = 0.0;
+    double failing_weight_sq = 0.0, largest_failing_weight = 0.0;
     int failures = 0, n = 0;
     while (search.remaining() > 0) {
       for (const StressEpisode& e : search.fly(params_.batch, proposal)) {
@@ -148,6 +149,10 @@ class CemMethod final : public StressMethod {
         const double y = e.failed ? w : 0.0;
         sum += y;
         sum_sq += y * y;
+        if (e.failed) {
+          failing_weight_sq += w * w;
+          largest_failing_weight = std::max(largest_failing_weight, w);
+        }
         weight_sum += w;
         weight_sq += w * w;
         failures += e.failed;
@@ -168,6 +173,13 @@ class CemMethod final : public StressMethod {
     // The search may simply have missed the failure region, so the bound is the one Monte Carlo
     // would give with no failure in the whole budget: weaker than any importance-sampling claim.
     if (failures == 0) e.ci_high = mc_high;
+    // What the weights say about the estimate: a few heavy failures (from the prior's defensive
+    // share, where the proposal does not reach) deciding it. They cannot show a failure mode no
+    // episode reached: on tests/data/cones-three.yaml at 3000 episodes, of 92 intervals in 200
+    // that missed the exact value, a rule "one failure carries over 20%" flagged 28, and 93 of
+    // the 108 that covered it (docs/stress-testing.md). So they are reported, not judged.
+    const double failure_ess = failing_weight_sq > 0 ? sum * sum / failing_weight_sq : 0.0;
+    const double largest_share = sum > 0 ? largest_failing_weight / sum : 0.0;
     e.details = {
         {"self_normalised", false},
         {"iterations", iterations},
@@ -181,6 +193,7 @@ class CemMethod final : public StressMethod {
           {"ci95", {from_prior ? from_prior->ci_low : 0.0, from_prior ? from_prior->ci_high : 1.0}},
           {"episodes", from_prior ? from_prior->episodes : 0}}},
         {"monte_carlo_ci95_at_budget", {mc_low, mc_high}},
+        {"failure_weights", {{"effective_count", failure_ess}, {"largest_share", largest_share}}},
         {"tilted_sites", proposal.sites.size()},
         {"most_tilted", most_tilted(proposal, 10)},
         {"culprit", culprit_json(proposal.culprit)},

@@ -192,10 +192,10 @@ TEST(StressEstimator, CemOnTheFarConeIsUnbiasedCoversAndIsNarrow) {
   EXPECT_LE(v.detectable_bias, 0.1) << v.text();
 }
 
-// A measured gap, for the rare-event issue (25) to close: at 1000 episodes cem's 95% interval
-// on the rarer cone covered the exact value in 167 of 200 runs (83.5%; the bound for a sound
-// 95% interval is 180), its mean 4.3% low (z -2.30): the normal interval of a skewed weighted
-// mean is too narrow when few failures are flown (~1 in 4 of the budget here).
+// A measured gap, left open by the rare-event issue (subset covers here instead): at 1000 episodes
+// cem's 95% interval on the rarer cone covered the exact value in 167 of 200 runs (83.5%; the bound
+// for a sound 95% interval is 180), its mean 4.3% low (z -2.30): the normal interval of a skewed
+// weighted mean is too narrow when few failures are flown (~1 in 4 of the budget here).
 TEST(StressEstimator, DISABLED_CemOnTheFarConeCoversAt1000Episodes) {
   EstimatorCheck check;
   check.reference_width = wilson_width(kFarCone, 1000);
@@ -211,8 +211,8 @@ TEST(StressEstimator, DISABLED_CemOnTheFarConeCoversAt1000Episodes) {
 // right, so the mean over runs is unbiased (this test: a wrong weight would move it by more
 // than 3 standard errors, a 30% bias would); but one run's interval is not: measured, 70 of 100
 // covered at 1000 episodes and 59 of 100 at 3000 (a sound interval: at least 88), at 3000 wider
-// than Monte Carlo's (1.5x), mean +0.8% (relative standard error 7.8%). The issue (25) that
-// fixes the estimator enables the DISABLED_ test below.
+// than Monte Carlo's (1.5x), mean +0.8% (relative standard error 7.8%). Left open by the
+// rare-event issue: subset covers here (SubsetCoversOnTheConesAtItsDefaults).
 TEST(StressEstimator, CemOnThreeConesIsUnbiasedOnAverage) {
   EstimatorCheck check;
   check.reference_width = wilson_width(kThreeCones, 3000);
