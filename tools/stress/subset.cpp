@@ -86,7 +86,7 @@ SubsetEstimate combine_levels(const std::vector<LevelStatistics>& levels, int ep
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kUnset = std::numeric_limits<double>::infinity();  // no level yet
 
 nlohmann::json finite_or_null(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
@@ -149,8 +149,8 @@ class SubsetMethod final : public StressMethod {
     for (std::size_t i = 0; i < pool.size(); ++i) chains[i] = {static_cast<int>(i)};
     std::vector<LevelStatistics> levels;
     nlohmann::json level_rows = nlohmann::json::array();
-    double acceptance = kInf;  // of the level being built; none for the first
-    double threshold = kInf;
+    double acceptance = kUnset;  // of the level being built; none for the first
+    double threshold = kUnset;
     for (;;) {
       // The level's samples with their multiplicity: a chain that stayed put counts its state
       // again, as the conditional distribution it samples does.
@@ -167,13 +167,13 @@ class SubsetMethod final : public StressMethod {
       }
       levels.push_back(level_statistics(set));
       level_rows.push_back(
-          {{"level_m", threshold == kInf ? nlohmann::json(nullptr) : nlohmann::json(threshold)},
+          {{"level_m", threshold == kUnset ? nlohmann::json(nullptr) : nlohmann::json(threshold)},
            {"next_level_m", below},
            {"probability", levels.back().probability},
            {"chains", chains.size()},
            {"episodes", levels.back().samples},
            {"acceptance",
-            acceptance == kInf ? nlohmann::json(nullptr) : nlohmann::json(acceptance)},
+            acceptance == kUnset ? nlohmann::json(nullptr) : nlohmann::json(acceptance)},
            {"correlation_factor", levels.back().correlation_factor},
            {"cov", std::sqrt(levels.back().cov_squared)}});
       if (last) break;
