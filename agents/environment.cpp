@@ -11,6 +11,10 @@
 
 namespace quadplan {
 
+double goal_value(double gamma) {
+  return 1.0 / (1.0 - gamma);
+}
+
 const char* outcome_name(Outcome outcome) {
   switch (outcome) {
     case Outcome::kRunning:

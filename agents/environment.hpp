@@ -59,6 +59,12 @@ struct StepResult {
   double min_clearance = 0.0;  // m, smallest over the period's physics steps
 };
 
+// What the goal is worth once reached to a learner that discounts by gamma in [0, 1): the goal
+// state is absorbing with reward 1 per step, as in the planning model, so reaching is never worth
+// less than hovering near it (1 / (1 + distance) < 1 per step). `quadplan train`'s targets and
+// the Python env's reward (python/gym_env.hpp) both take it from here.
+double goal_value(double gamma);
+
 class Environment {
  public:
   explicit Environment(const Scenario& scenario);

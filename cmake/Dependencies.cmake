@@ -58,7 +58,12 @@ elseif(QUADPLAN_PYTHON)
     endforeach()
   endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)
-  if(Python3_FOUND)
+  if(Python3_FOUND AND SKBUILD)
+    # `pip install .` (pyproject.toml): pip's build environment holds pybind11, not numpy, which
+    # pip installs beside the module.
+    set(quadplan_no_numpy 0)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  elseif(Python3_FOUND)
     # The module imports numpy: without it every test would fail at the import.
     execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import numpy"
       RESULT_VARIABLE quadplan_no_numpy OUTPUT_QUIET ERROR_QUIET)

@@ -24,9 +24,35 @@ endif()
 
 # The pure-Python part, copied (CMake copies it again when it changes), and where this build
 # keeps the shipped scenarios and the learning module.
-configure_file(quadplan/__init__.py ${QUADPLAN_PYTHON_DIR}/__init__.py COPYONLY)
+foreach(file __init__.py sb3.py)
+  configure_file(quadplan/${file} ${QUADPLAN_PYTHON_DIR}/${file} COPYONLY)
+endforeach()
 file(WRITE ${CMAKE_BINARY_DIR}/python/build_paths.tmp
   "# Written by CMake: where this build's files are.\n"
   "SCENARIOS = \"${PROJECT_SOURCE_DIR}/scenarios\"\n"
   "LEARNING_MODULE = \"${QUADPLAN_LEARNING_MODULE_FILE}\"\n")
 configure_file(${CMAKE_BINARY_DIR}/python/build_paths.tmp ${QUADPLAN_PYTHON_DIR}/_build.py COPYONLY)
+
+# `pip install .` (pyproject.toml, scikit-build-core): the package as a wheel installs it, with
+# the shipped scenarios and the learning module inside it (the .py files come from
+# python/quadplan/ itself).
+if(SKBUILD)
+  install(TARGETS quadplan_python_core LIBRARY DESTINATION quadplan COMPONENT python)
+  set(quadplan_installed_learning "")
+  if(QUADPLAN_LEARNING)
+    install(TARGETS quadplan_learning_module LIBRARY DESTINATION quadplan COMPONENT python)
+    set(quadplan_installed_learning
+        "os.path.join(os.path.dirname(__file__), \"libquadplan_learning.so\")")
+  else()
+    set(quadplan_installed_learning "\"\"")
+  endif()
+  file(WRITE ${CMAKE_BINARY_DIR}/python/installed_paths.py
+    "# Written by CMake for the installed package: its files are inside it.\n"
+    "import os\n"
+    "SCENARIOS = os.path.join(os.path.dirname(__file__), \"scenarios\")\n"
+    "LEARNING_MODULE = ${quadplan_installed_learning}\n")
+  install(FILES ${CMAKE_BINARY_DIR}/python/installed_paths.py DESTINATION quadplan
+          RENAME _build.py COMPONENT python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION quadplan/scenarios
+          COMPONENT python)
+endif()

@@ -32,6 +32,9 @@ GymEnv::GymEnv(const Scenario& scenario, const GymEnvOptions& options)
   obs_size_ = options_.obs_type == ObsType::kFeatures ? env_.feature_size() : 9 + 7 * spheres_;
   state_.assign(options_.obs_type == ObsType::kState ? obs_size_ : 0, 0.0);
   stream_ = {scenario_.seed, scenario_.first_episode, 1};
+  if (!(options_.gamma >= 0.0 && options_.gamma < 1.0)) {
+    throw InputError("gamma: must be in [0, 1), got " + std::to_string(options_.gamma));
+  }
 }
 
 GymEnv::~GymEnv() = default;
@@ -87,6 +90,9 @@ const StepResult& GymEnv::step(int action) {
   }
   if (options_.record) record_.trajectory.back().action = action;
   last_ = env_.step(action);
+  if (last_.outcome == Outcome::kReached) {
+    last_.reward += options_.gamma * goal_value(options_.gamma);
+  }
   if (options_.obs_type == ObsType::kState) write_state();
   if (options_.record) {
     ++record_.steps;

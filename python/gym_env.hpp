@@ -24,6 +24,10 @@ enum class ObsType {
 struct GymEnvOptions {
   ObsType obs_type = ObsType::kFeatures;
   bool record = false;  // keep the episode's path and spheres, for render()
+  // The learner's discount per decision: the step that reaches the goal earns, besides its own
+  // reward, gamma * goal_value(gamma), what `quadplan train` bootstraps there (absorbing goal).
+  double gamma = 0.99;
+  bool copy_obs = true;  // observations handed to Python as copies, not views of one buffer
 };
 
 // Which episode seeds reset() without a seed takes: episode_seed(base, next), next += stride.
@@ -47,7 +51,10 @@ class GymEnv {
   void reset_next();
   void set_stream(const SeedStream& stream) { stream_ = stream; }
   // Throws InputError for an action outside [0, kActionCount) or a step after the episode ended.
+  // Its reward is the environment's plus, on reaching the goal, the goal's absorbing value.
   const StepResult& step(int action);
+  // Frees the renderer; the env stays usable (reset() and render() make what they need again).
+  void close() { renderer_.reset(); }
 
   bool started() const { return episodes_ > 0; }
   bool done() const { return last_.terminated || last_.truncated; }
@@ -57,6 +64,7 @@ class GymEnv {
   const void* obs_data() const;
   int obs_size() const { return obs_size_; }
   ObsType obs_type() const { return options_.obs_type; }
+  const GymEnvOptions& options() const { return options_; }
   int spheres() const { return spheres_; }
   std::uint64_t episode_seed() const { return seed_; }
   std::int64_t episodes_started() const { return episodes_; }

@@ -62,11 +62,40 @@ py::array copy_of(const std::vector<T>& values) {
   return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
 }
 
+// A copy unless the env was made with copy_obs false (then a view the next step overwrites).
+template <class T>
+py::array obs_array(const T* data, std::vector<py::ssize_t> shape, bool copy, py::handle owner) {
+  if (copy) return py::array_t<T>(std::move(shape), data);
+  return view(data, std::move(shape), owner);
+}
+
 py::array obs_view(const GymEnv& env, py::handle owner) {
+  const bool copy = env.options().copy_obs;
   if (env.obs_type() == ObsType::kFeatures) {
-    return view(static_cast<const float*>(env.obs_data()), {env.obs_size()}, owner);
+    return obs_array(static_cast<const float*>(env.obs_data()), {env.obs_size()}, copy, owner);
   }
-  return view(static_cast<const double*>(env.obs_data()), {env.obs_size()}, owner);
+  return obs_array(static_cast<const double*>(env.obs_data()), {env.obs_size()}, copy, owner);
+}
+
+// Seeds are 64-bit unsigned: as numpy.uint64, since Gymnasium's vector envs gather an info
+// value into an array of its type, and a Python int above 2**63 overflows their int64 arrays.
+py::object seed_value(std::uint64_t seed) {
+  return py::module_::import("numpy").attr("uint64")(seed);
+}
+
+Autoreset autoreset_of(const std::string& name) {
+  if (name == "next_step") return Autoreset::kNextStep;
+  if (name == "same_step") return Autoreset::kSameStep;
+  throw InputError("autoreset_mode: must be 'next_step' or 'same_step', got '" + name + "'");
+}
+
+GymEnvOptions env_options(const std::string& obs_type, bool record, double gamma, bool copy_obs) {
+  GymEnvOptions o;
+  o.obs_type = obs_type_of(obs_type);
+  o.record = record;
+  o.gamma = gamma;
+  o.copy_obs = copy_obs;
+  return o;
 }
 
 py::dict step_info(const GymEnv& env) {
@@ -77,7 +106,7 @@ py::dict step_info(const GymEnv& env) {
   info["min_clearance"] = s.min_clearance;
   info["time"] = env.observation().time;
   info["step"] = env.observation().step;
-  info["seed"] = env.episode_seed();
+  info["seed"] = seed_value(env.episode_seed());
   return info;
 }
 
@@ -259,11 +288,17 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<GymEnv>(m, "Env")
       .def(py::init([](const std::string& path, const std::vector<std::string>& overrides,
-                       const std::string& obs_type, bool record) {
+                       const std::string& obs_type, bool record, double gamma, bool copy_obs) {
              return std::make_unique<GymEnv>(load_scenario(path, overrides),
-                                             GymEnvOptions{obs_type_of(obs_type), record});
+                                             env_options(obs_type, record, gamma, copy_obs));
            }),
-           py::arg("scenario_path"), py::arg("overrides"), py::arg("obs_type"), py::arg("record"))
+           py::arg("scenario_path"), py::arg("overrides"), py::arg("obs_type"), py::arg("record"),
+           py::arg("gamma"), py::arg("copy_obs"))
+      .def("close",
+           [](GymEnv& env) {
+             const Exclusive hold(env.busy);
+             env.close();
+           })
       .def(
           "reset",
           [](py::object self, std::optional<std::uint64_t> seed) {
@@ -323,12 +358,36 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<VectorEnv>(m, "VectorEnv")
       .def(py::init([](const std::string& path, const std::vector<std::string>& overrides,
-                       int num_envs, int threads, const std::string& obs_type) {
+                       int num_envs, int threads, const std::string& obs_type, bool record,
+                       double gamma, bool copy_obs, const std::string& autoreset) {
              return std::make_unique<VectorEnv>(load_scenario(path, overrides), num_envs, threads,
-                                                GymEnvOptions{obs_type_of(obs_type)});
+                                                env_options(obs_type, record, gamma, copy_obs),
+                                                autoreset_of(autoreset));
            }),
            py::arg("scenario_path"), py::arg("overrides"), py::arg("num_envs"), py::arg("threads"),
-           py::arg("obs_type"))
+           py::arg("obs_type"), py::arg("record"), py::arg("gamma"), py::arg("copy_obs"),
+           py::arg("autoreset_mode"))
+      .def("close",
+           [](VectorEnv& v) {
+             const Exclusive hold(v.busy);
+             v.close();
+           })
+      .def(
+          "render",
+          [](VectorEnv& v, int i, int width, int height) {
+            if (i < 0 || i >= v.num_envs()) throw InputError("render: no env " + std::to_string(i));
+            const Exclusive hold(v.busy);
+            render::RenderParams params;
+            params.width = width;
+            params.height = height;
+            render::Image image;
+            {
+              py::gil_scoped_release release;
+              image = v.render(i, params);
+            }
+            return image_array(std::move(image));
+          },
+          py::arg("i"), py::arg("width"), py::arg("height"))
       .def("reset",
            [](VectorEnv& v, const std::vector<std::uint64_t>& seeds) {
              const Exclusive hold(v.busy);
@@ -354,15 +413,17 @@ PYBIND11_MODULE(_core, m) {
              py::gil_scoped_release release;
              v.step(a);
            })
-      // Views over the VectorEnv's buffers (no copy; the next step overwrites them).
+      // Copies, or with copy_obs false views over the buffers (the next step overwrites them).
       .def("obs",
            [](py::object self, bool final_rows) {
              VectorEnv& v = self.cast<VectorEnv&>();
              const std::vector<py::ssize_t> shape{v.num_envs(), v.obs_size()};
+             const bool copy = v.env(0).options().copy_obs;
              if (v.obs_type() == ObsType::kFeatures) {
-               return view((final_rows ? v.final_features() : v.features()).data(), shape, self);
+               return obs_array((final_rows ? v.final_features() : v.features()).data(), shape,
+                                copy, self);
              }
-             return view((final_rows ? v.final_state() : v.state()).data(), shape, self);
+             return obs_array((final_rows ? v.final_state() : v.state()).data(), shape, copy, self);
            })
       // Copies: small, and kept by learners across steps.
       .def("rewards", [](VectorEnv& v) { return copy_of(v.rewards()); })
@@ -372,6 +433,15 @@ PYBIND11_MODULE(_core, m) {
       .def("clearances", [](VectorEnv& v) { return copy_of(v.clearances()); })
       .def("times", [](VectorEnv& v) { return copy_of(v.times()); })
       .def("seeds", [](VectorEnv& v) { return copy_of(v.seeds()); })
+      .def("final_outcomes", [](VectorEnv& v) { return copy_of(v.final_outcomes()); })
+      .def("final_clearances", [](VectorEnv& v) { return copy_of(v.final_clearances()); })
+      .def("final_times", [](VectorEnv& v) { return copy_of(v.final_times()); })
+      .def("final_seeds", [](VectorEnv& v) { return copy_of(v.final_seeds()); })
+      .def_property_readonly("max_steps",
+                             [](const VectorEnv& v) { return v.env(0).scenario().task.max_steps; })
+      .def_property_readonly(
+          "decision_rate",
+          [](const VectorEnv& v) { return v.env(0).scenario().task.decision_rate; })
       .def_property_readonly("num_envs", &VectorEnv::num_envs)
       .def_property_readonly("threads", &VectorEnv::threads)
       .def_property_readonly("obs_size", &VectorEnv::obs_size)
@@ -399,6 +469,9 @@ PYBIND11_MODULE(_core, m) {
       .def("decide", &PyPlanner::decide, py::arg("env"))
       .def("reset", &PyPlanner::reset, py::arg("seed"));
 
+  m.def(
+      "max_steps", [](const std::string& path) { return load_scenario(path, {}).task.max_steps; },
+      py::arg("scenario_path"));
   m.def("run", &run_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
         py::arg("seed"), py::arg("threads"), py::arg("trajectories"));
   m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),

@@ -79,8 +79,9 @@ int checked(const char* name, int value, int most) {
 }  // namespace
 
 VectorEnv::VectorEnv(const Scenario& scenario, int num_envs, int threads,
-                     const GymEnvOptions& options)
-    : pool_(std::min(checked("threads", threads, kMaxThreads),
+                     const GymEnvOptions& options, Autoreset autoreset)
+    : autoreset_(autoreset),
+      pool_(std::min(checked("threads", threads, kMaxThreads),
                      checked("num_envs", num_envs, kMaxEnvs))) {
   for (int i = 0; i < num_envs; ++i) {
     envs_.push_back(std::make_unique<GymEnv>(scenario, options));
@@ -101,6 +102,23 @@ VectorEnv::VectorEnv(const Scenario& scenario, int num_envs, int threads,
   truncated_.assign(rows, 0);
   outcomes_.assign(rows, 0);
   seeds_.assign(rows, 0);
+  final_outcomes_.assign(rows, 0);
+  final_clearances_.assign(rows, 0.0);
+  final_times_.assign(rows, 0.0);
+  final_seeds_.assign(rows, 0);
+}
+
+void VectorEnv::record_row(int i, bool final_row) {
+  const GymEnv& e = *envs_[i];
+  (final_row ? final_outcomes_ : outcomes_)[i] = static_cast<std::int8_t>(e.last_step().outcome);
+  (final_row ? final_clearances_ : clearances_)[i] = e.last_step().clearance;
+  (final_row ? final_times_ : times_)[i] = e.observation().time;
+  (final_row ? final_seeds_ : seeds_)[i] = e.episode_seed();
+  copy_obs(i, final_row);
+}
+
+void VectorEnv::close() {
+  for (auto& e : envs_) e->close();
 }
 
 void VectorEnv::copy_obs(int i, bool final_row) {
@@ -127,14 +145,9 @@ void VectorEnv::reset(const std::vector<std::uint64_t>& seeds) {
         envs_[i]->reset_next();
       else
         envs_[i]->reset(seeds[i]);
-      copy_obs(i, false);
-      const StepResult& s = envs_[i]->last_step();
       rewards_[i] = 0.0;
       terminated_[i] = truncated_[i] = 0;
-      outcomes_[i] = static_cast<std::int8_t>(s.outcome);
-      clearances_[i] = s.clearance;
-      times_[i] = envs_[i]->observation().time;
-      seeds_[i] = envs_[i]->episode_seed();
+      record_row(i, false);
     }
   });
 }
@@ -157,19 +170,22 @@ void VectorEnv::step(const std::vector<int>& actions) {
   pool_.run([&](int) {
     for (int i = next++; i < num_envs(); i = next++) {
       GymEnv& e = *envs_[i];
+      if (e.done()) {  // next-step: this step only resets
+        e.reset_next();
+        rewards_[i] = 0.0;
+        terminated_[i] = truncated_[i] = 0;
+        record_row(i, false);
+        continue;
+      }
       const StepResult s = e.step(actions[i]);
       rewards_[i] = s.reward;
       terminated_[i] = s.terminated;
       truncated_[i] = s.truncated;
-      outcomes_[i] = static_cast<std::int8_t>(s.outcome);
-      clearances_[i] = s.clearance;
-      times_[i] = e.observation().time;
-      if (s.terminated || s.truncated) {
-        copy_obs(i, true);
+      if (e.done() && autoreset_ == Autoreset::kSameStep) {
+        record_row(i, true);
         e.reset_next();
       }
-      copy_obs(i, false);
-      seeds_[i] = e.episode_seed();
+      record_row(i, false);
     }
   });
 }

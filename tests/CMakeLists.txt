@@ -62,17 +62,30 @@ if(QUADPLAN_LEARNING)
 endif()
 
 # The Python module's unittest files, one ctest test each, run from the build tree as a user would
-# (PYTHONPATH=build/python).
+# (PYTHONPATH=build/python), in the venv tools/install-deps makes (build/venv: the pinned
+# gymnasium and stable-baselines3 of python/requirements.txt over Debian's python3), but for
+# no_gymnasium, which runs under Debian's python3 alone.
 if(QUADPLAN_PYTHON_BUILD)
-  foreach(name env vector_env module render learning gymnasium)
+  set(QUADPLAN_TEST_VENV_PYTHON ${PROJECT_SOURCE_DIR}/build/venv/bin/python)
+  if(NOT EXISTS ${QUADPLAN_TEST_VENV_PYTHON})
+    message(WARNING "quadplan: no ${QUADPLAN_TEST_VENV_PYTHON} (tools/install-deps makes it): "
+                    "the Python tests will fail")
+  endif()
+  foreach(name env vector_env module render learning gymnasium sb3 no_gymnasium)
+    set(interpreter ${QUADPLAN_TEST_VENV_PYTHON})
+    if(name STREQUAL "no_gymnasium")
+      set(interpreter ${Python3_EXECUTABLE})
+    endif()
     add_test(NAME python_${name}
-      COMMAND ${Python3_EXECUTABLE} -m unittest -v test_${name}
+      COMMAND ${interpreter} -m unittest -v test_${name}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;QUADPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR};QUADPLAN_BINARY=$<TARGET_FILE:quadplan>;PYTHONDONTWRITEBYTECODE=1")
     # A skipped unittest shows as a skip, not a pass ("... skipped 'why'"): tools/test fails on it.
     set_tests_properties(python_${name} PROPERTIES SKIP_REGULAR_EXPRESSION "\\.\\.\\. skipped ")
   endforeach()
+  # The PPO training test takes about a minute: started early, it does not end the run alone.
+  set_tests_properties(python_sb3 PROPERTIES COST 1000)
 endif()
 quadplan_test(tools_input_hardening_test tools/cli/input_hardening_test.cpp quadplan_app)
 quadplan_test(tools_resume_test tools/runs/resume_test.cpp quadplan_tools_runs)

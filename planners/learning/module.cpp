@@ -30,7 +30,7 @@ StepEnd step_end(const StepResult& step, double gamma) {
   end.episode_over = step.terminated || step.truncated;
   if (step.terminated) {
     end.bootstrap = false;
-    end.terminal_value = step.outcome == Outcome::kReached ? 1.0 / (1.0 - gamma) : 0.0;
+    end.terminal_value = step.outcome == Outcome::kReached ? goal_value(gamma) : 0.0;
   }
   return end;
 }

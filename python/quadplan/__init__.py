@@ -29,8 +29,8 @@ if _build.LEARNING_MODULE:
     # The C++ side looks for it next to the running binary, which here is python3.
     _core.set_learning_module_path(_build.LEARNING_MODULE)
 
-__all__ = ["Env", "VectorEnv", "Planner", "run", "bench", "make", "InputError", "ACTIONS",
-           "OUTCOMES", "REGISTERED", "TRAJECTORY_COLUMNS"]
+__all__ = ["Env", "VectorEnv", "Planner", "run", "bench", "make", "register_envs", "InputError",
+           "ACTIONS", "OUTCOMES", "REGISTERED", "TRAJECTORY_COLUMNS"]
 
 # The shipped scenarios by Gymnasium id.
 REGISTERED = {
@@ -192,104 +192,189 @@ def _check_options(options):
 _EnvBase = gymnasium.Env if gymnasium is not None else object
 
 
+def _entropy_seed():
+    """A seed from the operating system's entropy, as gymnasium seeds an unseeded env."""
+    return int(np.random.SeedSequence().generate_state(1, np.uint64)[0])
+
+
 class Env(_EnvBase):
     """One quadplan environment with Gymnasium's API.
 
     reset(seed=s) flies the episode whose seed is s: the runner's episode with `"seed": s` in
-    episodes.jsonl, bit for bit. reset() without a seed takes the next episode of the stream: at
-    first the scenario's own episodes in order (as `quadplan run` flies them), after reset(seed=s)
-    the episodes seeded by (s, 1), (s, 2), ...
+    episodes.jsonl, bit for bit; later seedless resets continue with the episodes seeded by
+    (s, 1), (s, 2), ... A first reset without a seed starts that stream at a seed from the
+    operating system's entropy (so unseeded envs differ), or with scenario_episodes=True at the
+    scenario's own episodes in order, as `quadplan run` flies them. info["seed"] is the episode's
+    seed (numpy.uint64).
 
-    The observation is a read-only numpy view of the C++ buffer (no copy): the next step() or
-    reset() overwrites it, so obs.copy() what you keep. obs_type "features" gives the learned
+    The observation is a new array at every step (copy_obs=True, a few hundred bytes); with
+    copy_obs=False it is a read-only view of the C++ buffer that the next step() or reset()
+    overwrites, for users who copy what they keep. obs_type "features" gives the learned
     planners' float32 features (6 + sensor.rays); "state" gives float64 position, velocity, goal
     and each sphere's centre, velocity and radius. The action is one of ACTIONS (Discrete(7)).
+
+    The reward is the task `quadplan train` learns: 1 / (1 + distance to the goal) per step while
+    clear of the spheres by task.safety_distance (else 0), and on the step that reaches the goal
+    gamma * (1 / (1 - gamma)) besides, the value of staying at the goal with reward 1 per step
+    (the absorbing goal its trainer bootstraps): set gamma to your learner's discount. Reaching
+    is then worth more than hovering near the goal for as long as the episode lasts.
     info: outcome (OUTCOMES: running, reached, collision, out_of_bounds, time_limit), clearance
     (m, at the end of the step), min_clearance (m, over its physics steps), time (s), step
     (decisions so far), seed (of the episode).
+
+    close() frees the renderer; the env stays usable. An Env pickles as its constructor's
+    arguments: the copy is a new env, not reset.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
 
     def __init__(self, scenario_path, overrides=None, render_mode=None, obs_type="features",
-                 render_size=(640, 480)):
+                 render_size=(640, 480), gamma=0.99, copy_obs=True, scenario_episodes=False):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: None or 'rgb_array', got {render_mode!r}")
+        self._args = dict(scenario_path=os.fspath(scenario_path), overrides=overrides,
+                          render_mode=render_mode, obs_type=obs_type,
+                          render_size=tuple(render_size), gamma=gamma, copy_obs=copy_obs,
+                          scenario_episodes=scenario_episodes)
         self._core = _core.Env(os.fspath(scenario_path), _override_list(overrides), obs_type,
-                               render_mode is not None)
+                               render_mode is not None, float(gamma), bool(copy_obs))
+        self._stream_chosen = bool(scenario_episodes)
         self.render_mode = render_mode
         self.render_size = tuple(render_size)
         self.obs_type = obs_type
+        self.gamma = float(gamma)
         self.metadata = dict(Env.metadata, render_fps=self._core.decision_rate)
         low, high, dtype = _obs_bounds(self._core, obs_type)
         self.observation_space = _box(low, high, low.shape, dtype)
         self.action_space = _actions()
 
+    def __getstate__(self):
+        return self._args
+
+    def __setstate__(self, args):
+        self.__init__(**args)
+
     @property
     def name(self):
-        return _open(self._core, "name").name
+        return self._core.name
+
+    @property
+    def max_steps(self):
+        """Decisions before the time limit (task.max_steps)."""
+        return self._core.max_steps
 
     @property
     def episode_seed(self):
-        return _open(self._core, "episode_seed").episode_seed
+        return self._core.episode_seed
 
     def reset(self, *, seed=None, options=None):
-        core = _open(self._core, "reset()")
         seed = None if seed is None else _seed(seed)
         if gymnasium is not None:
             super().reset(seed=seed)
         _check_options(options)
-        return core.reset(seed)
+        if seed is None and not self._stream_chosen:
+            seed = _entropy_seed()
+        self._stream_chosen = True
+        return self._core.reset(seed)
 
     def step(self, action):
-        return _open(self._core, "step()").step(_action(action))
+        return self._core.step(_action(action))
 
     def render(self):
         """The scene as `quadplan render` draws the episode's last decision: (H, W, 3) uint8."""
-        core = _open(self._core, "render()")
         if self.render_mode is None:
             return None
-        return core.render(*self.render_size)
+        return self._core.render(*self.render_size)
 
     def close(self):
-        self._core = None
+        self._core.close()
 
     def __repr__(self):
-        return f"quadplan.Env({self._core.name if self._core else 'closed'}, obs={self.obs_type})"
+        return f"quadplan.Env({self._core.name}, obs={self.obs_type})"
 
 
 _VectorBase = gymnasium.vector.VectorEnv if gymnasium is not None else object
+_AUTORESET_MODES = ("next_step", "same_step")
+
+
+def _autoreset_name(mode):
+    """'next_step' or 'same_step' from that text or gymnasium's AutoresetMode (>= 1.1)."""
+    if gymnasium is not None and hasattr(gymnasium.vector, "AutoresetMode"):
+        if isinstance(mode, gymnasium.vector.AutoresetMode):
+            mode = {gymnasium.vector.AutoresetMode.NEXT_STEP: "next_step",
+                    gymnasium.vector.AutoresetMode.SAME_STEP: "same_step"}.get(mode, mode.name)
+    if mode not in _AUTORESET_MODES:
+        raise ValueError(f"autoreset_mode: 'next_step' or 'same_step', got {mode!r}")
+    return mode
+
+
+def _autoreset_metadata(name):
+    if gymnasium is not None and hasattr(gymnasium.vector, "AutoresetMode"):  # gymnasium >= 1.1
+        return {"next_step": gymnasium.vector.AutoresetMode.NEXT_STEP,
+                "same_step": gymnasium.vector.AutoresetMode.SAME_STEP}[name]
+    return name
 
 
 class VectorEnv(_VectorBase):
-    """num_envs environments stepped in C++ on `threads` threads, the GIL released.
+    """num_envs environments stepped in C++ on `threads` threads, the GIL released: a
+    gymnasium.vector.VectorEnv.
 
-    Arrays have a first axis of num_envs. An episode that ends is reset in the same step
-    (Gymnasium's same-step autoreset): the returned row is the new episode's first observation,
-    info["final_obs"] holds the ended episode's last one where info["_final_obs"] is True, and
-    info["outcome"] says how each step ended. Env i's seedless episodes are the scenario's
-    episodes i, i + N, i + 2N, ...; reset(seed=s) starts env i at seed s + i (or seed[i] for a
-    list), then continues like Env. The observations are read-only views, as in Env.
+    Arrays have a first axis of num_envs; infos are dicts of arrays with their "_key" masks, as
+    gymnasium's own vector envs give them. autoreset_mode says when an ended episode is reset:
+    "next_step" (gymnasium's default): the ending step returns its last observation and the next
+    step resets that env (its action ignored, reward 0); "same_step": the ending step resets at
+    once and returns the new episode's first observation, the ended one's last in
+    info["final_obs"] and its info in info["final_info"] where info["_final_obs"] is True. The
+    top-level info is always that of the episode in the returned observation.
+    Seeds as in Env: reset(seed=s) starts env i at seed s + i (or seed[i] for a list), a first
+    reset without one at a seed from entropy; with scenario_episodes=True env i's seedless
+    episodes are the scenario's episodes i, i + N, i + 2N, ...
+    Rewards, gamma and copy_obs as in Env. get_attr and call know the names listed in
+    PER_ENV_ATTRIBUTES; the sub-envs live in C++, so set_attr is refused.
     """
 
-    metadata = {"autoreset_mode": "same_step"}
+    spec = None  # set by gymnasium.make_vec
+    PER_ENV_ATTRIBUTES = ("render_mode", "obs_type", "gamma", "metadata", "spec", "episode_seed",
+                          "max_steps")
 
-    def __init__(self, scenario_path, num_envs, threads=1, overrides=None, obs_type="features"):
-        self._core = _core.VectorEnv(os.fspath(scenario_path), _override_list(overrides),
-                                     int(num_envs), int(threads), obs_type)
+    def __init__(self, scenario_path, num_envs, threads=1, overrides=None, obs_type="features",
+                 render_mode=None, render_size=(640, 480), gamma=0.99, copy_obs=True,
+                 autoreset_mode="next_step", scenario_episodes=False, max_episode_steps=None):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode: None or 'rgb_array', got {render_mode!r}")
+        mode = _autoreset_name(autoreset_mode)
+        overrides = _override_list(overrides)
+        if max_episode_steps is not None:  # from gymnasium.make_vec: the scenario's time limit
+            steps = _whole(max_episode_steps, "max_episode_steps", 2 ** 31, "[0, 2**31)")
+            overrides.append(f"task.max_steps={steps}")
+        self._core = _core.VectorEnv(os.fspath(scenario_path), overrides,
+                                     int(num_envs), int(threads), obs_type,
+                                     render_mode is not None, float(gamma), bool(copy_obs), mode)
+        self._stream_chosen = bool(scenario_episodes)
+        self.closed = False
         self.num_envs = self._core.num_envs
         self.threads = self._core.threads
         self.obs_type = obs_type
+        self.gamma = float(gamma)
+        self.render_mode = render_mode
+        self.render_size = tuple(render_size)
+        self.autoreset_mode = mode
+        self.metadata = {"autoreset_mode": _autoreset_metadata(mode),
+                         "render_modes": ["rgb_array"], "render_fps": self._core.decision_rate}
         low, high, dtype = _obs_bounds(self._core, obs_type)
         self.single_observation_space = _box(low, high, low.shape, dtype)
         self.single_action_space = _actions()
         self.observation_space = _box(low, high, (self.num_envs,) + low.shape, dtype)
         self.action_space = _actions(self.num_envs)
-        self._outcomes = np.array(OUTCOMES)
+        self._outcomes = np.array(OUTCOMES, dtype=object)
+        self._all = np.ones(self.num_envs, dtype=bool)
 
     def reset(self, *, seed=None, options=None):
         core = _open(self._core, "reset()")
         _check_options(options)
+        if seed is None and not self._stream_chosen:
+            seed = _entropy_seed()
+        self._stream_chosen = True
         if seed is None:
             seeds = []
         elif isinstance(seed, (list, tuple, np.ndarray)):
@@ -298,30 +383,86 @@ class VectorEnv(_VectorBase):
             # Env i starts at seed + i, past 2**64 - 1 wrapping round to 0 as the seeds do.
             first = _seed(seed)
             seeds = [(first + i) % _SEED_END for i in range(self.num_envs)]
+        if gymnasium is not None and seeds:
+            self._np_random, self._np_random_seed = gymnasium.utils.seeding.np_random(seeds[0])
         core.reset(seeds)
-        return core.obs(False), self._info(None)
+        return core.obs(False), self._info()
 
     def step(self, actions):
-        _open(self._core, "step()").step(_action_array(actions, self.num_envs))
-        terminated, truncated = self._core.terminated(), self._core.truncated()
+        core = _open(self._core, "step()")
+        core.step(_action_array(actions, self.num_envs))
+        terminated, truncated = core.terminated(), core.truncated()
+        info = self._info()
         done = terminated | truncated
-        info = self._info(done)
-        if done.any():
-            info["final_obs"] = self._core.obs(True)
-            info["_final_obs"] = done
-        return self._core.obs(False), self._core.rewards(), terminated, truncated, info
+        if self.autoreset_mode == "same_step" and done.any():
+            final = core.obs(True)
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i in np.flatnonzero(done):
+                final_obs[i] = final[i]
+            info["final_obs"], info["_final_obs"] = final_obs, done
+            final_info = {"outcome": self._outcomes[core.final_outcomes()],
+                          "clearance": core.final_clearances(), "time": core.final_times(),
+                          "seed": core.final_seeds()}
+            for key in list(final_info):
+                final_info["_" + key] = done
+            info["final_info"], info["_final_info"] = final_info, done
+        return core.obs(False), core.rewards(), terminated, truncated, info
 
-    def _info(self, done):
-        return {"outcome": self._outcomes[self._core.outcomes()],
-                "clearance": self._core.clearances(), "time": self._core.times(),
-                "seed": self._core.seeds()}
+    def _info(self):
+        core = self._core
+        info = {"outcome": self._outcomes[core.outcomes()], "clearance": core.clearances(),
+                "time": core.times(), "seed": core.seeds()}
+        for key in list(info):
+            info["_" + key] = self._all
+        return info
 
-    def close(self, **kwargs):
+    def render(self):
+        """Each env's scene, as Env.render draws it: a tuple of (H, W, 3) uint8 arrays."""
+        core = _open(self._core, "render()")
+        if self.render_mode is None:
+            return None
+        return tuple(core.render(i, *self.render_size) for i in range(self.num_envs))
+
+    def get_attr(self, name):
+        """A tuple of env i's `name`, for the names in PER_ENV_ATTRIBUTES."""
+        core = _open(self._core, "get_attr()")
+        if name == "episode_seed":
+            return tuple(int(s) for s in core.seeds())
+        if name == "max_steps":
+            return (core.max_steps,) * self.num_envs
+        if name in self.PER_ENV_ATTRIBUTES:
+            return (getattr(self, name, None),) * self.num_envs
+        raise AttributeError(f"quadplan.VectorEnv.get_attr({name!r}): the sub-envs are C++ "
+                             f"environments with only {', '.join(self.PER_ENV_ATTRIBUTES)}")
+
+    def call(self, name, *args, **kwargs):
+        """get_attr's values, or for "render" each env's frame (callables are called)."""
+        if name == "render" and not args and not kwargs:
+            frames = self.render()
+            return (None,) * self.num_envs if frames is None else frames
+        if args or kwargs:
+            raise AttributeError(f"quadplan.VectorEnv.call({name!r}, ...): its sub-envs have "
+                                 "no methods taking arguments")
+        return self.get_attr(name)
+
+    def set_attr(self, name, values):
+        raise AttributeError(f"quadplan.VectorEnv.set_attr({name!r}): the sub-envs are C++ "
+                             "environments whose settings are fixed when the VectorEnv is made; "
+                             "make a new one (overrides=...)")
+
+    def close_extras(self, **kwargs):
+        if self._core is not None:
+            self._core.close()
         self._core = None
 
+    def close(self, **kwargs):
+        if getattr(self, "closed", True):
+            return
+        self.close_extras(**kwargs)
+        self.closed = True
 
-if gymnasium is not None and hasattr(gymnasium.vector, "AutoresetMode"):  # gymnasium >= 1.1
-    VectorEnv.metadata = {"autoreset_mode": gymnasium.vector.AutoresetMode.SAME_STEP}
+    def __del__(self):
+        pass  # nothing to close that Python does not free itself
 
 
 class Planner:
@@ -380,8 +521,19 @@ def make(env_id, **kwargs):
     return Env(REGISTERED[env_id], **kwargs)
 
 
-if gymnasium is not None:
-    for _id, _path in REGISTERED.items():
-        if _id not in gymnasium.registry:
-            gymnasium.register(id=_id, entry_point="quadplan:Env",
-                               kwargs={"scenario_path": _path})
+def register_envs():
+    """Registers REGISTERED with gymnasium (done at import; the entry point of the package's
+    "gymnasium.envs" plugin group, which gymnasium 0.29 loads by itself; from 1.0 gymnasium loads
+    no plugins: gymnasium.make("quadplan:quadplan/Paper-v0") imports quadplan first). Each id's
+    max_episode_steps is its scenario's task.max_steps, where the env truncates by itself."""
+    if gymnasium is None:
+        return
+    for env_id, path in REGISTERED.items():
+        if env_id not in gymnasium.registry:
+            gymnasium.register(id=env_id, entry_point="quadplan:Env",
+                               vector_entry_point="quadplan:VectorEnv",
+                               kwargs={"scenario_path": path},
+                               max_episode_steps=_core.max_steps(path))
+
+
+register_envs()

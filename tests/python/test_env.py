@@ -68,14 +68,22 @@ class EnvApiTest(unittest.TestCase):
         np.testing.assert_array_equal(obs[6:9], [5, 5, 5])  # the goal
         self.assertTrue(np.all(obs[9:].reshape(3, 7)[:, 6] >= 0.5))  # radii in [0.5, 1]
 
-    def test_observation_is_a_read_only_view(self):
+    def test_observations_are_copies_unless_asked(self):
+        # Issue 26, item 2: wrappers that keep an observation (SB3's terminal_observation,
+        # FrameStack) must not see a later one in it.
         env = quadplan.Env(support.data("tiny.yaml"))
         first, _ = env.reset(seed=2)
         kept = first.copy()
-        self.assertFalse(first.flags.writeable)
         second, *_ = env.step(1)
-        self.assertTrue(np.shares_memory(first, second))  # no copy: the same C++ buffer
-        self.assertFalse(np.array_equal(kept, second))
+        self.assertTrue(first.flags.writeable)
+        self.assertFalse(np.shares_memory(first, second))
+        np.testing.assert_array_equal(first, kept)
+        self.assertFalse(np.array_equal(first, second))
+        views = quadplan.Env(support.data("tiny.yaml"), copy_obs=False)
+        first, _ = views.reset(seed=2)
+        self.assertFalse(first.flags.writeable)
+        second, *_ = views.step(1)
+        self.assertTrue(np.shares_memory(first, second))  # the opt-in: one C++ buffer
         with self.assertRaises(ValueError):
             first[0] = 1.0
 
@@ -153,15 +161,88 @@ class EnvArgumentsTest(unittest.TestCase):
         self.assertEqual(env.reset(seed=2 ** 64 - 1)[1]["seed"], 2 ** 64 - 1)
         self.assertEqual(env.reset(seed=np.uint64(5))[1]["seed"], 5)
 
-    def test_calls_after_close_say_so(self):
-        env = quadplan.Env(support.data("tiny.yaml"))
+    def test_the_env_stays_usable_after_close(self):
+        # Issue 26, item 3: SB3's check_env resets after close().
+        env = quadplan.Env(support.data("tiny.yaml"), render_mode="rgb_array",
+                           render_size=(32, 32))
         env.reset(seed=1)
+        self.assertEqual(env.render().shape, (32, 32, 3))
         env.close()
-        with self.assertRaisesRegex(RuntimeError, r"^step\(\) after close\(\)"):
-            env.step(0)
-        with self.assertRaisesRegex(RuntimeError, r"^reset\(\) after close\(\)"):
-            env.reset()
-        self.assertIn("closed", repr(env))
+        env.close()
+        _, info = env.reset(seed=1)
+        self.assertEqual(info["seed"], 1)
+        env.step(0)
+        self.assertEqual(env.render().shape, (32, 32, 3))
+        self.assertIn("tiny", repr(env))
+
+    def test_gamma_is_checked(self):
+        for bad in (1.0, -0.1, float("nan")):
+            with self.subTest(gamma=bad):
+                with self.assertRaisesRegex(quadplan.InputError, r"^gamma: must be in \[0, 1\)"):
+                    quadplan.Env(support.data("tiny.yaml"), gamma=bad)
+
+
+class EnvSeedsTest(unittest.TestCase):
+    def test_unseeded_envs_differ(self):
+        # Issue 26, item 6: three fresh envs used to fly the same first episode.
+        seeds = {int(quadplan.Env(support.data("tiny.yaml")).reset()[1]["seed"]) for _ in range(3)}
+        self.assertEqual(len(seeds), 3)
+
+    def test_seed_info_is_unsigned_64_bit(self):
+        # Issue 26, item 1: gymnasium's vector envs gather infos into arrays of the value's type.
+        _, info = quadplan.Env(support.data("tiny.yaml")).reset(seed=2 ** 64 - 1)
+        self.assertIsInstance(info["seed"], np.uint64)
+        self.assertEqual(np.array([info["seed"]]).dtype, np.uint64)
+
+    def test_pickles_as_its_arguments(self):
+        import pickle
+        env = quadplan.Env(support.data("tiny.yaml"), obs_type="state", gamma=0.9,
+                           overrides={"task.max_steps": 7})
+        copy = pickle.loads(pickle.dumps(env))
+        self.assertEqual((copy.obs_type, copy.gamma, copy.max_steps), ("state", 0.9, 7))
+        np.testing.assert_array_equal(copy.reset(seed=4)[0], env.reset(seed=4)[0])
+
+
+class RewardTest(unittest.TestCase):
+    """Issue 26, item 4: reaching the goal is worth more than hovering near it, as in the task
+    `quadplan train` learns (the goal absorbing, worth 1 / (1 - gamma) once reached)."""
+
+    @staticmethod
+    def returns(actions, gamma):
+        env = quadplan.Env(support.data("straight.yaml"), gamma=gamma)
+        env.reset(seed=1)
+        discounted, plain, k = 0.0, 0.0, 0
+        while True:
+            _, reward, terminated, truncated, info = env.step(actions(k))
+            discounted += gamma ** k * reward
+            plain += reward
+            k += 1
+            if terminated or truncated:
+                return discounted, plain, info["outcome"]
+
+    def test_reaching_beats_hovering_short_of_the_goal(self):
+        for gamma in (0.9, 0.95, 0.99):
+            with self.subTest(gamma=gamma):
+                reach = self.returns(lambda k: 1, gamma)  # +x: straight at the goal
+                # +x for a while, then hover (action 0) near the goal until the time limit.
+                hover = self.returns(lambda k: 1 if k < 3 else 0, gamma)
+                self.assertEqual((reach[2], hover[2]), ("reached", "time_limit"))
+                self.assertGreater(reach[0], hover[0])
+                self.assertGreater(reach[1], hover[1])
+
+    def test_the_goal_value_is_the_trainers(self):
+        env = quadplan.Env(support.data("straight.yaml"), gamma=0.95)
+        plain = quadplan.Env(support.data("straight.yaml"), gamma=0.0)
+        for e in (env, plain):
+            e.reset(seed=1)
+        while True:
+            _, r, terminated, _, info = env.step(1)
+            _, r0, *_ = plain.step(1)
+            if terminated:
+                break
+            self.assertEqual(r, r0)
+        self.assertEqual(info["outcome"], "reached")
+        self.assertAlmostEqual(r - r0, 0.95 / (1 - 0.95))
 
 
 class RunnerEpisodesTest(unittest.TestCase):
@@ -171,7 +252,8 @@ class RunnerEpisodesTest(unittest.TestCase):
         lines, _ = support.run_folder(path, *args)
         recorded = quadplan.run(path, overrides=overrides, episodes=len(lines), threads=2,
                                 trajectories=True)["episode_results"]
-        env = quadplan.Env(path, overrides=overrides, obs_type="state")
+        # gamma 0: no goal value added, the rewards are the runner's.
+        env = quadplan.Env(path, overrides=overrides, obs_type="state", gamma=0.0)
         planner = quadplan.Planner.of_scenario(path, overrides=overrides)
         for line, run in zip(lines, recorded):
             with self.subTest(episode=line["index"]):
@@ -203,7 +285,7 @@ class RunnerEpisodesTest(unittest.TestCase):
 
     def test_seedless_resets_fly_the_scenario_episodes_in_order(self):
         lines, _ = support.run_folder(support.data("tiny.yaml"))
-        env = quadplan.Env(support.data("tiny.yaml"))
+        env = quadplan.Env(support.data("tiny.yaml"), scenario_episodes=True)
         seeds = [env.reset()[1]["seed"] for _ in lines]
         self.assertEqual(seeds, [line["seed"] for line in lines])
 

@@ -9,9 +9,8 @@ import numpy as np
 import quadplan
 import support
 
-GAMMA = 0.95        # discount of the return
+GAMMA = 0.95        # discount of the return, and the env's: reaching earns the goal's value
 LEARNING_RATE = 5.0
-BONUS = 10.0        # added to the reward of the step that reaches the goal (the learner's choice)
 
 
 def inputs(obs):
@@ -35,7 +34,8 @@ def success_rate(venv, weights, rng, episodes):
         actions = (p.cumsum(axis=1) > rng.random((len(p), 1))).argmax(axis=1)
         obs, _, terminated, truncated, info = venv.step(actions)
         done = terminated | truncated
-        reached += int(np.sum(info["outcome"][done] == "reached"))
+        if done.any():
+            reached += int(np.sum(info["final_info"]["outcome"][done] == "reached"))
         ended += int(done.sum())
     return reached / ended
 
@@ -52,7 +52,6 @@ def train(venv, weights, rng, iterations, steps):
             p = probabilities(weights, x)
             a = (p.cumsum(axis=1) > rng.random((n, 1))).argmax(axis=1)
             obs, r, terminated, truncated, info = venv.step(a)
-            r = r + BONUS * (info["outcome"] == "reached")
             xs.append(x)
             acts.append(a)
             rewards.append(r)
@@ -74,7 +73,9 @@ def train(venv, weights, rng, iterations, steps):
 
 class LearningLoopTest(unittest.TestCase):
     def test_policy_gradient_learns_straight(self):
-        venv = quadplan.VectorEnv(support.data("straight.yaml"), num_envs=8, threads=2)
+        # Same-step autoreset: every step of the batch is a step of some episode.
+        venv = quadplan.VectorEnv(support.data("straight.yaml"), num_envs=8, threads=2,
+                                  gamma=GAMMA, autoreset_mode="same_step")
         rng = np.random.default_rng(0)
         weights = np.zeros((7, quadplan.ACTION_COUNT))  # the uniform random policy
         before = success_rate(venv, weights, rng, 40)

@@ -105,7 +105,8 @@ class PlannerTest(unittest.TestCase):
         path = support.scenario("paper.yaml")
         model = os.path.join(support.SOURCE, "scenarios", "models", "dqn-mlp.pt")
         section = {"kind": "dqn", "model": model}
-        env = quadplan.Env(path, overrides={"planner": section})
+        # gamma 0: no goal value added, the rewards are the runner's.
+        env = quadplan.Env(path, overrides={"planner": section}, gamma=0.0)
         planner = quadplan.Planner(section)
         lines, _ = support.run_folder(path, "--episodes", "1", "--set",
                                       "planner=" + json.dumps(section))
