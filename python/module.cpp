@@ -80,7 +80,9 @@ py::array obs_view(const GymEnv& env, py::handle owner) {
 // Seeds are 64-bit unsigned: as numpy.uint64, since Gymnasium's vector envs gather an info
 // value into an array of its type, and a Python int above 2**63 overflows their int64 arrays.
 py::object seed_value(std::uint64_t seed) {
-  return py::module_::import("numpy").attr("uint64")(seed);
+  // Looked up once; leaked on purpose, as a py::object destroyed after the interpreter is not safe.
+  static const py::object* uint64 = new py::object(py::module_::import("numpy").attr("uint64"));
+  return (*uint64)(seed);
 }
 
 Autoreset autoreset_of(const std::string& name) {
