@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <string>
 
@@ -22,10 +23,26 @@ WorkerPool::~WorkerPool() {
   for (std::thread& w : workers_) w.join();
 }
 
+namespace {
+
+// A step's job comes every few hundred microseconds while a learner runs; waking a sleeping
+// thread costs tens of them on a virtual machine, so a thread polls this long before it sleeps.
+constexpr auto kSpin = std::chrono::microseconds(200);
+
+template <class Ready>
+void spin_until(const Ready& ready) {
+  const auto end = std::chrono::steady_clock::now() + kSpin;
+  while (!ready() && std::chrono::steady_clock::now() < end) {
+  }
+}
+
+}  // namespace
+
 void WorkerPool::loop(int t) {
   std::uint64_t seen = 0;
   for (;;) {
     const std::function<void(int)>* job = nullptr;
+    spin_until([&] { return stop_ || generation_ != seen; });
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });
@@ -60,6 +77,7 @@ void WorkerPool::run(const std::function<void(int)>& job) {
   } catch (...) {
     failure = std::current_exception();
   }
+  spin_until([&] { return pending_ == 0; });
   std::unique_lock<std::mutex> lock(mutex_);
   finished_.wait(lock, [&] { return pending_ == 0; });
   if (!failure) failure = failure_;

@@ -39,9 +39,10 @@ class WorkerPool {
   std::mutex mutex_;
   std::condition_variable start_, finished_;
   const std::function<void(int)>* job_ = nullptr;
-  std::uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  // Written under mutex_; atomic so that a thread can spin on them before it sleeps.
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
   std::exception_ptr failure_;
 };
 
