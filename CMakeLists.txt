@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(quadplan VERSION 0.1 LANGUAGES CXX)
+project(quadplan VERSION 0.1 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -64,6 +64,7 @@ if(QUADPLAN_PYTHON_BUILD)
 endif()
 # A test binary is one source file: nothing to batch.
 set(CMAKE_UNITY_BUILD OFF)
+add_subdirectory(examples)
 if(QUADPLAN_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -9,5 +9,6 @@ add_library(quadplan_agents
   quadrotor.cpp
   environment.cpp
   planning_model.cpp
-  interval_model.cpp)
-target_link_libraries(quadplan_agents PUBLIC quadplan_world yaml-cpp)
+  interval_model.cpp
+  yaml_json.cpp)
+target_link_libraries(quadplan_agents PUBLIC quadplan_world yaml-cpp nlohmann_json::nlohmann_json)

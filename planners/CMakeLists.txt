@@ -8,8 +8,12 @@ add_library(quadplan_planners
   robust.cpp
   hover.cpp
   greedy.cpp
-  uniform.cpp)
-target_link_libraries(quadplan_planners PUBLIC quadplan_agents)
+  uniform.cpp
+  plugin.cpp)
+target_link_libraries(quadplan_planners PUBLIC quadplan_agents PRIVATE ${CMAKE_DL_LIBS})
+# The plugin ABI's C header, for users' planners: #include <quadplan/planner_plugin.h>.
+target_include_directories(quadplan_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+install(FILES include/quadplan/planner_plugin.h DESTINATION include/quadplan COMPONENT plugin)
 
 # The files training writes and reads back, without libtorch: built always, so the fuzzers and
 # tests reach them.

@@ -85,6 +85,7 @@ PlannerKind robust_planner();
 PlannerKind dqn_planner();
 PlannerKind ppo_planner();
 PlannerKind hybrid_planner();
+PlannerKind plugin_planner();
 
 // The learned planners (dqn, ppo, hybrid) live in planners/learning/, a module that links
 // libtorch and is loaded only when one is asked for: the application installs the factory that

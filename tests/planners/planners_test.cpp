@@ -97,7 +97,11 @@ TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
 std::vector<std::string> every_registered_planner() {
   std::vector<std::string> sections;
   for (const PlannerKind& row : planner_registry()) {
-    if (!row.needs_learning_module) sections.push_back("{kind: " + row.kind + "}");
+    if (row.kind == "plugin") {
+      sections.push_back("{kind: plugin, library: " QUADPLAN_PLUGIN_HOVER "}");
+    } else if (!row.needs_learning_module) {
+      sections.push_back("{kind: " + row.kind + "}");
+    }
   }
   for (const char* variant : {QUADPLAN_TREE_PLANNERS}) sections.push_back(variant);
   return sections;
@@ -182,7 +186,9 @@ TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
   for (const PlannerKind& row : planner_registry()) {
     SCOPED_TRACE(row.kind);
     EXPECT_FALSE(row.doc.empty());
-    const std::string model = row.needs_learning_module ? ", model: m.pt" : "";
+    const std::string model = row.needs_learning_module ? ", model: m.pt"
+                              : row.kind == "plugin"    ? ", library: p.so"
+                                                        : "";
     const YAML::Node resolved =
         resolved_planner_section(section("{kind: " + row.kind + model + "}"));
     EXPECT_EQ(resolved["kind"].as<std::string>(), row.kind);

@@ -156,5 +156,21 @@ class RunBenchTest(unittest.TestCase):
             quadplan.make("quadplan/Nope-v0")
 
 
+class PluginTest(unittest.TestCase):
+    """A planner of one's own (planners/include/quadplan/planner_plugin.h), run as the built-in
+    kinds are: examples/plugin_hover.c flies exactly hover's trajectories, on threads too."""
+
+    def test_plugin_hover_runs_as_hover(self):
+        library = os.path.join(os.path.dirname(os.path.dirname(support.BINARY)), "examples",
+                               "libquadplan_plugin_hover.so")
+        self.assertTrue(os.path.exists(library), library)
+        path = support.scenario("moving.yaml")
+        runs = [quadplan.run(path, overrides={"planner": planner}, episodes=4, threads=2)
+                for planner in ({"kind": "plugin", "library": library}, {"kind": "hover"})]
+        hashes = [[e["trajectory_hash"] for e in run["episode_results"]] for run in runs]
+        self.assertEqual(hashes[0], hashes[1])
+        self.assertEqual(runs[0]["planner"], "plugin")
+
+
 if __name__ == "__main__":
     unittest.main()

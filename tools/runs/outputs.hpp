@@ -7,6 +7,7 @@
 #include <string>
 
 #include "agents/scenario.hpp"
+#include "agents/yaml_json.hpp"
 #include "tools/runs/runner.hpp"
 
 namespace quadplan {
@@ -17,10 +18,6 @@ Scenario with_resolved_planners(const Scenario& scenario);
 
 // The scenario's planner kind (`uniform` without a planner section).
 std::string planner_kind(const Scenario& scenario);
-// A YAML node as JSON. YAML scalars carry no type: numbers and booleans are recognised by their
-// text, anything else stays a string.
-nlohmann::json to_json(const YAML::Node& node);
-
 // Writes `text` to a new file `path`; throws std::runtime_error naming the path and the reason
 // (no space, no permission, ...) when it cannot, leaving no partial file.
 void write_file(const std::filesystem::path& path, const std::string& text);
