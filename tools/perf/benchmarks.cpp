@@ -225,6 +225,16 @@ void planner_decision(benchmark::State& state, const std::string& section) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 
+// A planner of one's own through the plugin ABI against the built-in kind it equals: the
+// difference is the plugin's overhead per decision (the observation copied into the C struct,
+// 30 spheres here, and the call). Arg 0: hover, 1: examples/plugin_hover.c.
+void BM_PluginDecision(benchmark::State& state) {
+  planner_decision(state, state.range(0) == 0 ? std::string("{kind: hover}")
+                                              : "{kind: plugin, library: " QUADPLAN_PLUGIN_HOVER
+                                                "}");
+}
+BENCHMARK(BM_PluginDecision)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
+
 void BM_UniformDecision(benchmark::State& state) {
   planner_decision(state, "{kind: uniform, depth: " + std::to_string(state.range(0)) + "}");
 }
