@@ -106,9 +106,7 @@ const void* GymEnv::obs_data() const {
   return env_.observation().features.data();
 }
 
-void GymEnv::write_state() {
-  const Observation& o = env_.observation();
-  double* x = state_.data();
+void write_state(const Observation& o, double* x) {
   for (const Eigen::Vector3d* v : {&o.vehicle.position, &o.vehicle.velocity, &o.goal}) {
     for (int a = 0; a < 3; ++a) *x++ = (*v)[a];
   }
@@ -117,6 +115,10 @@ void GymEnv::write_state() {
     for (int a = 0; a < 3; ++a) *x++ = ob.velocity[a];
     *x++ = ob.radius;
   }
+}
+
+void GymEnv::write_state() {
+  python::write_state(env_.observation(), state_.data());
 }
 
 void GymEnv::record_decision() {

@@ -21,6 +21,10 @@ enum class ObsType {
   kState,     // position, velocity, goal, then centre, velocity, radius of each sphere: float64
 };
 
+// The "state" observation: position, velocity, goal, then centre, velocity, radius of each
+// sphere, 9 + 7 * spheres values written from `x` on.
+void write_state(const Observation& o, double* x);
+
 struct GymEnvOptions {
   ObsType obs_type = ObsType::kFeatures;
   bool record = false;  // keep the episode's path and spheres, for render()

@@ -169,6 +169,59 @@ std::unique_ptr<Planner> planner_of_text(const std::string& text) {
   return make_planner(section);
 }
 
+// A planner object from Python (quadplan.run(planner=...)): decide(observation, info) -> action
+// and reset(seed) called with the GIL held, the observation as Env gives it.
+class PythonPlanner final : public Planner {
+ public:
+  PythonPlanner(py::object decide, py::object reset, ObsType obs_type)
+      : decide_(std::move(decide)), reset_(std::move(reset)), obs_type_(obs_type) {}
+  ~PythonPlanner() override {
+    py::gil_scoped_acquire gil;
+    decide_ = py::object();
+    reset_ = py::object();
+  }
+
+  void reset(std::uint64_t seed) override {
+    seed_ = seed;
+    py::gil_scoped_acquire gil;
+    if (!reset_.is_none()) reset_(seed);
+  }
+
+  int decide(const Observation& o) override {
+    py::gil_scoped_acquire gil;
+    py::array observation;
+    if (obs_type_ == ObsType::kFeatures) {
+      observation =
+          py::array_t<float>(static_cast<py::ssize_t>(o.features.size()), o.features.data());
+    } else {
+      py::array_t<double> state(static_cast<py::ssize_t>(9 + 7 * o.obstacles.size()));
+      write_state(o, state.mutable_data());
+      observation = state;
+    }
+    py::dict info;
+    info["step"] = o.step;
+    info["time"] = o.time;
+    info["seed"] = seed_value(seed_);
+    const py::object action = decide_(observation, info);
+    // An integer (Python's or numpy's) in range: anything else is the planner's fault.
+    if (py::isinstance<py::bool_>(action) || !py::hasattr(action, "__index__")) {
+      throw InputError("planner.decide returned " + py::repr(action).cast<std::string>() +
+                       ": expected an integer action in [0, " + std::to_string(kActionCount) + ")");
+    }
+    const long long a = action.attr("__index__")().cast<long long>();
+    if (a < 0 || a >= kActionCount) {
+      throw InputError("planner.decide returned " + std::to_string(a) + ": not an action in [0, " +
+                       std::to_string(kActionCount) + ")");
+    }
+    return static_cast<int>(a);
+  }
+
+ private:
+  py::object decide_, reset_;
+  ObsType obs_type_;
+  std::uint64_t seed_ = 0;
+};
+
 std::vector<std::string> run_overrides(std::vector<std::string> overrides,
                                        std::optional<int> episodes,
                                        std::optional<std::uint64_t> seed) {
@@ -190,10 +243,12 @@ nlohmann::json trajectory_json(const EpisodeResult& e) {
 // handed to `each` as it finishes and dropped: only what the caller keeps stays in memory (an
 // episode's obstacle rows are (steps + 1) x spheres).
 Summary run_scenario(const Scenario& scenario, int threads,
-                     const std::function<void(const EpisodeResult&)>& each = {}) {
+                     const std::function<void(const EpisodeResult&)>& each = {},
+                     std::function<std::unique_ptr<Planner>()> planner_factory = {}) {
   py::gil_scoped_release release;
   RunOptions options;
   options.threads = threads;
+  options.planner_factory = std::move(planner_factory);
   SummaryBuilder summary;
   const auto begin = std::chrono::steady_clock::now();
   stream_episodes(scenario, options, [&](EpisodeResult&& e) {
@@ -204,18 +259,47 @@ Summary run_scenario(const Scenario& scenario, int threads,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
 }
 
+// `planner`: None (the scenario's section) or (decide, reset, obs_type, name) of a Python planner.
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
                      std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
-                     bool trajectories) {
+                     bool trajectories, const py::object& planner) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
   const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
-  make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
+  std::function<std::unique_ptr<Planner>()> factory;
+  std::string planner_name;
+  if (planner.is_none()) {
+    make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
+  } else {
+    // One object flies every episode in turn: on threads its episodes would interleave.
+    if (threads != 1) {
+      throw InputError("threads: a Python planner object runs on one thread, got " +
+                       std::to_string(threads));
+    }
+    const auto parts = planner.cast<py::tuple>();
+    const ObsType obs_type = obs_type_of(parts[2].cast<std::string>());
+    planner_name = parts[3].cast<std::string>();
+    // Handles, not objects: the factory is copied and destroyed where the GIL is released;
+    // `planner` keeps them alive for the call.
+    const py::handle decide = parts[0], reset = parts[1];
+    factory = [decide, reset, obs_type] {
+      py::gil_scoped_acquire gil;
+      return std::make_unique<PythonPlanner>(py::reinterpret_borrow<py::object>(decide),
+                                             py::reinterpret_borrow<py::object>(reset), obs_type);
+    };
+  }
   nlohmann::json lines = nlohmann::json::array();
-  const Summary summary = run_scenario(scenario, threads, [&](const EpisodeResult& e) {
-    lines.push_back(episode_json(e));
-    if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
-  });
+  const Summary summary = run_scenario(
+      scenario, threads,
+      [&](const EpisodeResult& e) {
+        lines.push_back(episode_json(e));
+        if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
+      },
+      factory);
   nlohmann::json json = summary_json(scenario, summary, threads);
+  if (!planner.is_none()) {
+    json["planner"] = "python";
+    json["planner_config"] = {{"kind", "python"}, {"class", planner_name}};
+  }
   json["episode_results"] = std::move(lines);
   return json_text(json);
 }
@@ -475,7 +559,7 @@ PYBIND11_MODULE(_core, m) {
       "max_steps", [](const std::string& path) { return load_scenario(path, {}).task.max_steps; },
       py::arg("scenario_path"));
   m.def("run", &run_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
-        py::arg("seed"), py::arg("threads"), py::arg("trajectories"));
+        py::arg("seed"), py::arg("threads"), py::arg("trajectories"), py::arg("planner"));
   m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),
         py::arg("obs_type"), py::arg("actions"), py::arg("num_envs"), py::arg("seed"));
   m.def("bench", &bench_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),

@@ -9,6 +9,7 @@ quadplan.make() for the ids. Bad input raises quadplan.InputError (a ValueError)
 command line prints: "FILE:LINE: key.path: what is wrong".
 """
 
+import inspect
 import json
 import math
 import numbers
@@ -494,12 +495,38 @@ class Planner:
         self._core.reset(_seed(seed))
 
 
-def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, trajectories=False):
+def _python_planner(planner, obs_type):
+    """(decide(obs, info), reset or None, obs_type, name) of a planner object for _core.run."""
+    decide = getattr(planner, "decide", None)
+    if not callable(decide):
+        raise TypeError(f"planner: expected an object with decide(observation), got "
+                        f"{type(planner).__name__}")
+    try:
+        takes_info = len(inspect.signature(decide).parameters) >= 2
+    except (TypeError, ValueError):  # a builtin without a signature: observation only
+        takes_info = False
+    reset = getattr(planner, "reset", None)
+    if reset is not None and not callable(reset):
+        raise TypeError("planner.reset: expected a method reset(seed)")
+    call = decide if takes_info else (lambda obs, info: decide(obs))
+    return (call, reset, obs_type, type(planner).__qualname__)
+
+
+def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, trajectories=False,
+        planner=None, obs_type="features"):
     """Runs the scenario's episodes with its planner, as `quadplan run` does, and returns
     summary.json's fields as a dict, with "episode_results": episodes.jsonl's lines (each with its
-    "trajectory", an array of TRAJECTORY_COLUMNS, when `trajectories`). Writes nothing."""
+    "trajectory", an array of TRAJECTORY_COLUMNS, when `trajectories`). Writes nothing.
+
+    planner: instead of the scenario's, an object of yours with decide(observation) or
+    decide(observation, info) returning an action, and optionally reset(seed), called before
+    each episode with its seed: the episodes, seeds and records are the runner's. observation is
+    what Env gives for `obs_type`; info has step, time (s) and seed. One object flies every
+    episode in turn, so threads must be 1; summary "planner" says "python"."""
+    python_planner = None if planner is None else _python_planner(planner, obs_type)
     text = _core.run(os.fspath(scenario_path), _override_list(overrides), episodes,
-                     None if seed is None else _seed(seed), int(threads), bool(trajectories))
+                     None if seed is None else _seed(seed), int(threads), bool(trajectories),
+                     python_planner)
     summary = json.loads(text)
     if trajectories:
         for episode in summary["episode_results"]:

@@ -172,5 +172,67 @@ class PluginTest(unittest.TestCase):
         self.assertEqual(runs[0]["planner"], "plugin")
 
 
+class PythonPlannerTest(unittest.TestCase):
+    """quadplan.run(planner=obj): a planner object of one's own flies the runner's episodes."""
+
+    class Hover:
+        def __init__(self):
+            self.seeds = []
+
+        def reset(self, seed):
+            self.seeds.append(seed)
+
+        def decide(self, observation):
+            return 0
+
+    def test_a_python_hover_flies_what_hover_flies(self):
+        path = support.scenario("moving.yaml")
+        mine = self.Hover()
+        python = quadplan.run(path, episodes=3, planner=mine)
+        builtin = quadplan.run(path, episodes=3, overrides={"planner": {"kind": "hover"}})
+        self.assertEqual([e["trajectory_hash"] for e in python["episode_results"]],
+                         [e["trajectory_hash"] for e in builtin["episode_results"]])
+        self.assertEqual(mine.seeds, [e["seed"] for e in builtin["episode_results"]])
+        self.assertEqual((python["planner"], python["planner_config"]["class"]),
+                         ("python", "PythonPlannerTest.Hover"))
+
+    def test_observation_and_info_are_envs(self):
+        path = support.data("tiny.yaml")
+        seen = []
+
+        def decide(observation, info):
+            seen.append((observation.copy(), dict(info)))
+            return 1
+
+        planner = type("P", (), {"decide": staticmethod(decide)})()
+        result = quadplan.run(path, episodes=1, planner=planner, obs_type="state")
+        env = quadplan.Env(path, obs_type="state")
+        obs, _ = env.reset(seed=result["episode_results"][0]["seed"])
+        np.testing.assert_array_equal(seen[0][0], obs)
+        self.assertEqual((seen[0][1]["step"], seen[1][1]["step"]), (0, 1))
+        obs, *_ = env.step(1)
+        np.testing.assert_array_equal(seen[1][0], obs)
+
+    def test_bad_planners_are_clear_errors(self):
+        path = support.data("tiny.yaml")
+        for bad, message in ((9, r"returned 9: not an action"), ("a", r"returned 'a': expected"),
+                             (1.5, r"returned 1\.5: expected")):
+            with self.subTest(action=bad):
+                planner = type("P", (), {"decide": lambda self, obs: self.value, "value": bad})()
+                with self.assertRaisesRegex(quadplan.InputError, message):
+                    quadplan.run(path, episodes=1, planner=planner)
+
+        class Broken:
+            def decide(self, observation):
+                raise KeyError("mine")
+
+        with self.assertRaises(KeyError):  # the planner's own exception, as raised
+            quadplan.run(path, episodes=1, planner=Broken())
+        with self.assertRaisesRegex(quadplan.InputError, "runs on one thread"):
+            quadplan.run(path, episodes=2, threads=2, planner=self.Hover())
+        with self.assertRaisesRegex(TypeError, "decide"):
+            quadplan.run(path, episodes=1, planner=object())
+
+
 if __name__ == "__main__":
     unittest.main()

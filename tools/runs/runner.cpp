@@ -174,7 +174,9 @@ int stream_episodes(const Scenario& scenario, const RunOptions& options,
   // Planners are built here, on one thread: reading the section is not thread-safe.
   std::vector<std::unique_ptr<Planner>> planners;
   for (int t = 0; t < threads; ++t) {
-    planners.push_back(make_planner(scenario.planner, scenario, threads));  // their trees in all
+    planners.push_back(options.planner_factory
+                           ? options.planner_factory()
+                           : make_planner(scenario.planner, scenario, threads));  // trees in all
   }
   check_resources(scenario, planners[0]->clearance_source() == ClearanceSource::kMap);
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,9 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
   // Called from worker threads after each finished episode, with the count done so far.
   std::function<void(int done, int total)> on_episode_done;
+  // When set, each worker's planner comes from here instead of the scenario's section (a planner
+  // object from Python, say); called once per worker, on the calling thread.
+  std::function<std::unique_ptr<Planner>()> planner_factory;
 };
 
 // Runs the episodes of the scenario with its planner and hands each to `sink` in index order, one
