@@ -8,7 +8,7 @@ target_link_libraries(quadplan_python PUBLIC quadplan_app)
 
 # NO_EXTRAS: no link-time optimisation (the static libraries under it are not built for it, so it
 # only slowed the link) and no stripping.
-pybind11_add_module(quadplan_python_core MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(quadplan_python_core MODULE NO_EXTRAS module.cpp runs.cpp)
 set_target_properties(quadplan_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${QUADPLAN_PYTHON_DIR})

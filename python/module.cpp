@@ -13,7 +13,9 @@
 
 #include "agents/quadrotor.hpp"
 #include "planners/registry.hpp"
+#include "python/conversions.hpp"
 #include "python/gym_env.hpp"
+#include "python/runs.hpp"
 #include "python/vector_env.hpp"
 #include "tools/bench/bench_command.hpp"
 #include "tools/runs/learning_loader.hpp"
@@ -43,12 +45,6 @@ class Exclusive {
   std::atomic<bool>& busy_;
 };
 
-ObsType obs_type_of(const std::string& name) {
-  if (name == "features") return ObsType::kFeatures;
-  if (name == "state") return ObsType::kState;
-  throw InputError("obs_type: must be 'features' or 'state', got '" + name + "'");
-}
-
 // A read-only array over memory that `owner` keeps alive: no copy, overwritten by the next step.
 template <class T>
 py::array view(const T* data, std::vector<py::ssize_t> shape, py::handle owner) {
@@ -75,14 +71,6 @@ py::array obs_view(const GymEnv& env, py::handle owner) {
     return obs_array(static_cast<const float*>(env.obs_data()), {env.obs_size()}, copy, owner);
   }
   return obs_array(static_cast<const double*>(env.obs_data()), {env.obs_size()}, copy, owner);
-}
-
-// Seeds are 64-bit unsigned: as numpy.uint64, since Gymnasium's vector envs gather an info
-// value into an array of its type, and a Python int above 2**63 overflows their int64 arrays.
-py::object seed_value(std::uint64_t seed) {
-  // Looked up once; leaked on purpose, as a py::object destroyed after the interpreter is not safe.
-  static const py::object* uint64 = new py::object(py::module_::import("numpy").attr("uint64"));
-  return (*uint64)(seed);
 }
 
 Autoreset autoreset_of(const std::string& name) {
@@ -167,189 +155,6 @@ std::unique_ptr<Planner> planner_of_text(const std::string& text) {
       ConfigNode::root(root, "quadplan.Planner", {{"planner", "quadplan.Planner(" + text + ")"}})
           .child("planner");
   return make_planner(section);
-}
-
-// A planner object from Python (quadplan.run(planner=...)): decide(observation, info) -> action
-// and reset(seed) called with the GIL held, the observation as Env gives it.
-class PythonPlanner final : public Planner {
- public:
-  PythonPlanner(py::object decide, py::object reset, ObsType obs_type)
-      : decide_(std::move(decide)), reset_(std::move(reset)), obs_type_(obs_type) {}
-  ~PythonPlanner() override {
-    py::gil_scoped_acquire gil;
-    decide_ = py::object();
-    reset_ = py::object();
-  }
-
-  void reset(std::uint64_t seed) override {
-    seed_ = seed;
-    py::gil_scoped_acquire gil;
-    if (!reset_.is_none()) reset_(seed);
-  }
-
-  int decide(const Observation& o) override {
-    py::gil_scoped_acquire gil;
-    py::array observation;
-    if (obs_type_ == ObsType::kFeatures) {
-      observation =
-          py::array_t<float>(static_cast<py::ssize_t>(o.features.size()), o.features.data());
-    } else {
-      py::array_t<double> state(static_cast<py::ssize_t>(9 + 7 * o.obstacles.size()));
-      write_state(o, state.mutable_data());
-      observation = state;
-    }
-    py::dict info;
-    info["step"] = o.step;
-    info["time"] = o.time;
-    info["seed"] = seed_value(seed_);
-    const py::object action = decide_(observation, info);
-    // An integer (Python's or numpy's) in range: anything else is the planner's fault.
-    if (py::isinstance<py::bool_>(action) || !py::hasattr(action, "__index__")) {
-      throw InputError("planner.decide returned " + py::repr(action).cast<std::string>() +
-                       ": expected an integer action in [0, " + std::to_string(kActionCount) + ")");
-    }
-    const long long a = action.attr("__index__")().cast<long long>();
-    if (a < 0 || a >= kActionCount) {
-      throw InputError("planner.decide returned " + std::to_string(a) + ": not an action in [0, " +
-                       std::to_string(kActionCount) + ")");
-    }
-    return static_cast<int>(a);
-  }
-
- private:
-  py::object decide_, reset_;
-  ObsType obs_type_;
-  std::uint64_t seed_ = 0;
-};
-
-std::vector<std::string> run_overrides(std::vector<std::string> overrides,
-                                       std::optional<int> episodes,
-                                       std::optional<std::uint64_t> seed) {
-  if (episodes) overrides.push_back("episodes=" + std::to_string(*episodes));
-  if (seed) overrides.push_back("seed=" + std::to_string(*seed));
-  return overrides;
-}
-
-nlohmann::json trajectory_json(const EpisodeResult& e) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (const TrajectoryRow& r : e.trajectory) {
-    rows.push_back({r.time, r.position.x(), r.position.y(), r.position.z(), r.velocity.x(),
-                    r.velocity.y(), r.velocity.z(), r.action, r.reward, r.clearance});
-  }
-  return rows;
-}
-
-// The runner's episodes, timed as `quadplan run` times them, with the GIL released. Each is
-// handed to `each` as it finishes and dropped: only what the caller keeps stays in memory (an
-// episode's obstacle rows are (steps + 1) x spheres).
-Summary run_scenario(const Scenario& scenario, int threads,
-                     const std::function<void(const EpisodeResult&)>& each = {},
-                     std::function<std::unique_ptr<Planner>()> planner_factory = {}) {
-  py::gil_scoped_release release;
-  RunOptions options;
-  options.threads = threads;
-  options.planner_factory = std::move(planner_factory);
-  SummaryBuilder summary;
-  const auto begin = std::chrono::steady_clock::now();
-  stream_episodes(scenario, options, [&](EpisodeResult&& e) {
-    summary.add(e);
-    if (each) each(e);
-  });
-  return summary.summary(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
-}
-
-// `planner`: None (the scenario's section) or (decide, reset, obs_type, name) of a Python planner.
-std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
-                     std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
-                     bool trajectories, const py::object& planner) {
-  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
-  const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
-  std::function<std::unique_ptr<Planner>()> factory;
-  std::string planner_name;
-  if (planner.is_none()) {
-    make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
-  } else {
-    // One object flies every episode in turn: on threads its episodes would interleave.
-    if (threads != 1) {
-      throw InputError("threads: a Python planner object runs on one thread, got " +
-                       std::to_string(threads));
-    }
-    const auto parts = planner.cast<py::tuple>();
-    const ObsType obs_type = obs_type_of(parts[2].cast<std::string>());
-    planner_name = parts[3].cast<std::string>();
-    // Handles, not objects: the factory is copied and destroyed where the GIL is released;
-    // `planner` keeps them alive for the call.
-    const py::handle decide = parts[0], reset = parts[1];
-    factory = [decide, reset, obs_type] {
-      py::gil_scoped_acquire gil;
-      return std::make_unique<PythonPlanner>(py::reinterpret_borrow<py::object>(decide),
-                                             py::reinterpret_borrow<py::object>(reset), obs_type);
-    };
-  }
-  nlohmann::json lines = nlohmann::json::array();
-  const Summary summary = run_scenario(
-      scenario, threads,
-      [&](const EpisodeResult& e) {
-        lines.push_back(episode_json(e));
-        if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
-      },
-      factory);
-  nlohmann::json json = summary_json(scenario, summary, threads);
-  if (!planner.is_none()) {
-    json["planner"] = "python";
-    json["planner_config"] = {{"kind", "python"}, {"class", planner_name}};
-  }
-  json["episode_results"] = std::move(lines);
-  return json_text(json);
-}
-
-std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
-                       std::optional<int> episodes, int threads) {
-  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
-  const Scenario point = load_scenario(path, run_overrides(overrides, episodes, std::nullopt));
-  check_bench_scenario(point);
-  nlohmann::json planners = nlohmann::json::array();
-  for (const ConfigNode& section : point.compare) {
-    Scenario scenario = point;
-    scenario.planner = section;
-    scenario.compare.clear();
-    const Summary summary = run_scenario(scenario, threads);
-    nlohmann::json entry = {{"label", planner_label(section)},
-                            {"kind", planner_kind(scenario)},
-                            {"parameters", to_json(resolved_planner_section(section))}};
-    entry.update(summary_json(scenario, summary, threads));
-    planners.push_back(std::move(entry));
-  }
-  return json_text({{"scenario", point.name},
-                    {"scenario_file", point.file},
-                    {"seed", point.seed},
-                    {"episodes", point.episodes},
-                    {"threads", threads},
-                    {"planners", planners}});
-}
-
-// The loop a Python benchmark runs over Env (num_envs 1) or VectorEnv, here all in C++ on one
-// thread: env i reset with seed + i, stepped with actions[k * num_envs + i], reset from its
-// stream when an episode ends. The environment's own rate, which the binding's is measured
-// against. Wall-clock seconds taken.
-double native_seconds(const std::string& path, const std::vector<std::string>& overrides,
-                      const std::string& obs_type, const std::vector<int>& actions, int num_envs,
-                      std::uint64_t seed) {
-  const Scenario scenario = load_scenario(path, overrides);
-  std::vector<std::unique_ptr<GymEnv>> envs;
-  for (int i = 0; i < num_envs; ++i) {
-    envs.push_back(std::make_unique<GymEnv>(scenario, GymEnvOptions{obs_type_of(obs_type)}));
-  }
-  py::gil_scoped_release release;
-  const auto begin = std::chrono::steady_clock::now();
-  for (int i = 0; i < num_envs; ++i) envs[i]->reset(seed + i);
-  for (std::size_t k = 0; k < actions.size(); ++k) {
-    GymEnv& env = *envs[k % num_envs];
-    env.step(actions[k]);
-    if (env.done()) env.reset_next();
-  }
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
 }  // namespace

@@ -1,0 +1,30 @@
+// The runner and bench as Python calls them (quadplan.run, quadplan.bench), and the C++ loop the
+// Python benchmark measures the bindings against. Each returns JSON text for the package.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace quadplan::python {
+
+namespace py = pybind11;
+
+// `planner`: None (the scenario's section) or (decide, reset, obs_type, name) of a Python planner
+// object (quadplan/__init__.py builds it), which then flies the episodes on one thread.
+std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
+                     std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
+                     bool trajectories, const py::object& planner);
+std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
+                       std::optional<int> episodes, int threads);
+// The loop a Python benchmark runs over Env (num_envs 1) or VectorEnv, here all in C++ on one
+// thread: env i reset with seed + i, stepped with actions[k * num_envs + i], reset from its
+// stream when an episode ends. Wall-clock seconds taken.
+double native_seconds(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& obs_type, const std::vector<int>& actions, int num_envs,
+                      std::uint64_t seed);
+
+}  // namespace quadplan::python
