@@ -27,6 +27,8 @@ const char* outcome_name(Outcome outcome) {
       return "out_of_bounds";
     case Outcome::kTimeLimit:
       return "time_limit";
+    case Outcome::kPlannerError:
+      return "planner_error";
   }
   return "?";
 }

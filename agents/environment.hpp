@@ -15,7 +15,12 @@
 
 namespace quadplan {
 
-enum class Outcome { kRunning, kReached, kCollision, kOutOfBounds, kTimeLimit };
+// kPlannerError: the planner itself failed (a planner process that exited, hung or answered
+// garbage; planners/process.cpp); the environment never ends an episode so.
+enum class Outcome { kRunning, kReached, kCollision, kOutOfBounds, kTimeLimit, kPlannerError };
+inline constexpr Outcome kEndOutcomes[] = {Outcome::kReached, Outcome::kCollision,
+                                           Outcome::kOutOfBounds, Outcome::kTimeLimit,
+                                           Outcome::kPlannerError};
 const char* outcome_name(Outcome outcome);
 
 struct ObstacleView {

@@ -1,5 +1,7 @@
 #include "agents/yaml_json.hpp"
 
+#include <charconv>
+#include <cstdint>
 #include <sstream>
 #include <string>
 
@@ -19,6 +21,13 @@ nlohmann::json to_json(const YAML::Node& node) {
   if (!node.IsScalar()) return nullptr;
   const std::string text = node.Scalar();
   if (text == "true" || text == "false") return text == "true";
+  // A whole number stays one (a planner's `steps: 10` reads as 10, not 10.0).
+  std::int64_t whole;
+  const char* end = text.data() + text.size();
+  if (const auto [at, error] = std::from_chars(text.data(), end, whole);
+      error == std::errc() && at == end) {
+    return whole;
+  }
   std::istringstream in(text);
   double number;
   if (in >> number && in.eof()) return number;

@@ -9,7 +9,9 @@ add_library(quadplan_planners
   hover.cpp
   greedy.cpp
   uniform.cpp
-  plugin.cpp)
+  plugin.cpp
+  process.cpp
+  child_process.cpp)
 target_link_libraries(quadplan_planners PUBLIC quadplan_agents PRIVATE ${CMAKE_DL_LIBS})
 # The plugin ABI's C header, for users' planners: #include <quadplan/planner_plugin.h>.
 target_include_directories(quadplan_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -3,11 +3,20 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "agents/environment.hpp"
 
 namespace quadplan {
+
+// Thrown by reset() or decide() of a planner that runs outside quadplan's control (another
+// process) when it fails: it exited, hung past its timeout or answered garbage. The episode then
+// ends with Outcome::kPlannerError and what() in its record; the run goes on.
+class PlannerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class Planner {
  public:

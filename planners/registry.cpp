@@ -9,8 +9,9 @@ namespace quadplan {
 
 const std::vector<PlannerKind>& planner_registry() {
   static const std::vector<PlannerKind> rows = {
-      hover_planner(),  greedy_planner(), uniform_planner(), opd_planner(),    mcts_planner(),
-      robust_planner(), dqn_planner(),    ppo_planner(),     hybrid_planner(), plugin_planner(),
+      hover_planner(),  greedy_planner(), uniform_planner(), opd_planner(),
+      mcts_planner(),   robust_planner(), dqn_planner(),     ppo_planner(),
+      hybrid_planner(), plugin_planner(), process_planner(),
   };
   return rows;
 }

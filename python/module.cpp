@@ -170,10 +170,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("ACTION_COUNT") = kActionCount;
   py::list actions, outcomes;
   for (int a = 0; a < kActionCount; ++a) actions.append(action_name(a));
-  for (Outcome o : {Outcome::kRunning, Outcome::kReached, Outcome::kCollision,
-                    Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
-    outcomes.append(outcome_name(o));  // indexed by the Outcome's value
-  }
+  outcomes.append(outcome_name(Outcome::kRunning));  // indexed by the Outcome's value
+  for (Outcome o : kEndOutcomes) outcomes.append(outcome_name(o));
   m.attr("ACTIONS") = py::tuple(actions);
   m.attr("OUTCOMES") = py::tuple(outcomes);
 

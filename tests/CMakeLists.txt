@@ -26,8 +26,9 @@ quadplan_test(agents_interval_model_test agents/interval_model_test.cpp quadplan
 quadplan_test(agents_limits_test agents/limits_test.cpp quadplan_agents quadplan_planners)
 quadplan_test(planners_planners_test planners/planners_test.cpp quadplan_planners)
 target_compile_definitions(planners_planners_test PRIVATE
-  QUADPLAN_PLUGIN_HOVER="$<TARGET_FILE:quadplan_plugin_hover>")
-add_dependencies(planners_planners_test quadplan_plugin_hover)
+  QUADPLAN_PLUGIN_HOVER="$<TARGET_FILE:quadplan_plugin_hover>"
+  QUADPLAN_PROCESS_HOVER="$<TARGET_FILE:quadplan_process_hover>")
+add_dependencies(planners_planners_test quadplan_plugin_hover quadplan_process_hover)
 quadplan_test(planners_opd_tree_test planners/opd_tree_test.cpp quadplan_planners)
 quadplan_test(planners_mcts_tree_test planners/mcts_tree_test.cpp quadplan_planners)
 quadplan_test(planners_search_budget_test planners/search_budget_test.cpp quadplan_planners)
@@ -41,6 +42,11 @@ target_compile_definitions(planners_plugin_test PRIVATE
   QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
   QUADPLAN_PLUGIN_BAD_ABI="$<TARGET_FILE:quadplan_plugin_bad_abi>")
 add_dependencies(planners_plugin_test quadplan_plugin_hover quadplan_plugin_greedy quadplan_plugin_bad_abi)
+quadplan_test(planners_process_test planners/process_test.cpp quadplan_planners)
+target_compile_definitions(planners_process_test PRIVATE
+  QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
+  QUADPLAN_PROCESS_HOVER="$<TARGET_FILE:quadplan_process_hover>")
+add_dependencies(planners_process_test quadplan_plugin_greedy quadplan_process_hover)
 quadplan_test(tools_runner_test tools/runs/runner_test.cpp quadplan_tools_runs)
 quadplan_test(tools_cli_test tools/cli/cli_test.cpp quadplan_app)
 quadplan_test(tools_output_folder_test tools/runs/output_folder_test.cpp quadplan_tools_runs)

@@ -99,6 +99,8 @@ std::vector<std::string> every_registered_planner() {
   for (const PlannerKind& row : planner_registry()) {
     if (row.kind == "plugin") {
       sections.push_back("{kind: plugin, library: " QUADPLAN_PLUGIN_HOVER "}");
+    } else if (row.kind == "process") {
+      sections.push_back("{kind: process, command: [" QUADPLAN_PROCESS_HOVER "]}");
     } else if (!row.needs_learning_module) {
       sections.push_back("{kind: " + row.kind + "}");
     }
@@ -188,6 +190,7 @@ TEST(Registry, EveryDeclaredParameterIsResolvedAndReadsBack) {
     EXPECT_FALSE(row.doc.empty());
     const std::string model = row.needs_learning_module ? ", model: m.pt"
                               : row.kind == "plugin"    ? ", library: p.so"
+                              : row.kind == "process"   ? ", command: [p]"
                                                         : "";
     const YAML::Node resolved =
         resolved_planner_section(section("{kind: " + row.kind + model + "}"));

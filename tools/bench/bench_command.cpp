@@ -189,11 +189,16 @@ std::optional<PlannerResult> run_planner(const Scenario& point, const ConfigNode
 std::string planner_table(const std::vector<PlannerResult>& results) {
   using C = ResultColumn;
   std::vector<ResultRow> rows;
-  for (const PlannerResult& r : results) rows.push_back({{r.label, r.kind}, r.summary});
-  return result_table({"label", "kind"},
-                      {C::kSuccess, C::kSuccessCi, C::kCollisions, C::kOutOfBounds, C::kTimeLimits,
-                       C::kMeanDecision, C::kP99Decision, C::kPathLength, C::kMeanSteps},
-                      rows);
+  std::vector<ResultColumn> columns = {C::kSuccess, C::kSuccessCi, C::kCollisions, C::kOutOfBounds,
+                                       C::kTimeLimits};
+  bool planner_errors = false;
+  for (const PlannerResult& r : results) {
+    rows.push_back({{r.label, r.kind}, r.summary});
+    planner_errors = planner_errors || r.summary.planner_errors > 0;
+  }
+  if (planner_errors) columns.push_back(C::kPlannerErrors);  // a process planner failed itself
+  columns.insert(columns.end(), {C::kMeanDecision, C::kP99Decision, C::kPathLength, C::kMeanSteps});
+  return result_table({"label", "kind"}, columns, rows);
 }
 
 // Rows: planners; columns: swept values; cells: success fraction. A sweep may change the

@@ -206,11 +206,12 @@ std::vector<render::Scene::Label> frame_labels(const Scenario& s, const EpisodeR
   labels.push_back({status, margin, margin + 2 * step});
   if (last) {
     const double end = e.trajectory.back().time;
-    const char* what = e.outcome == Outcome::kReached       ? "reached the goal"
-                       : e.outcome == Outcome::kCollision   ? "collision"
-                       : e.outcome == Outcome::kOutOfBounds ? "out of bounds"
-                       : e.outcome == Outcome::kTimeLimit   ? "time limit"
-                                                            : "running";
+    const char* what = e.outcome == Outcome::kReached        ? "reached the goal"
+                       : e.outcome == Outcome::kCollision    ? "collision"
+                       : e.outcome == Outcome::kOutOfBounds  ? "out of bounds"
+                       : e.outcome == Outcome::kTimeLimit    ? "time limit"
+                       : e.outcome == Outcome::kPlannerError ? "planner error"
+                                                             : "running";
     std::snprintf(text, sizeof text, "%s at t = %.1f s", what, end);
     render::Scene::Label outcome{text, margin, image_height - margin - line};
     if (e.outcome != Outcome::kReached) outcome.color = {0.8f, 0.05f, 0.05f};

@@ -59,6 +59,7 @@ std::vector<char> encode(const EpisodeResult& e) {
   w.put(e.start);
   w.put(e.goal);
   w.put(e.trajectory_hash);
+  w.put_text(e.planner_error);
   w.put(e.decision_times_s.size());
   for (const double t : e.decision_times_s) w.put(t);
   w.put(e.trajectory.size());
@@ -90,6 +91,7 @@ EpisodeResult decode_episode(const std::vector<char>& bytes) {
   e.start = r.vector();
   e.goal = r.vector();
   e.trajectory_hash = r.get<std::uint64_t>();
+  e.planner_error = r.text();
   e.decision_times_s.resize(r.get<std::size_t>());
   for (double& t : e.decision_times_s) t = r.get<double>();
   e.trajectory.resize(r.get<std::size_t>());

@@ -235,6 +235,20 @@ void BM_PluginDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_PluginDecision)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
+// A planner of one's own as another process, against hover: the difference is the protocol's
+// cost per decision (the observation written as a JSON line, the pipe's round trip, the answer
+// parsed). Arg 1: examples/process_hover.c, which parses nothing (the protocol alone); 2: the
+// hover of tests/planners/process_test_planner.py (Python's json module on top).
+void BM_ProcessDecision(benchmark::State& state) {
+  const std::string python = "{kind: process, command: [python3, " QUADPLAN_SOURCE_DIR
+                             "/tests/planners/process_test_planner.py]}";
+  planner_decision(state, state.range(0) == 0 ? std::string("{kind: hover}")
+                          : state.range(0) == 1
+                              ? "{kind: process, command: [" QUADPLAN_PROCESS_HOVER "]}"
+                              : python);
+}
+BENCHMARK(BM_ProcessDecision)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 void BM_UniformDecision(benchmark::State& state) {
   planner_decision(state, "{kind: uniform, depth: " + std::to_string(state.range(0)) + "}");
 }

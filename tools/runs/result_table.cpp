@@ -29,6 +29,8 @@ const ColumnSpec kColumns[] = {
      [](const Summary& s) { return std::to_string(s.out_of_bounds); }},
     {ResultColumn::kTimeLimits, "time limits",
      [](const Summary& s) { return std::to_string(s.timeouts); }},
+    {ResultColumn::kPlannerErrors, "planner errors",
+     [](const Summary& s) { return std::to_string(s.planner_errors); }},
     {ResultColumn::kMeanDecision, "mean decision (ms)",
      [](const Summary& s) { return fixed(s.mean_decision_time_s * 1e3, 3); }},
     {ResultColumn::kP99Decision, "p99 decision (ms)",
@@ -83,9 +85,12 @@ std::string result_table(const std::vector<std::string>& name_headers,
 
 std::string summary_table(const Scenario& scenario, const Summary& summary) {
   using C = ResultColumn;
-  return result_table({"scenario", "planner"},
-                      {C::kEpisodes, C::kSuccess, C::kSuccessCi, C::kCollisions, C::kOutOfBounds,
-                       C::kTimeLimits, C::kMeanDecision, C::kP99Decision, C::kMeanSteps, C::kWall},
+  std::vector<ResultColumn> columns = {C::kEpisodes,   C::kSuccess,     C::kSuccessCi,
+                                       C::kCollisions, C::kOutOfBounds, C::kTimeLimits};
+  // Only planners outside quadplan (a process) can fail themselves: shown when one did.
+  if (summary.planner_errors > 0) columns.push_back(C::kPlannerErrors);
+  columns.insert(columns.end(), {C::kMeanDecision, C::kP99Decision, C::kMeanSteps, C::kWall});
+  return result_table({"scenario", "planner"}, columns,
                       {{{scenario.name, planner_kind(scenario)}, summary}});
 }
 

@@ -18,6 +18,7 @@ enum class ResultColumn {
   kCollisions,
   kOutOfBounds,
   kTimeLimits,
+  kPlannerErrors,
   kMeanDecision,
   kP99Decision,
   kPathLength,

@@ -82,6 +82,7 @@ nlohmann::json summary_json(const Scenario& scenario, const Summary& s, int thre
       {"collisions", s.collisions},
       {"timeouts", s.timeouts},
       {"out_of_bounds", s.out_of_bounds},
+      {"planner_errors", s.planner_errors},
       {"success_fraction", s.success_fraction},
       {"success_ci95", {s.success_ci95_low, s.success_ci95_high}},
       {"mean_decision_time_s", s.mean_decision_time_s},
@@ -102,7 +103,7 @@ nlohmann::json episode_json(const EpisodeResult& e) {
     max = std::max(max, t);
   }
   if (!e.decision_times_s.empty()) mean /= e.decision_times_s.size();
-  return {
+  nlohmann::json line = {
       {key::kIndex, e.index},
       {key::kSeed, e.seed},
       {key::kOutcome, outcome_name(e.outcome)},
@@ -117,6 +118,8 @@ nlohmann::json episode_json(const EpisodeResult& e) {
       {key::kTrajectoryHash, hash_hex(e.trajectory_hash)},
       {key::kDecisionTimes, e.decision_times_s},
   };
+  if (e.outcome == Outcome::kPlannerError) line[key::kPlannerError] = e.planner_error;
+  return line;
 }
 
 }  // namespace quadplan

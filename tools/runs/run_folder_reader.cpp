@@ -192,11 +192,11 @@ EpisodeResult read_episode_line(const fs::path& jsonl, const Scenario& s, const 
   e.goal = vector_field(f, key::kGoal);
   const nlohmann::json& outcome = f.get(key::kOutcome);
   e.outcome = Outcome::kRunning;
-  for (Outcome o :
-       {Outcome::kReached, Outcome::kCollision, Outcome::kOutOfBounds, Outcome::kTimeLimit}) {
+  for (Outcome o : kEndOutcomes) {
     if (outcome.is_string() && outcome.get<std::string>() == outcome_name(o)) e.outcome = o;
   }
   if (e.outcome == Outcome::kRunning) f.bad(key::kOutcome, "unknown " + outcome.dump());
+  if (e.outcome == Outcome::kPlannerError) e.planner_error = f.text_or(key::kPlannerError, "");
   e.episode_return = f.number(key::kReturn);
   e.path_length = f.number(key::kPathLength);
   e.min_clearance = f.number(key::kMinClearance);

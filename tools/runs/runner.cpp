@@ -53,7 +53,6 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
   EpisodeResult r;
   r.index = index;
   r.seed = scenario.seed_of_episode(index);
-  planner.reset(r.seed);
   const Observation* obs = &env.reset(layout);
   r.start = obs->vehicle.position;
   r.goal = obs->goal;
@@ -67,9 +66,24 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
   r.obstacle_centers.reserve((scenario.task.max_steps + 1) * r.obstacle_radii.size());
   record(r, *obs, env.world());
 
-  for (;;) {
+  bool planner_failed = false;
+  try {
+    planner.reset(r.seed);
+  } catch (const PlannerError& e) {
+    planner_failed = true;
+    r.planner_error = e.what();
+  }
+  while (!planner_failed) {
     const auto begin = Clock::now();
-    const int action = planner.decide(*obs);
+    int action = kHover;
+    try {
+      action = planner.decide(*obs);
+    } catch (const PlannerError& e) {
+      // The episode ends where the planner failed: the last row has no action, as at any end.
+      planner_failed = true;
+      r.planner_error = e.what();
+      break;
+    }
     r.decision_times_s.push_back(
         recorded_time(std::chrono::duration<double>(Clock::now() - begin).count()));
     const Eigen::Vector3d before = obs->vehicle.position;
@@ -89,6 +103,8 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
       break;
     }
   }
+
+  if (planner_failed) r.outcome = Outcome::kPlannerError;
 
   Hasher h;
   for (const TrajectoryRow& row : r.trajectory) {
@@ -304,6 +320,7 @@ void SummaryBuilder::add(const EpisodeResult& e) {
   s.collisions += e.outcome == Outcome::kCollision;
   s.timeouts += e.outcome == Outcome::kTimeLimit;
   s.out_of_bounds += e.outcome == Outcome::kOutOfBounds;
+  s.planner_errors += e.outcome == Outcome::kPlannerError;
   s.mean_steps += e.steps;
   s.mean_return += e.episode_return;
   s.mean_path_length += e.path_length;

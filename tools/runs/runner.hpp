@@ -42,6 +42,7 @@ struct EpisodeResult {
   std::vector<double> obstacle_radii;
   std::vector<Eigen::Vector3d> obstacle_centers;  // (steps + 1) x obstacles, row-major
   std::uint64_t trajectory_hash = 0;              // of the rows and obstacle centres
+  std::string planner_error;  // with Outcome::kPlannerError: why, and the planner's last stderr
   bool success() const { return outcome == Outcome::kReached; }
 };
 
@@ -51,6 +52,7 @@ struct Summary {
   int collisions = 0;
   int timeouts = 0;
   int out_of_bounds = 0;
+  int planner_errors = 0;  // episodes the planner itself ended (Outcome::kPlannerError)
   double success_fraction = 0.0;
   double success_ci95_low = 0.0;  // Wilson score interval
   double success_ci95_high = 0.0;

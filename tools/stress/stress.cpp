@@ -40,7 +40,8 @@ double bounds_margin(const Bounds& bounds, double radius, const Eigen::Vector3d&
 }  // namespace
 
 bool FailureKinds::contains(Outcome outcome) const {
-  return (collision && outcome == Outcome::kCollision) ||
+  // A planner that broke (Outcome::kPlannerError) failed whatever the kinds asked for.
+  return outcome == Outcome::kPlannerError || (collision && outcome == Outcome::kCollision) ||
          (out_of_bounds && outcome == Outcome::kOutOfBounds) ||
          (time_limit && outcome == Outcome::kTimeLimit);
 }

@@ -26,7 +26,7 @@
 
 namespace quadplan {
 
-// The outcomes that count as failures.
+// The outcomes that count as failures; Outcome::kPlannerError (the planner broke) always does.
 struct FailureKinds {
   bool collision = true;
   bool out_of_bounds = true;

@@ -139,6 +139,24 @@ TEST_F(InputHardening, NamesAndValuesAreCheckedByValidate) {
                  "holds 2 YAML documents");
 }
 
+// A planner of the user's own that cannot be used: exit 2 before any output, naming the field.
+TEST_F(InputHardening, BadPluginAndProcessPlannersAreRefusedBeforeAnyOutput) {
+  const std::string out = " --out " + (dir_ / "out").string();
+  expect_refused("run " + tiny() + " --set 'planner={kind: plugin, library: /no/lib.so}'" + out,
+                 "--set planner={kind: plugin, library: /no/lib.so}: planner.library: ",
+                 "cannot load the plugin: /no/lib.so");
+  const std::string bad = write("bad.yaml", "planner:\n  kind: process\n  command: [/no/prog]\n");
+  expect_refused("run " + bad + out, bad + ":3: planner.command: cannot start `/no/prog` in ",
+                 "No such file or directory");
+  const std::string refusing =
+      write("refusing.yaml", "planner: {kind: process, command: [python3, '" +
+                                 std::string(QUADPLAN_SOURCE_DIR) +
+                                 "/examples/process_greedy.py'], params: {brake: fast}}\n");
+  expect_refused("stress " + refusing + " --episodes 10" + out, refusing + ":1: planner.command: ",
+                 "refused its params: brake: must be a number >= 0 (s)");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 // A noisy image, which compresses badly: its PNG is larger than the limits below.
 quadplan::render::Image noise(int size) {
   quadplan::render::Image image{size, size, std::vector<std::uint8_t>(size * size * 3)};

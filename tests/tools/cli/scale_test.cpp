@@ -105,6 +105,44 @@ TEST_F(ScaleTest, ThreeShardsMergedEqualTheWholeRun) {
   expect_same_run(dir_ / "whole", dir_ / "merged");
 }
 
+// A process planner killed in some episodes: those end with planner_error (its stderr kept in
+// the record), the run goes on, and shards of it merge into the whole run, errors and all.
+TEST_F(ScaleTest, APlannerProcessKilledMidRunEndsOnlyItsEpisodes) {
+  const std::string run = "run " + kDefault +
+                          " --quiet --episodes 9 --set 'planner={kind: process, command: "
+                          "[python3, " +
+                          std::string(QUADPLAN_SOURCE_DIR) +
+                          "/tests/planners/process_test_planner.py], params: {fail: kill, "
+                          "at_step: 4, every: 2}}' ";
+  const auto whole = in_dir(run + "--threads 2 --out whole");
+  ASSERT_EQ(whole.status, 0) << whole.out;
+  EXPECT_NE(whole.out.find("| planner errors |"), std::string::npos) << whole.out;
+  int errors = 0;
+  std::istringstream lines(text_of(dir_ / "whole" / run_folder::kEpisodesFile));
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json e = nlohmann::json::parse(line);
+    EXPECT_EQ(e["outcome"] == "planner_error", e["seed"].get<std::uint64_t>() % 2 == 0) << line;
+    if (e["outcome"] != "planner_error") continue;
+    ++errors;
+    EXPECT_EQ(e["steps"], 4);
+    EXPECT_NE(e["planner_error"].get<std::string>().find(
+                  "was killed by signal 9 (decision 4); its stderr ended: failing on purpose"),
+              std::string::npos)
+        << line;
+  }
+  EXPECT_GT(errors, 0);
+  EXPECT_LT(errors, 9);
+  const nlohmann::json summary = nlohmann::json::parse(text_of(dir_ / "whole" / "summary.json"));
+  EXPECT_EQ(summary["planner_errors"], errors);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(
+        in_dir(run + "--shard " + std::to_string(k) + "/2 --out s" + std::to_string(k)).status, 0);
+  }
+  const auto merged = in_dir("merge --out merged s0 s1");
+  ASSERT_EQ(merged.status, 0) << merged.out;
+  expect_same_run(dir_ / "whole", dir_ / "merged");
+}
+
 TEST_F(ScaleTest, BadMergesExitTwoNamingTheShardAndWriteNothing) {
   const std::string run = "run " + kDefault + " --quiet --episodes 6 ";
   for (int k = 0; k < 3; ++k) {

@@ -183,6 +183,25 @@ TEST_F(MpiTest, AStressSearchOverThreeRanksIsTheOneProcessSearch) {
   }
 }
 
+// A planner of the user's own as a process, one per worker on every rank, some of them killed
+// mid-episode: those episodes end with planner_error (failures the search finds like any other)
+// and the search over three ranks is still the one-process search.
+TEST_F(MpiTest, AProcessPlannerUnderThreeRanksIsTheOneProcessSearch) {
+  const std::string planner =
+      " --set 'planner={kind: process, command: [python3, " + std::string(QUADPLAN_SOURCE_DIR) +
+      "/tests/planners/process_test_planner.py], params: {fail: kill, at_step: 10, every: 7}}'";
+  const std::string args = std::string(QUADPLAN_SOURCE_DIR) + "/scenarios/moving.yaml" + planner +
+                           " --method subset --episodes 200 --keep 3 --quiet";
+  ASSERT_EQ(in_dir(quadplan_ + " stress " + args + " --out one").status, 0);
+  const auto r = in_dir(kMpirun + quadplan_ + " stress " + args + " --threads 2 --out three");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto one = stress_files_of(dir_ / "one");
+  EXPECT_TRUE(one == stress_files_of(dir_ / "three"));
+  const nlohmann::json summary = nlohmann::json::parse(one.at("summary.json"));
+  EXPECT_GE(summary["failures_found"].get<int>(), 3) << summary;
+  EXPECT_NE(one.at("summary.json").find("planner_error"), std::string::npos);
+}
+
 TEST_F(MpiTest, BadInputExitsTwoOnEveryRank) {
   auto r = in_dir(kMpirun + quadplan_ + " run " + kDefault + " --quiet --set planner.depth=0");
   EXPECT_EQ(r.status, 2) << r.out;
