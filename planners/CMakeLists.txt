@@ -11,7 +11,8 @@ add_library(quadplan_planners
   uniform.cpp
   plugin.cpp
   process.cpp
-  child_process.cpp)
+  child_process.cpp
+  python_record.cpp)
 target_link_libraries(quadplan_planners PUBLIC quadplan_agents PRIVATE ${CMAKE_DL_LIBS})
 # The plugin ABI's C header, for users' planners: #include <quadplan/planner_plugin.h>.
 target_include_directories(quadplan_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

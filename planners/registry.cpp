@@ -11,7 +11,7 @@ const std::vector<PlannerKind>& planner_registry() {
   static const std::vector<PlannerKind> rows = {
       hover_planner(),  greedy_planner(), uniform_planner(), opd_planner(),
       mcts_planner(),   robust_planner(), dqn_planner(),     ppo_planner(),
-      hybrid_planner(), plugin_planner(), process_planner(),
+      hybrid_planner(), plugin_planner(), process_planner(), python_planner(),
   };
   return rows;
 }

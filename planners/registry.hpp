@@ -87,6 +87,7 @@ PlannerKind ppo_planner();
 PlannerKind hybrid_planner();
 PlannerKind plugin_planner();
 PlannerKind process_planner();
+PlannerKind python_planner();
 
 // The learned planners (dqn, ppo, hybrid) live in planners/learning/, a module that links
 // libtorch and is loaded only when one is asked for: the application installs the factory that

@@ -3,17 +3,26 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <stdlib.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 
 #include "planners/registry.hpp"
 #include "python/conversions.hpp"
 #include "python/gym_env.hpp"
 #include "tools/bench/bench_command.hpp"
+#include "tools/runs/output_folder.hpp"
 #include "tools/runs/outputs.hpp"
 #include "tools/runs/run_folder.hpp"
 #include "tools/runs/runner.hpp"
+#include "tools/stress/stress_command.hpp"
 
 namespace quadplan::python {
 namespace {
@@ -108,6 +117,59 @@ Summary run_scenario(const Scenario& scenario, int threads,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
 }
 
+using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+namespace fs = std::filesystem;
+
+// A new folder of its own under the system's temporary folder, removed with everything in it.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& prefix) {
+    std::string name = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (mkdtemp(name.data()) == nullptr) {
+      throw std::runtime_error("cannot create a folder in " +
+                               fs::temp_directory_path().string() + ": " + std::strerror(errno));
+    }
+    path_ = name;
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The factory of a Python planner object, (decide, reset, obs_type, name) as
+// quadplan/__init__.py builds it, and its class name; one thread only, since one object flies
+// every episode in turn (on threads its episodes would interleave).
+PlannerFactory python_planner_factory(const py::object& planner, int threads,
+                                      std::string& class_name) {
+  if (threads != 1) {
+    throw InputError("threads: a Python planner object runs on one thread, got " +
+                     std::to_string(threads));
+  }
+  const auto parts = planner.cast<py::tuple>();
+  const ObsType obs_type = obs_type_of(parts[2].cast<std::string>());
+  class_name = parts[3].cast<std::string>();
+  // Handles, not objects: the factory is copied and destroyed where the GIL is released; the
+  // caller's `planner` keeps them alive for the call.
+  const py::handle decide = parts[0], reset = parts[1];
+  return [decide, reset, obs_type] {
+    py::gil_scoped_acquire gil;
+    return std::make_unique<PythonPlanner>(py::reinterpret_borrow<py::object>(decide),
+                                           py::reinterpret_borrow<py::object>(reset), obs_type);
+  };
+}
+
 }  // namespace
 
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
@@ -115,27 +177,12 @@ std::string run_json(const std::string& path, const std::vector<std::string>& ov
                      bool trajectories, const py::object& planner) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
   const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
-  std::function<std::unique_ptr<Planner>()> factory;
+  PlannerFactory factory;
   std::string planner_name;
   if (planner.is_none()) {
     make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
   } else {
-    // One object flies every episode in turn: on threads its episodes would interleave.
-    if (threads != 1) {
-      throw InputError("threads: a Python planner object runs on one thread, got " +
-                       std::to_string(threads));
-    }
-    const auto parts = planner.cast<py::tuple>();
-    const ObsType obs_type = obs_type_of(parts[2].cast<std::string>());
-    planner_name = parts[3].cast<std::string>();
-    // Handles, not objects: the factory is copied and destroyed where the GIL is released;
-    // `planner` keeps them alive for the call.
-    const py::handle decide = parts[0], reset = parts[1];
-    factory = [decide, reset, obs_type] {
-      py::gil_scoped_acquire gil;
-      return std::make_unique<PythonPlanner>(py::reinterpret_borrow<py::object>(decide),
-                                             py::reinterpret_borrow<py::object>(reset), obs_type);
-    };
+    factory = python_planner_factory(planner, threads, planner_name);
   }
   nlohmann::json lines = nlohmann::json::array();
   const Summary summary = run_scenario(
@@ -155,10 +202,13 @@ std::string run_json(const std::string& path, const std::vector<std::string>& ov
 }
 
 std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
-                       std::optional<int> episodes, int threads) {
+                       std::optional<int> episodes, int threads, const py::object& planner) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
   const Scenario point = load_scenario(path, run_overrides(overrides, episodes, std::nullopt));
   check_bench_scenario(point);
+  std::string planner_name;
+  const PlannerFactory factory =
+      planner.is_none() ? PlannerFactory() : python_planner_factory(planner, threads, planner_name);
   nlohmann::json planners = nlohmann::json::array();
   for (const ConfigNode& section : point.compare) {
     Scenario scenario = point;
@@ -171,12 +221,76 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
     entry.update(summary_json(scenario, summary, threads));
     planners.push_back(std::move(entry));
   }
+  if (factory) {  // the object as one more row, on the same episodes
+    Scenario scenario = point;
+    scenario.compare.clear();
+    const Summary summary = run_scenario(scenario, threads, {}, factory);
+    nlohmann::json entry = summary_json(scenario, summary, threads);
+    entry.update({{"label", planner_name},
+                  {"kind", "python"},
+                  {"planner", "python"},
+                  {"parameters", {{"kind", "python"}, {"class", planner_name}}},
+                  {"planner_config", {{"kind", "python"}, {"class", planner_name}}}});
+    planners.push_back(std::move(entry));
+  }
   return json_text({{"scenario", point.name},
                     {"scenario_file", point.file},
                     {"seed", point.seed},
                     {"episodes", point.episodes},
                     {"threads", threads},
                     {"planners", planners}});
+}
+
+std::string stress_json(const std::string& path, const std::vector<std::string>& overrides,
+                        const std::string& method, int episodes, std::optional<std::uint64_t> seed,
+                        int threads, const std::string& failure, int keep, bool shrink,
+                        const std::vector<std::string>& params, const std::string& label,
+                        const std::optional<std::string>& out, bool force,
+                        const py::object& planner) {
+  StressArgs args;
+  args.scenario = path;
+  args.sets = overrides;
+  args.method = method;
+  args.episodes = episodes;
+  if (seed) args.seed = std::to_string(*seed);
+  args.threads = threads;
+  args.failure = failure;
+  args.keep = keep;
+  args.shrink = shrink;
+  args.params = params;
+  args.planner = label;
+  args.force = force;
+  args.quiet = true;
+  args.report = false;
+  if (episodes < 1) throw InputError("episodes: must be >= 1, got " + std::to_string(episodes));
+  if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
+  if (keep < 0) throw InputError("keep: must be >= 0, got " + std::to_string(keep));
+  if (!planner.is_none()) {
+    args.planner_factory = python_planner_factory(planner, threads, args.planner_class);
+  }
+  // Without `out`, the folder is written where it cannot meet anything of the user's, read
+  // back and removed.
+  std::optional<TemporaryFolder> scratch;
+  if (out) {
+    args.out = *out;
+  } else {
+    scratch.emplace("quadplan-stress");
+    args.out = (scratch->path() / "stress").string();
+  }
+  {
+    py::gil_scoped_release release;
+    command_stress(args);
+  }
+  const fs::path dir = normalized_output_path(args.out);
+  nlohmann::json summary = nlohmann::json::parse(read_text(dir / "summary.json"));
+  for (nlohmann::json& row : summary["failures"]) {
+    row["scenario"] = read_text(dir / row["file"].get<std::string>());
+    if (row.contains("shrunk_file")) {
+      row["shrunk_scenario"] = read_text(dir / row["shrunk_file"].get<std::string>());
+    }
+  }
+  summary["out"] = out ? nlohmann::json(dir.string()) : nlohmann::json(nullptr);
+  return json_text(summary);
 }
 
 double native_seconds(const std::string& path, const std::vector<std::string>& overrides,

@@ -18,8 +18,18 @@ namespace py = pybind11;
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
                      std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
                      bool trajectories, const py::object& planner);
+// The compare: rows, then the planner object (when not None) as one more row.
 std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
-                       std::optional<int> episodes, int threads);
+                       std::optional<int> episodes, int threads, const py::object& planner);
+// `quadplan stress` with its folder written to `out` (when given) or to a temporary folder,
+// and summary.json returned with each failure's scenario text; the planner object (when not
+// None) instead of the scenario's planner.
+std::string stress_json(const std::string& path, const std::vector<std::string>& overrides,
+                        const std::string& method, int episodes, std::optional<std::uint64_t> seed,
+                        int threads, const std::string& failure, int keep, bool shrink,
+                        const std::vector<std::string>& params, const std::string& label,
+                        const std::optional<std::string>& out, bool force,
+                        const py::object& planner);
 // The loop a Python benchmark runs over Env (num_envs 1) or VectorEnv, here all in C++ on one
 // thread: env i reset with seed + i, stepped with actions[k * num_envs + i], reset from its
 // stream when an episode ends. Wall-clock seconds taken.

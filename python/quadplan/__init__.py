@@ -534,11 +534,39 @@ def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, traj
     return summary
 
 
-def bench(scenario_path, overrides=None, episodes=None, threads=1):
+def bench(scenario_path, overrides=None, episodes=None, threads=1, planner=None,
+          obs_type="features"):
     """Runs every planner of the scenario's `compare:` list on the same episodes, as
-    `quadplan bench` does (without --sweep), and returns bench.json's fields. Writes nothing."""
+    `quadplan bench` does (without --sweep), and returns bench.json's fields. Writes nothing.
+
+    planner: an object of yours, as for run(), flown on the same episodes as one more row of
+    "planners" (label: its class, kind "python"); threads must then be 1."""
+    python_planner = None if planner is None else _python_planner(planner, obs_type)
     return json.loads(_core.bench(os.fspath(scenario_path), _override_list(overrides), episodes,
-                                  int(threads)))
+                                  int(threads), python_planner))
+
+
+def stress(scenario_path, overrides=None, method="random", episodes=1000, seed=None, threads=1,
+           failure="collision,out_of_bounds", keep=20, shrink=False, params=None, label="",
+           out=None, force=False, planner=None, obs_type="features"):
+    """Searches for the episodes where the planner fails, as `quadplan stress` does, and returns
+    summary.json's fields: the estimate of P(failure), and "failures", each with its
+    "scenario" (the failure file's YAML text, which fails again under run()) and, with shrink,
+    its "shrunk_scenario". The folder is written to `out` when given (refused if it holds
+    anything quadplan did not write, replaced only with force) and is otherwise left nowhere.
+
+    params: the method's parameters, {"key": value} or ["key=value"]; label: the compare: row
+    to test. planner: an object of yours, as for run(), tested instead of the scenario's
+    planner (threads must then be 1); the failure files name it {kind: python, class: ...} and
+    fly again with run(file, planner=obj)."""
+    python_planner = None if planner is None else _python_planner(planner, obs_type)
+    if isinstance(params, dict):
+        params = [f"{key}={value}" for key, value in params.items()]
+    text = _core.stress(os.fspath(scenario_path), _override_list(overrides), str(method),
+                        int(episodes), None if seed is None else _seed(seed), int(threads),
+                        str(failure), int(keep), bool(shrink), list(params or []), str(label),
+                        None if out is None else os.fspath(out), bool(force), python_planner)
+    return json.loads(text)
 
 
 def make(env_id, **kwargs):

@@ -93,7 +93,8 @@ TEST_P(AvoidingPlanner, AvoidsAMovingObstacleCrossingThePath) {
       "{kind: robust, budget: 2100}", "{kind: robust, budget: 2100, mode: nominal}"
 
 // Every kind of the registry with its defaults (the learned ones need the module: tested in
-// tests/planners/learning), and the tree searches' variants.
+// tests/planners/learning; python's objects fly only from Python: tests/python), and the tree
+// searches' variants.
 std::vector<std::string> every_registered_planner() {
   std::vector<std::string> sections;
   for (const PlannerKind& row : planner_registry()) {
@@ -101,7 +102,7 @@ std::vector<std::string> every_registered_planner() {
       sections.push_back("{kind: plugin, library: " QUADPLAN_PLUGIN_HOVER "}");
     } else if (row.kind == "process") {
       sections.push_back("{kind: process, command: [" QUADPLAN_PROCESS_HOVER "]}");
-    } else if (!row.needs_learning_module) {
+    } else if (!row.needs_learning_module && row.kind != "python") {
       sections.push_back("{kind: " + row.kind + "}");
     }
   }

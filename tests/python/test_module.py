@@ -2,6 +2,7 @@
 
 import json
 import os
+import tempfile
 import unittest
 
 import numpy as np
@@ -232,6 +233,57 @@ class PythonPlannerTest(unittest.TestCase):
             quadplan.run(path, episodes=2, threads=2, planner=self.Hover())
         with self.assertRaisesRegex(TypeError, "decide"):
             quadplan.run(path, episodes=1, planner=object())
+
+
+class PythonPlannerStressTest(unittest.TestCase):
+    """quadplan.stress and quadplan.bench with planner=obj: the search and the comparison of the
+    CLI, on a planner of one's own."""
+
+    def test_stress_of_a_python_hover_is_the_stress_of_hover(self):
+        path = support.scenario("moving.yaml")
+        args = dict(method="subset", episodes=150, keep=3)
+        mine = quadplan.stress(path, planner=PythonPlannerTest.Hover(), **args)
+        builtin = quadplan.stress(path, overrides={"planner": {"kind": "hover"}}, **args)
+        self.assertEqual(mine["failure_probability"], builtin["failure_probability"])
+        self.assertEqual([f["trajectory_hash"] for f in mine["failures"]],
+                         [f["trajectory_hash"] for f in builtin["failures"]])
+        self.assertGreater(len(mine["failures"]), 0)
+        self.assertEqual(mine["planner"], {"kind": "python", "class": "PythonPlannerTest.Hover"})
+        self.assertIsNone(mine["out"])
+        failure = mine["failures"][0]
+        self.assertTrue(failure["replays"])
+        self.assertIn("planner:\n  kind: python\n  class: PythonPlannerTest.Hover\n",
+                      failure["scenario"])
+
+    def test_a_failure_file_flies_again_with_the_object_and_only_with_it(self):
+        path = support.scenario("moving.yaml")
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "stress")
+            result = quadplan.stress(path, method="random", episodes=40, keep=1, out=out,
+                                     planner=PythonPlannerTest.Hover())
+            self.assertEqual(result["out"], out)
+            failure = result["failures"][0]
+            file = os.path.join(out, failure["file"])
+            again = quadplan.run(file, planner=PythonPlannerTest.Hover())
+            self.assertEqual(again["episode_results"][0]["trajectory_hash"],
+                             failure["trajectory_hash"])
+            self.assertEqual(again["episode_results"][0]["outcome"], failure["outcome"])
+            with self.assertRaisesRegex(quadplan.InputError, r"kind python: .*planner=YourPlanner"):
+                quadplan.run(file)
+            with self.assertRaisesRegex(quadplan.InputError, "not empty|exists|quadplan"):
+                quadplan.stress(path, episodes=10, out=out, planner=PythonPlannerTest.Hover())
+
+    def test_bench_adds_the_object_as_a_row(self):
+        path = support.data("tiny-bench.yaml")
+        result = quadplan.bench(path, episodes=2, planner=PythonPlannerTest.Hover())
+        rows = {p["label"]: p for p in result["planners"]}
+        self.assertEqual(rows["PythonPlannerTest.Hover"]["kind"], "python")
+        self.assertEqual(rows["PythonPlannerTest.Hover"]["success_fraction"],
+                         rows["hover"]["success_fraction"])
+        self.assertEqual(rows["PythonPlannerTest.Hover"]["mean_steps"], rows["hover"]["mean_steps"])
+        with self.assertRaisesRegex(quadplan.InputError, "runs on one thread"):
+            quadplan.stress(path, label="hover", episodes=10, threads=2,
+                            planner=PythonPlannerTest.Hover())
 
 
 if __name__ == "__main__":

@@ -251,12 +251,14 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
   return results;
 }
 
-EpisodeResult run_episode(const Scenario& scenario, int index) {
+EpisodeResult run_episode(const Scenario& scenario, int index,
+                          const std::function<std::unique_ptr<Planner>()>& planner_factory) {
   // Episodes 0..index share the layout checks that run_episodes would make.
   Scenario upto = scenario;
   upto.episodes = index + 1;
   check_layouts(upto);
-  const std::unique_ptr<Planner> planner = make_planner(upto.planner, upto);
+  const std::unique_ptr<Planner> planner =
+      planner_factory ? planner_factory() : make_planner(upto.planner, upto);
   check_resources(upto, planner->clearance_source() == ClearanceSource::kMap);
   Environment env(upto);
   env.set_clearance_source(planner->clearance_source());

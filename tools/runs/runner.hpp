@@ -113,8 +113,10 @@ std::vector<EpisodeResult> run_episodes(const Scenario& scenario, const RunOptio
 // `planner` drives: what run_episodes does for each episode once its layout is drawn.
 EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayout& layout,
                           Environment& env, Planner& planner);
-// Runs episode `index` alone, exactly as run_episodes would (same seed, same planner state).
-EpisodeResult run_episode(const Scenario& scenario, int index);
+// Runs episode `index` alone, exactly as run_episodes would (same seed, same planner state), with
+// the planner `planner_factory` makes when given (as RunOptions::planner_factory).
+EpisodeResult run_episode(const Scenario& scenario, int index,
+                          const std::function<std::unique_ptr<Planner>()>& planner_factory = {});
 // Throws std::runtime_error ("internal error: episode 3: trajectory row 12: velocity is not
 // finite") if anything the run would write is NaN or infinite. run_one calls it per episode.
 void check_finite(const EpisodeResult& episode);

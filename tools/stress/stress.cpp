@@ -335,8 +335,11 @@ class Search final : public StressSearch {
   Search(const Scenario& scenario, const StressOptions& options)
       : scenario_(scenario), options_(options) {
     threads_ = std::max(1, std::min(options.threads, options.episodes));
-    for (int t = 0; t < threads_; ++t)
-      planners_.push_back(make_planner(scenario.planner, scenario, threads_));  // trees in all
+    for (int t = 0; t < threads_; ++t) {
+      planners_.push_back(options.planner_factory
+                              ? options.planner_factory()
+                              : make_planner(scenario.planner, scenario, threads_));  // trees in all
+    }
     check_resources(scenario, planners_[0]->clearance_source() == ClearanceSource::kMap);
     for (int t = 0; t < threads_; ++t) {
       envs_.push_back(std::make_unique<Environment>(scenario));

@@ -213,6 +213,9 @@ struct StressOptions {
   FailureKinds failure;
   int keep = 20;  // the most severe distinct failures kept (with their layouts)
   std::function<void(int done, int total)> on_episode_done;  // from worker threads
+  // When set, each worker's planner comes from here instead of the scenario's section (a planner
+  // object from Python); called once per worker, on the calling thread. Not under mpirun.
+  std::function<std::unique_ptr<Planner>()> planner_factory;
 };
 
 struct ProgressRow {

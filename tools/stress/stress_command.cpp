@@ -68,9 +68,10 @@ std::string scenario_text(const Scenario& s, const std::string& header) {
 
 // Loads the file written and flies it as `quadplan run` would, so every file handed back is
 // known to fail the same way with the same trajectory.
-EpisodeResult replay(const fs::path& file) {
+EpisodeResult replay(const fs::path& file,
+                     const std::function<std::unique_ptr<Planner>()>& planner_factory) {
   const Scenario s = load_scenario(file.string());
-  return run_episode(s, 0);
+  return run_episode(s, 0, planner_factory);
 }
 
 struct SavedFailure {
@@ -173,9 +174,17 @@ int command_stress(const StressArgs& args) {
   if (!args.seed.empty()) overrides.push_back("seed=" + args.seed);
   Scenario scenario = load_scenario(args.scenario, overrides);
   choose_planner(scenario, args.planner);
-  // A bad planner section, or trees that would not fit the memory limit over the threads,
-  // before anything runs.
-  make_planner(scenario.planner, scenario, std::max(1, args.threads));
+  if (args.planner_factory) {
+    YAML::Node section(YAML::NodeType::Map);
+    section["kind"] = "python";
+    section["class"] = args.planner_class;
+    scenario.planner = ConfigNode::root(section, scenario.file);
+  } else {
+    // A bad planner section, or trees that would not fit the memory limit over the threads,
+    // before anything runs.
+    make_planner(scenario.planner, scenario, std::max(1, args.threads));
+  }
+
   const StressMethodKind& kind = stress_method(args.method);
   const ConfigNode params = method_params(args.params);
   const std::unique_ptr<StressMethod> method = kind.make(params);
@@ -185,6 +194,7 @@ int command_stress(const StressArgs& args) {
   options.threads = args.threads;
   options.failure = parse_failure_kinds(args.failure);
   options.keep = args.keep;
+  options.planner_factory = args.planner_factory;
   if (args.render > args.keep) {
     throw InputError("--render " + std::to_string(args.render) + ": only --keep " +
                      std::to_string(args.keep) + " failures are kept");
@@ -223,7 +233,8 @@ int command_stress(const StressArgs& args) {
   std::vector<std::unique_ptr<Environment>> envs;
   if (args.shrink) {
     for (int t = 0; t < threads; ++t) {
-      planners.push_back(make_planner(scenario.planner, scenario, threads));
+      planners.push_back(args.planner_factory ? args.planner_factory()
+                                              : make_planner(scenario.planner, scenario, threads));
       envs.push_back(std::make_unique<Environment>(scenario));
       envs.back()->set_clearance_source(planners.back()->clearance_source());
     }
@@ -235,7 +246,7 @@ int command_stress(const StressArgs& args) {
     try {
       for (std::size_t k = next++; k < saved.size(); k = next++) {
         SavedFailure& f = saved[k];
-        f.replayed = replay(dir / f.file);
+        f.replayed = replay(dir / f.file, args.planner_factory);
         if (args.shrink) {
           // A candidate is what its file would load as: written and read back, as replay does.
           const fs::path scratch =
@@ -288,7 +299,8 @@ int command_stress(const StressArgs& args) {
                              "# Failure " + std::to_string(k) + " of quadplan stress, shrunk (" +
                                  std::to_string(f.shrunk->obstacles) + " of " +
                                  std::to_string(f.episode->obstacles) + " spheres)\n"));
-    f.shrunk_replays = replay(dir / f.shrunk_file).trajectory_hash == f.shrunk->trajectory_hash;
+    f.shrunk_replays =
+        replay(dir / f.shrunk_file, args.planner_factory).trajectory_hash == f.shrunk->trajectory_hash;
   }
 
   write_file(dir / "progress.csv", progress_csv(result.progress));
@@ -320,6 +332,7 @@ int command_stress(const StressArgs& args) {
                           {"trajectory_hash", hash_hex(e.trajectory_hash)},
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
                                           f.replayed.outcome == e.outcome}};
+    if (f.replayed.outcome == Outcome::kPlannerError) row["planner_error"] = f.replayed.planner_error;
     if (f.shrunk) {
       row["shrunk_file"] = f.shrunk_file;
       row["shrunk_obstacles"] = f.shrunk->obstacles;
@@ -354,6 +367,7 @@ int command_stress(const StressArgs& args) {
   };
   write_file(dir / "summary.json", json_text(summary, 2) + "\n");
   out.commit();
+  if (!args.report) return 0;
   std::cout << table(kind.name, result, wall);
   if (args.shrink) {
     std::cout << "shrinking flew " << shrink_episodes << " episodes besides the budget\n";

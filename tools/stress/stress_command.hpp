@@ -4,8 +4,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "planners/planner.hpp"
 
 namespace quadplan {
 
@@ -26,6 +30,11 @@ struct StressArgs {
   std::vector<std::string> sets;
   bool force = false;
   bool quiet = false;
+  bool report = true;  // print the table and where the results are (not from Python)
+  // From Python (quadplan.stress(planner=obj)): each worker's planner instead of the scenario's,
+  // recorded as {kind: python, class: planner_class} in summary.json and the failure files.
+  std::function<std::unique_ptr<Planner>()> planner_factory;
+  std::string planner_class;
 };
 
 CLI::App* add_stress_command(CLI::App& app, StressArgs& args);
