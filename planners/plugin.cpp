@@ -87,8 +87,8 @@ PluginParams read_plugin_params(const ConfigNode& section) {
 
 class PluginPlanner final : public Planner {
  public:
-  PluginPlanner(std::shared_ptr<const PluginLibrary> library, void* planner, ConfigNode field)
-      : library_(std::move(library)), planner_(planner), field_(std::move(field)) {}
+  PluginPlanner(std::shared_ptr<const PluginLibrary> library, void* planner)
+      : library_(std::move(library)), planner_(planner) {}
   ~PluginPlanner() override { library_->api->destroy(planner_); }
   PluginPlanner(const PluginPlanner&) = delete;
   PluginPlanner& operator=(const PluginPlanner&) = delete;
@@ -119,11 +119,13 @@ class PluginPlanner final : public Planner {
     char error[512] = "";
     const std::int32_t action = library_->api->decide(planner_, &c, error, sizeof error);
     if (action < 0 || action >= kActionCount) {
+      // The planner's failure, not the input's: that episode ends with planner_error.
       error[sizeof error - 1] = '\0';
-      field_.fail(action == -1 && error[0] != '\0'
-                      ? std::string("the plugin's decide failed: ") + error
-                      : "the plugin's decide returned " + std::to_string(action) +
-                            ", not an action in [0, " + std::to_string(kActionCount) + ")");
+      throw PlannerError(action == -1 && error[0] != '\0'
+                             ? std::string("the plugin's decide failed: ") + error
+                             : "the plugin's decide returned " + std::to_string(action) +
+                                   ", not an action in [0, " + std::to_string(kActionCount) +
+                                   ")");
     }
     return action;
   }
@@ -131,7 +133,6 @@ class PluginPlanner final : public Planner {
  private:
   std::shared_ptr<const PluginLibrary> library_;
   void* planner_;
-  ConfigNode field_;
   std::vector<double> spheres_;
 };
 
@@ -147,7 +148,7 @@ std::unique_ptr<Planner> make_plugin_planner(const ConfigNode& section) {
     where.fail(std::string("the plugin refused its params: ") +
                (error[0] != '\0' ? error : "(no reason given)"));
   }
-  return std::make_unique<PluginPlanner>(library, planner, *p.field);
+  return std::make_unique<PluginPlanner>(library, planner);
 }
 
 }  // namespace

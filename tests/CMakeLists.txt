@@ -36,12 +36,16 @@ quadplan_test(planners_friction_estimator_test planners/friction_estimator_test.
 # A plugin for another ABI version, which quadplan must refuse.
 add_library(quadplan_plugin_bad_abi MODULE planners/plugin_bad_abi.c)
 target_include_directories(quadplan_plugin_bad_abi PRIVATE ${PROJECT_SOURCE_DIR}/planners/include)
+add_library(quadplan_plugin_failing MODULE planners/plugin_failing.c)
+target_include_directories(quadplan_plugin_failing PRIVATE ${PROJECT_SOURCE_DIR}/planners/include)
 quadplan_test(planners_plugin_test planners/plugin_test.cpp quadplan_planners)
 target_compile_definitions(planners_plugin_test PRIVATE
   QUADPLAN_PLUGIN_HOVER="$<TARGET_FILE:quadplan_plugin_hover>"
   QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
-  QUADPLAN_PLUGIN_BAD_ABI="$<TARGET_FILE:quadplan_plugin_bad_abi>")
-add_dependencies(planners_plugin_test quadplan_plugin_hover quadplan_plugin_greedy quadplan_plugin_bad_abi)
+  QUADPLAN_PLUGIN_BAD_ABI="$<TARGET_FILE:quadplan_plugin_bad_abi>"
+  QUADPLAN_PLUGIN_FAILING="$<TARGET_FILE:quadplan_plugin_failing>")
+add_dependencies(planners_plugin_test quadplan_plugin_hover quadplan_plugin_greedy quadplan_plugin_bad_abi
+  quadplan_plugin_failing)
 quadplan_test(planners_process_test planners/process_test.cpp quadplan_planners)
 target_compile_definitions(planners_process_test PRIVATE
   QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"

@@ -90,6 +90,24 @@ TEST(Plugin, ResolvedSectionNamesTheLibraryAbsolutely) {
   EXPECT_EQ(resolved["params"]["mode"].as<std::string>(), "fast");
 }
 
+TEST(Plugin, AFailedDecisionIsAPlannerErrorNotAnInputError) {
+  auto planner = make_planner(section(plugin(QUADPLAN_PLUGIN_FAILING)));
+  Environment env(with_spheres());
+  planner->reset(1);
+  const Observation* obs = &env.reset(1);
+  for (int step = 0; step < 3; ++step) {
+    EXPECT_EQ(planner->decide(*obs), 0);
+    env.step(0);
+    obs = &env.observation();
+  }
+  try {
+    planner->decide(*obs);
+    ADD_FAILURE() << "no PlannerError";
+  } catch (const PlannerError& e) {
+    EXPECT_STREQ(e.what(), "the plugin's decide failed: lost my map");
+  }
+}
+
 TEST(Plugin, BadLibrariesAreClearErrors) {
   EXPECT_EQ(message_of("{kind: plugin}"),
             "test.yaml:1: missing field `library` (path of the planner's shared library)");

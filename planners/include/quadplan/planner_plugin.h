@@ -46,7 +46,8 @@ typedef struct quadplan_planner_api {
   /* Called before each episode with its seed (0 to 2^64 - 1), the source of any randomness. */
   void (*reset)(void* planner, uint64_t seed);
   /* The action, 0 .. QUADPLAN_ACTION_COUNT - 1, for the next decision period; -1 with a reason
-   * in error ends the run with that message. */
+   * in error ends the episode with the outcome planner_error and that reason in its record (the
+   * run goes on: reset starts the next episode). */
   int32_t (*decide)(void* planner, const quadplan_observation* observation, char* error,
                     size_t error_size);
   void (*destroy)(void* planner);
