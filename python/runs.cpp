@@ -148,25 +148,27 @@ std::string read_text(const fs::path& file) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// The factory of a Python planner object, (decide, reset, obs_type, name) as
-// quadplan/__init__.py builds it, and its class name; one thread only, since one object flies
-// every episode in turn (on threads its episodes would interleave).
+// The factory of a Python planner, (make, obs_type, name, one_object) as quadplan/__init__.py
+// builds it (make() gives a worker's (decide, reset)), and its class name. One object flies every
+// episode in turn, so on one thread only (on threads its episodes would interleave); a class
+// makes an object per worker.
 PlannerFactory python_planner_factory(const py::object& planner, int threads,
                                       std::string& class_name) {
-  if (threads != 1) {
-    throw InputError("threads: a Python planner object runs on one thread, got " +
-                     std::to_string(threads));
-  }
   const auto parts = planner.cast<py::tuple>();
-  const ObsType obs_type = obs_type_of(parts[2].cast<std::string>());
-  class_name = parts[3].cast<std::string>();
-  // Handles, not objects: the factory is copied and destroyed where the GIL is released; the
-  // caller's `planner` keeps them alive for the call.
-  const py::handle decide = parts[0], reset = parts[1];
-  return [decide, reset, obs_type] {
+  const ObsType obs_type = obs_type_of(parts[1].cast<std::string>());
+  class_name = parts[2].cast<std::string>();
+  if (threads != 1 && parts[3].cast<bool>()) {
+    throw InputError("threads: a Python planner object runs on one thread, got " +
+                     std::to_string(threads) +
+                     " (pass its class, or a function making one, for an object per thread)");
+  }
+  // A handle, not an object: the factory is copied and destroyed where the GIL is released; the
+  // caller's `planner` keeps it alive for the call.
+  const py::handle make = parts[0];
+  return [make, obs_type] {
     py::gil_scoped_acquire gil;
-    return std::make_unique<PythonPlanner>(py::reinterpret_borrow<py::object>(decide),
-                                           py::reinterpret_borrow<py::object>(reset), obs_type);
+    const auto methods = make().cast<py::tuple>();
+    return std::make_unique<PythonPlanner>(methods[0], methods[1], obs_type);
   };
 }
 

@@ -495,8 +495,8 @@ class Planner:
         self._core.reset(_seed(seed))
 
 
-def _python_planner(planner, obs_type):
-    """(decide(obs, info), reset or None, obs_type, name) of a planner object for _core.run."""
+def _planner_methods(planner):
+    """(decide(obs, info), reset or None) of a planner object."""
     decide = getattr(planner, "decide", None)
     if not callable(decide):
         raise TypeError(f"planner: expected an object with decide(observation), got "
@@ -508,8 +508,18 @@ def _python_planner(planner, obs_type):
     reset = getattr(planner, "reset", None)
     if reset is not None and not callable(reset):
         raise TypeError("planner.reset: expected a method reset(seed)")
-    call = decide if takes_info else (lambda obs, info: decide(obs))
-    return (call, reset, obs_type, type(planner).__qualname__)
+    return (decide if takes_info else (lambda obs, info: decide(obs))), reset
+
+
+def _python_planner(planner, obs_type):
+    """(make, obs_type, name, one_object) for _core: make() gives a worker's (decide, reset).
+    An object flies every episode itself (one thread); a class, or any callable without decide,
+    makes one object per worker thread."""
+    if isinstance(planner, type) or (callable(planner) and not hasattr(planner, "decide")):
+        name = getattr(planner, "__qualname__", type(planner).__qualname__)
+        return (lambda: _planner_methods(planner()), obs_type, name, False)
+    methods = _planner_methods(planner)
+    return (lambda: methods, obs_type, type(planner).__qualname__, True)
 
 
 def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, trajectories=False,
@@ -522,7 +532,9 @@ def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, traj
     decide(observation, info) returning an action, and optionally reset(seed), called before
     each episode with its seed: the episodes, seeds and records are the runner's. observation is
     what Env gives for `obs_type`; info has step, time (s) and seed. One object flies every
-    episode in turn, so threads must be 1; summary "planner" says "python"."""
+    episode in turn, so threads must be 1; give its class (or any function making one) instead
+    and each worker thread makes its own (decide holds the GIL; the physics runs without it).
+    summary "planner" says "python"."""
     python_planner = None if planner is None else _python_planner(planner, obs_type)
     text = _core.run(os.fspath(scenario_path), _override_list(overrides), episodes,
                      None if seed is None else _seed(seed), int(threads), bool(trajectories),
@@ -540,7 +552,7 @@ def bench(scenario_path, overrides=None, episodes=None, threads=1, planner=None,
     `quadplan bench` does (without --sweep), and returns bench.json's fields. Writes nothing.
 
     planner: an object of yours, as for run(), flown on the same episodes as one more row of
-    "planners" (label: its class, kind "python"); threads must then be 1."""
+    "planners" (label: its class, kind "python"); an object on one thread, a class on any."""
     python_planner = None if planner is None else _python_planner(planner, obs_type)
     return json.loads(_core.bench(os.fspath(scenario_path), _override_list(overrides), episodes,
                                   int(threads), python_planner))
@@ -557,7 +569,7 @@ def stress(scenario_path, overrides=None, method="random", episodes=1000, seed=N
 
     params: the method's parameters, {"key": value} or ["key=value"]; label: the compare: row
     to test. planner: an object of yours, as for run(), tested instead of the scenario's
-    planner (threads must then be 1); the failure files name it {kind: python, class: ...} and
+    planner (an object on one thread, a class on any); the failure files name it {kind: python, class: ...} and
     fly again with run(file, planner=obj)."""
     python_planner = None if planner is None else _python_planner(planner, obs_type)
     if isinstance(params, dict):

@@ -285,6 +285,28 @@ class PythonPlannerStressTest(unittest.TestCase):
             quadplan.stress(path, label="hover", episodes=10, threads=2,
                             planner=PythonPlannerTest.Hover())
 
+    def test_a_class_makes_an_object_per_thread_and_flies_what_one_object_flies(self):
+        path = support.scenario("moving.yaml")
+        made = []
+
+        def make():
+            made.append(PythonPlannerTest.Hover())
+            return made[-1]
+
+        threaded = quadplan.run(path, episodes=6, threads=2, planner=make)
+        one = quadplan.run(path, episodes=6, planner=PythonPlannerTest.Hover())
+        self.assertEqual([e["trajectory_hash"] for e in threaded["episode_results"]],
+                         [e["trajectory_hash"] for e in one["episode_results"]])
+        self.assertEqual(len(made), 2)
+        self.assertEqual(sorted(s for m in made for s in m.seeds),
+                         sorted(e["seed"] for e in one["episode_results"]))
+        stressed = quadplan.stress(path, method="subset", episodes=120, keep=2, threads=2,
+                                   planner=PythonPlannerTest.Hover)
+        alone = quadplan.stress(path, method="subset", episodes=120, keep=2,
+                                planner=PythonPlannerTest.Hover())
+        self.assertEqual(stressed["failure_probability"], alone["failure_probability"])
+        self.assertEqual(stressed["planner"]["class"], "PythonPlannerTest.Hover")
+
 
 if __name__ == "__main__":
     unittest.main()
