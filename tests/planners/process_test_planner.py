@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """A process planner for the tests: hovers, and fails on purpose as its params say.
 
-params: fail (exit, kill, hang, garbage, error, long_line, stderr_flood; none by default),
+params: random (true: a random action each decision, not drawn from the seed: a planner that
+is not deterministic), fail (exit, kill, hang, garbage, error, long_line, stderr_flood; none),
 at_step (the decision it fails at, 3), every (fail only in episodes whose seed is a multiple
 of it, 1), hello (ready, refuse, garbage, silent: how it answers hello).
 """
 import json
 import os
+import random
 import signal
 import sys
 import time
@@ -59,7 +61,7 @@ def main():
                 if fail == "stderr_flood":
                     for i in range(20000):
                         print(f"noise line {i}", file=sys.stderr)
-            answer({"action": 0})
+            answer({"action": random.SystemRandom().randrange(7) if params.get("random") else 0})
 
 
 if __name__ == "__main__":

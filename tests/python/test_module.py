@@ -252,6 +252,7 @@ class PythonPlannerStressTest(unittest.TestCase):
         self.assertIsNone(mine["out"])
         failure = mine["failures"][0]
         self.assertTrue(failure["replays"])
+        self.assertIsNone(failure["diverged_at_decision"])
         self.assertIn("planner:\n  kind: python\n  class: PythonPlannerTest.Hover\n",
                       failure["scenario"])
 

@@ -323,7 +323,13 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
   e.noise_log_likelihood = env.world().noise_log_density();
   e.log_likelihood = prior_log_density(e.draws) + e.noise_log_likelihood;
   e.culprit = culprit_of(r, static_cast<int>(scenario.world.obstacles.placed.size()));
-  if (e.failed) e.layout = std::move(layout);
+  if (e.failed) {
+    e.layout = std::move(layout);
+    // What its replay is checked against (a planner that is not deterministic diverges).
+    for (const TrajectoryRow& row : r.trajectory) {
+      if (row.action >= 0) e.actions.push_back(static_cast<std::int8_t>(row.action));
+    }
+  }
   return e;
 }
 

@@ -149,6 +149,7 @@ struct StressEpisode {
   std::vector<SiteDraw> draws;
   int culprit = -1;  // the random sphere nearest the vehicle when it came closest to one; -1: none
   std::optional<EpisodeLayout> layout;  // kept for failures only
+  std::vector<std::int8_t> actions;     // the planner's, decision by decision: failures only
 };
 
 // An estimate of P(failure) under the scenario's prior.

@@ -74,6 +74,17 @@ EpisodeResult replay(const fs::path& file,
   return run_episode(s, 0, planner_factory);
 }
 
+// The first decision at which the replay's action differs from the search's, or -1: a planner
+// that is not deterministic given the episode's seed diverges on replay.
+int first_divergence(const std::vector<std::int8_t>& actions, const EpisodeResult& replayed) {
+  const std::size_t n = std::min(actions.size(), replayed.trajectory.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (replayed.trajectory[k].action != actions[k]) return static_cast<int>(k);
+  }
+  // One ended sooner: the shorter one's end is where they part.
+  return actions.size() == static_cast<std::size_t>(replayed.steps) ? -1 : static_cast<int>(n);
+}
+
 struct SavedFailure {
   const StressEpisode* episode = nullptr;
   std::string file;
@@ -333,6 +344,12 @@ int command_stress(const StressArgs& args) {
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
                                           f.replayed.outcome == e.outcome}};
     if (f.replayed.outcome == Outcome::kPlannerError) row["planner_error"] = f.replayed.planner_error;
+    const int diverged = first_divergence(e.actions, f.replayed);
+    row["diverged_at_decision"] = diverged >= 0 ? nlohmann::json(diverged) : nlohmann::json(nullptr);
+    if (diverged >= 0 && args.report) {
+      std::cerr << "quadplan stress: warning: " << f.file << " replays differently from decision "
+                << diverged << " on: the planner is not deterministic given the episode's seed\n";
+    }
     if (f.shrunk) {
       row["shrunk_file"] = f.shrunk_file;
       row["shrunk_obstacles"] = f.shrunk->obstacles;

@@ -134,5 +134,30 @@ TEST_F(StressCommandTest, RenderDrawsTheMostSevereFailuresWithTheHalo) {
   EXPECT_TRUE(written_by_quadplan(s));
 }
 
+// Each failure is replayed from its file; a planner that is not deterministic given the
+// episode's seed (random actions from the OS here) is caught there: the failure's row says the
+// decision where the replay parted from the search, and a warning names the file. A
+// deterministic one replays exactly (the folder's other tests, the MPI and Python ones).
+TEST_F(StressCommandTest, AReplayThatDivergesSaysAtWhichDecision) {
+  const std::string planner = " --set 'planner={kind: process, command: [python3, " +
+                              std::string(QUADPLAN_SOURCE_DIR) +
+                              "/tests/planners/process_test_planner.py], params: {random: true}}'";
+  const auto r = in_dir("stress " + std::string(QUADPLAN_SOURCE_DIR) +
+                        "/scenarios/moving.yaml --method random --episodes 30 --keep 3 --out s" +
+                        planner);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json summary = nlohmann::json::parse(text_of(dir_ / "s" / "summary.json"));
+  ASSERT_GT(summary["failures"].size(), 0u) << summary;
+  int diverged = 0;
+  for (const nlohmann::json& row : summary["failures"]) {
+    // A short failure may replay alike by chance (1 in 7 for one decision): then it replays.
+    diverged += row["diverged_at_decision"].is_number_integer();
+    EXPECT_EQ(row["replays"].get<bool>(), row["diverged_at_decision"].is_null()) << row;
+  }
+  EXPECT_GT(diverged, 0) << summary;
+  EXPECT_NE(r.out.find("quadplan stress: warning: failures/000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(".yaml replays differently from decision "), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace quadplan
