@@ -24,7 +24,7 @@ endif()
 
 # The pure-Python part, copied (CMake copies it again when it changes), and where this build
 # keeps the shipped scenarios and the learning module.
-foreach(file __init__.py sb3.py)
+foreach(file __init__.py runs.py sb3.py)
   configure_file(quadplan/${file} ${QUADPLAN_PYTHON_DIR}/${file} COPYONLY)
 endforeach()
 file(WRITE ${CMAKE_BINARY_DIR}/python/build_paths.tmp
