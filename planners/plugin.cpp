@@ -124,8 +124,7 @@ class PluginPlanner final : public Planner {
       throw PlannerError(action == -1 && error[0] != '\0'
                              ? std::string("the plugin's decide failed: ") + error
                              : "the plugin's decide returned " + std::to_string(action) +
-                                   ", not an action in [0, " + std::to_string(kActionCount) +
-                                   ")");
+                                   ", not an action in [0, " + std::to_string(kActionCount) + ")");
     }
     return action;
   }

@@ -8,11 +8,13 @@ namespace quadplan {
 PlannerKind python_planner() {
   PlannerKind row;
   row.kind = "python";
-  row.doc = "a planner object from Python (quadplan.run, bench, stress with planner=): flown "
-            "from Python only";
+  row.doc =
+      "a planner object from Python (quadplan.run, bench, stress with planner=): flown "
+      "from Python only";
   row.make = [](const ConfigNode& section) -> std::unique_ptr<Planner> {
-    section.fail("kind python: a planner object from Python; fly this file from Python with "
-                 "quadplan.run(FILE, planner=YourPlanner())");
+    section.fail(
+        "kind python: a planner object from Python; fly this file from Python with "
+        "quadplan.run(FILE, planner=YourPlanner())");
   };
   row.resolve = [](const ConfigNode& section) {
     YAML::Node map(YAML::NodeType::Map);

@@ -126,8 +126,8 @@ class TemporaryFolder {
   explicit TemporaryFolder(const std::string& prefix) {
     std::string name = (fs::temp_directory_path() / (prefix + "-XXXXXX")).string();
     if (mkdtemp(name.data()) == nullptr) {
-      throw std::runtime_error("cannot create a folder in " +
-                               fs::temp_directory_path().string() + ": " + std::strerror(errno));
+      throw std::runtime_error("cannot create a folder in " + fs::temp_directory_path().string() +
+                               ": " + std::strerror(errno));
     }
     path_ = name;
   }

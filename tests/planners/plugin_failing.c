@@ -11,7 +11,9 @@ static void* create(const char* params_json, char* error, size_t error_size) {
   return &planner;
 }
 
-static void reset(void* p, uint64_t seed) { (void)p, (void)seed; }
+static void reset(void* p, uint64_t seed) {
+  (void)p, (void)seed;
+}
 
 static int32_t decide(void* p, const quadplan_observation* o, char* error, size_t error_size) {
   (void)p;
@@ -20,7 +22,9 @@ static int32_t decide(void* p, const quadplan_observation* o, char* error, size_
   return -1;
 }
 
-static void destroy(void* p) { (void)p; }
+static void destroy(void* p) {
+  (void)p;
+}
 
 const quadplan_planner_api* quadplan_planner_plugin(void) {
   static const quadplan_planner_api api = {QUADPLAN_PLANNER_ABI_VERSION, create, reset, decide,

@@ -54,7 +54,7 @@ inline constexpr char kStart[] = "start";                     // [x, y, z]
 inline constexpr char kGoal[] = "goal";                       // [x, y, z]
 inline constexpr char kTrajectoryHash[] = "trajectory_hash";  // 16 hex digits
 inline constexpr char kDecisionTimes[] = "decision_times_s";  // one per step, 4 digits
-inline constexpr char kPlannerError[] = "planner_error";  // only with that outcome: why
+inline constexpr char kPlannerError[] = "planner_error";      // only with that outcome: why
 }  // namespace episode_key
 
 }  // namespace run_folder

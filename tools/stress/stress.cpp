@@ -342,9 +342,9 @@ class Search final : public StressSearch {
       : scenario_(scenario), options_(options) {
     threads_ = std::max(1, std::min(options.threads, options.episodes));
     for (int t = 0; t < threads_; ++t) {
-      planners_.push_back(options.planner_factory
-                              ? options.planner_factory()
-                              : make_planner(scenario.planner, scenario, threads_));  // trees in all
+      planners_.push_back(options.planner_factory ? options.planner_factory()
+                                                  : make_planner(scenario.planner, scenario,
+                                                                 threads_));  // trees in all
     }
     check_resources(scenario, planners_[0]->clearance_source() == ClearanceSource::kMap);
     for (int t = 0; t < threads_; ++t) {

@@ -310,8 +310,8 @@ int command_stress(const StressArgs& args) {
                              "# Failure " + std::to_string(k) + " of quadplan stress, shrunk (" +
                                  std::to_string(f.shrunk->obstacles) + " of " +
                                  std::to_string(f.episode->obstacles) + " spheres)\n"));
-    f.shrunk_replays =
-        replay(dir / f.shrunk_file, args.planner_factory).trajectory_hash == f.shrunk->trajectory_hash;
+    f.shrunk_replays = replay(dir / f.shrunk_file, args.planner_factory).trajectory_hash ==
+                       f.shrunk->trajectory_hash;
   }
 
   write_file(dir / "progress.csv", progress_csv(result.progress));
@@ -343,9 +343,11 @@ int command_stress(const StressArgs& args) {
                           {"trajectory_hash", hash_hex(e.trajectory_hash)},
                           {"replays", f.replayed.trajectory_hash == e.trajectory_hash &&
                                           f.replayed.outcome == e.outcome}};
-    if (f.replayed.outcome == Outcome::kPlannerError) row["planner_error"] = f.replayed.planner_error;
+    if (f.replayed.outcome == Outcome::kPlannerError)
+      row["planner_error"] = f.replayed.planner_error;
     const int diverged = first_divergence(e.actions, f.replayed);
-    row["diverged_at_decision"] = diverged >= 0 ? nlohmann::json(diverged) : nlohmann::json(nullptr);
+    row["diverged_at_decision"] =
+        diverged >= 0 ? nlohmann::json(diverged) : nlohmann::json(nullptr);
     if (diverged >= 0 && args.report) {
       std::cerr << "quadplan stress: warning: " << f.file << " replays differently from decision "
                 << diverged << " on: the planner is not deterministic given the episode's seed\n";

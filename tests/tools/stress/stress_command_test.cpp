@@ -142,9 +142,9 @@ TEST_F(StressCommandTest, AReplayThatDivergesSaysAtWhichDecision) {
   const std::string planner = " --set 'planner={kind: process, command: [python3, " +
                               std::string(QUADPLAN_SOURCE_DIR) +
                               "/tests/planners/process_test_planner.py], params: {random: true}}'";
-  const auto r = in_dir("stress " + std::string(QUADPLAN_SOURCE_DIR) +
-                        "/scenarios/moving.yaml --method random --episodes 30 --keep 3 --out s" +
-                        planner);
+  const auto r =
+      in_dir("stress " + std::string(QUADPLAN_SOURCE_DIR) +
+             "/scenarios/moving.yaml --method random --episodes 30 --keep 3 --out s" + planner);
   ASSERT_EQ(r.status, 0) << r.out;
   const nlohmann::json summary = nlohmann::json::parse(text_of(dir_ / "s" / "summary.json"));
   ASSERT_GT(summary["failures"].size(), 0u) << summary;
