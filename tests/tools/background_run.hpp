@@ -63,6 +63,7 @@ class BackgroundRun {
     std::filesystem::path log;  // its stdout and stderr
     bool nice = false;          // nice 19: it runs only when the test is not runnable
     std::string program = QUADPLAN_BINARY;  // what `args` are given to
+    bool own_group = false;  // a process group of its own, as a terminal's foreground job
   };
   explicit BackgroundRun(const Options& o) : log_(o.log) {
     // exec: the PID is quadplan's. No core file from SIGQUIT's default action.
@@ -79,7 +80,9 @@ class BackgroundRun {
     for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&defaults, sig);
     posix_spawnattr_setsigmask(&attr, &none);
     posix_spawnattr_setsigdefault(&attr, &defaults);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    posix_spawnattr_setpgroup(&attr, 0);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF |
+                                        (o.own_group ? POSIX_SPAWN_SETPGROUP : 0));
     const char* argv[] = {"/bin/sh", "-c", script.c_str(), nullptr};
     if (posix_spawn(&pid_, "/bin/sh", nullptr, &attr, const_cast<char**>(argv), environ) != 0) {
       pid_ = -1;
@@ -100,6 +103,8 @@ class BackgroundRun {
   bool started() const { return pid_ > 0; }
   std::string log() const { return text_of(log_); }
   void send(int sig) const { ::kill(pid_, sig); }
+  // To its whole process group (with own_group), as Ctrl-C at a terminal does.
+  void send_group(int sig) const { ::kill(-pid_, sig); }
 
   // Stops it (SIGSTOP), checks `condition` while it is stopped, and lets it go on (SIGCONT)
   // until the condition holds: then it is left stopped, true. False when it ended first (see

@@ -310,6 +310,29 @@ TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
   expect_same_run(dir_ / "whole", dir_ / "i");
 }
 
+// Ctrl-C at a terminal signals the whole foreground job: the planner processes, in groups of
+// their own, do not die of it mid-episode (which would record planner errors that the resumed
+// run keeps); quadplan lets the episodes in flight finish, stops them, and the run resumes.
+TEST_F(ScaleTest, CtrlCLeavesAProcessPlannersEpisodesWholeAndResumes) {
+  const std::string run = "run " + kDefault +
+                          " --quiet --episodes 30 --threads 2 --set 'planner={kind: process, "
+                          "command: [python3, " + std::string(QUADPLAN_SOURCE_DIR) +
+                          "/tests/planners/process_test_planner.py]}' --out ";
+  ASSERT_EQ(in_dir(run + "whole").status, 0);
+  auto stopped = std::make_unique<testing::BackgroundRun>(testing::BackgroundRun::Options{
+      .dir = dir_, .args = run + "c", .log = dir_ / "background.log", .own_group = true});
+  ASSERT_TRUE(stopped->stop_when([&] { return written("c") >= 5; })) << stopped->ending();
+  stopped->send_group(SIGINT);
+  stopped->resume();
+  const testing::Ending ending = stopped->wait();
+  EXPECT_TRUE(ending.exited_with(130)) << ending << "\n" << stopped->log();
+  const std::string partial = text_of(dir_ / "c.partial" / run_folder::kEpisodesFile);
+  EXPECT_EQ(partial.find("planner_error"), std::string::npos) << partial;
+  const auto r = in_dir(run + "c --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  expect_same_run(dir_ / "whole", dir_ / "c");
+}
+
 // The exit status of a stopped run: 128 + the signal. The signal is sent while the run is held
 // still once its temporary folder exists, so after quadplan has taken the signals over (one sent
 // before that would end it by the default action: no status at all) and before it could finish.
