@@ -362,7 +362,8 @@ PYBIND11_MODULE(_core, m) {
       "max_steps", [](const std::string& path) { return load_scenario(path, {}).task.max_steps; },
       py::arg("scenario_path"));
   m.def("run", &run_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
-        py::arg("seed"), py::arg("threads"), py::arg("trajectories"), py::arg("planner"));
+        py::arg("seed"), py::arg("threads"), py::arg("trajectories"), py::arg("planner"),
+        py::arg("out"), py::arg("force"));
   m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),
         py::arg("obs_type"), py::arg("actions"), py::arg("num_envs"), py::arg("seed"));
   m.def("bench", &bench_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),

@@ -21,6 +21,7 @@
 #include "tools/runs/output_folder.hpp"
 #include "tools/runs/outputs.hpp"
 #include "tools/runs/run_folder.hpp"
+#include "tools/runs/run_writer.hpp"
 #include "tools/runs/runner.hpp"
 #include "tools/stress/stress_command.hpp"
 
@@ -176,30 +177,48 @@ PlannerFactory python_planner_factory(const py::object& planner, int threads,
 
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
                      std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
-                     bool trajectories, const py::object& planner) {
+                     bool trajectories, const py::object& planner,
+                     const std::optional<std::string>& out, bool force) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
-  const Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
+  Scenario scenario = load_scenario(path, run_overrides(overrides, episodes, seed));
   PlannerFactory factory;
-  std::string planner_name;
   if (planner.is_none()) {
     make_planner(scenario.planner, scenario);  // a bad section fails before anything runs
   } else {
-    factory = python_planner_factory(planner, threads, planner_name);
+    std::string class_name;
+    factory = python_planner_factory(planner, threads, class_name);
+    // What the records say ran: the run folder's scenario.yaml and summary.json.
+    YAML::Node section(YAML::NodeType::Map);
+    section["kind"] = "python";
+    section["class"] = class_name;
+    scenario.planner = ConfigNode::root(section, scenario.file);
+  }
+  // With `out`, the CLI's run folder too, complete or not at all (quadplan run --out).
+  std::optional<OutputFolder> folder;
+  std::optional<RunWriter> writer;
+  if (out) {
+    folder.emplace(*out, force);
+    RunWriterOptions writing;
+    writing.threads = threads;
+    writer.emplace(folder->staging(), scenario, writing, false);
   }
   nlohmann::json lines = nlohmann::json::array();
   const Summary summary = run_scenario(
       scenario, threads,
       [&](const EpisodeResult& e) {
+        if (writer) writer->write(e);
         lines.push_back(episode_json(e));
         if (trajectories) lines.back()["trajectory"] = trajectory_json(e);
       },
       factory);
-  nlohmann::json json = summary_json(scenario, summary, threads);
-  if (!planner.is_none()) {
-    json["planner"] = "python";
-    json["planner_config"] = {{"kind", "python"}, {"class", planner_name}};
+  if (writer) {
+    writer->finish(summary.wall_time_s);
+    writer.reset();
+    folder->commit();
   }
+  nlohmann::json json = summary_json(scenario, summary, threads);
   json["episode_results"] = std::move(lines);
+  json["out"] = folder ? nlohmann::json(folder->path().string()) : nlohmann::json(nullptr);
   return json_text(json);
 }
 

@@ -13,11 +13,12 @@ namespace quadplan::python {
 
 namespace py = pybind11;
 
-// `planner`: None (the scenario's section) or (decide, reset, obs_type, name) of a Python planner
-// object (quadplan/__init__.py builds it), which then flies the episodes on one thread.
+// `planner`: None (the scenario's section) or a Python planner (quadplan/runs.py builds the
+// tuple), which then flies the episodes. With `out`, the run folder `quadplan run --out` writes.
 std::string run_json(const std::string& path, const std::vector<std::string>& overrides,
                      std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
-                     bool trajectories, const py::object& planner);
+                     bool trajectories, const py::object& planner,
+                     const std::optional<std::string>& out, bool force);
 // The compare: rows, then the planner object (when not None) as one more row.
 std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
                        std::optional<int> episodes, int threads, const py::object& planner);

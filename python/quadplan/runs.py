@@ -39,10 +39,12 @@ def _python_planner(planner, obs_type):
 
 
 def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, trajectories=False,
-        planner=None, obs_type="features"):
+        planner=None, obs_type="features", out=None, force=False):
     """Runs the scenario's episodes with its planner, as `quadplan run` does, and returns
     summary.json's fields as a dict, with "episode_results": episodes.jsonl's lines (each with its
-    "trajectory", an array of TRAJECTORY_COLUMNS, when `trajectories`). Writes nothing.
+    "trajectory", an array of TRAJECTORY_COLUMNS, when `trajectories`), and "out". With `out`,
+    also the run folder `quadplan run --out` writes (complete or not at all; refused if it holds
+    anything quadplan did not write, replaced only with force); else nothing is written.
 
     planner: instead of the scenario's, an object of yours with decide(observation) or
     decide(observation, info) returning an action, and optionally reset(seed), called before
@@ -54,7 +56,7 @@ def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, traj
     python_planner = None if planner is None else _python_planner(planner, obs_type)
     text = _core.run(os.fspath(scenario_path), _override_list(overrides), episodes,
                      None if seed is None else _seed(seed), int(threads), bool(trajectories),
-                     python_planner)
+                     python_planner, None if out is None else os.fspath(out), bool(force))
     summary = json.loads(text)
     if trajectories:
         for episode in summary["episode_results"]:

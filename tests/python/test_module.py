@@ -274,6 +274,29 @@ class PythonPlannerStressTest(unittest.TestCase):
             with self.assertRaisesRegex(quadplan.InputError, "not empty|exists|quadplan"):
                 quadplan.stress(path, episodes=10, out=out, planner=PythonPlannerTest.Hover())
 
+    def test_run_writes_the_clis_run_folder_when_asked(self):
+        path = support.scenario("moving.yaml")
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "run")
+            mine = quadplan.run(path, episodes=3, planner=PythonPlannerTest.Hover(), out=out)
+            self.assertEqual(mine["out"], out)
+            with open(os.path.join(out, "summary.json")) as f:
+                summary = json.load(f)
+            self.assertEqual(summary["planner_config"],
+                             {"kind": "python", "class": "PythonPlannerTest.Hover"})
+            with open(os.path.join(out, "episodes.jsonl")) as f:
+                lines = [json.loads(line) for line in f]
+            self.assertEqual([e["trajectory_hash"] for e in lines],
+                             [e["trajectory_hash"] for e in mine["episode_results"]])
+            with open(os.path.join(out, "scenario.yaml")) as f:
+                self.assertIn("kind: python", f.read())
+            with self.assertRaisesRegex(quadplan.InputError, "quadplan"):
+                quadplan.run(path, episodes=3, planner=PythonPlannerTest.Hover(), out=out)
+            again = quadplan.run(path, episodes=3, planner=PythonPlannerTest.Hover(), out=out,
+                                 force=True)
+            self.assertEqual(again["success_fraction"], mine["success_fraction"])
+        self.assertIsNone(quadplan.run(path, episodes=1)["out"])
+
     def test_bench_adds_the_object_as_a_row(self):
         path = support.data("tiny-bench.yaml")
         result = quadplan.bench(path, episodes=2, planner=PythonPlannerTest.Hover())
