@@ -64,6 +64,9 @@ quadplan_test(tools_read_back_test tools/runs/read_back_test.cpp quadplan_tools_
 # mpirun's ranks (under the sanitizers without the leak check: see the test).
 if(QUADPLAN_HAVE_MPI)
   quadplan_test(tools_mpi_test tools/mpi/mpi_test.cpp quadplan_tools_mpi)
+  target_compile_definitions(tools_mpi_test PRIVATE
+    QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>")
+  add_dependencies(tools_mpi_test quadplan_plugin_greedy)
 endif()
 quadplan_test(tools_plot_command_test tools/bench/plot_command_test.cpp quadplan_tools_bench PNG::PNG)
 quadplan_test(tools_results_db_test tools/bench/results_db_test.cpp quadplan_tools_bench)

@@ -127,6 +127,18 @@ TEST_F(MpiTest, ThreeRanksWriteWhatOneProcessWrites) {
   EXPECT_EQ(success("one"), success("three"));
 }
 
+// A plugin loaded on every rank (the resolved section names its library absolutely).
+TEST_F(MpiTest, APluginPlannerOverThreeRanksWritesWhatOneProcessWrites) {
+  const std::string run = " run " + kDefault +
+                          " --quiet --episodes 12 --set 'planner={kind: plugin, library: " +
+                          QUADPLAN_PLUGIN_GREEDY + "}' --out ";
+  ASSERT_EQ(in_dir(quadplan_ + run + "one").status, 0);
+  const auto r = in_dir(kMpirun + quadplan_ + run + "three --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(episodes_of(dir_ / "one"), episodes_of(dir_ / "three"));
+  EXPECT_TRUE(trajectories_of(dir_ / "one") == trajectories_of(dir_ / "three"));
+}
+
 TEST_F(MpiTest, ABenchOverThreeRanksEqualsOneProcess) {
   const std::string bench = " bench " + kBench + " --quiet --episodes 6 --out ";
   ASSERT_EQ(in_dir(quadplan_ + bench + "one").status, 0);
