@@ -4,24 +4,19 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <chrono>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "agents/quadrotor.hpp"
+#include "agents/scenario.hpp"
 #include "planners/registry.hpp"
 #include "python/conversions.hpp"
 #include "python/gym_env.hpp"
 #include "python/runs.hpp"
 #include "python/vector_env.hpp"
-#include "tools/bench/bench_command.hpp"
 #include "tools/runs/learning_loader.hpp"
-#include "tools/runs/outputs.hpp"
-#include "tools/runs/run_folder.hpp"
-#include "tools/runs/runner.hpp"
 
 namespace py = pybind11;
 
