@@ -1,5 +1,6 @@
 add_library(quadplan_tools_stress
   stress.cpp
+  failure_kinds.cpp
   stress_methods.cpp
   subset.cpp
   ast.cpp
