@@ -1,7 +1,9 @@
 """quadplan.Planner, run, bench and errors (python/module.cpp)."""
 
+import importlib.util
 import json
 import os
+import sys
 import tempfile
 import unittest
 
@@ -296,6 +298,20 @@ class PythonPlannerStressTest(unittest.TestCase):
                                  force=True)
             self.assertEqual(again["success_fraction"], mine["success_fraction"])
         self.assertIsNone(quadplan.run(path, episodes=1)["out"])
+
+    def test_the_python_greedy_example_flies_what_the_process_greedy_flies(self):
+        spec = importlib.util.spec_from_file_location(
+            "python_greedy", os.path.join(support.SOURCE, "examples", "python_greedy.py"))
+        example = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(example)
+        path = support.scenario("moving.yaml")
+        mine = quadplan.run(path, episodes=4, planner=example.Greedy(brake=1.2), obs_type="state")
+        process = json.dumps({"kind": "process", "params": {"brake": 1.2}, "command": [
+            sys.executable, os.path.join(support.SOURCE, "examples", "process_greedy.py")]})
+        theirs = quadplan.run(path, episodes=4, overrides={"planner": process})
+        self.assertEqual([e["trajectory_hash"] for e in mine["episode_results"]],
+                         [e["trajectory_hash"] for e in theirs["episode_results"]])
+        self.assertGreater(mine["mean_path_length_m"], 1.0)
 
     def test_bench_adds_the_object_as_a_row(self):
         path = support.data("tiny-bench.yaml")
