@@ -77,11 +77,7 @@ PluginParams read_plugin_params(const ConfigNode& section) {
     path = std::filesystem::path(section.file()).parent_path() / path;
   }
   p.library = path.lexically_normal().string();
-  p.params = YAML::Node(YAML::NodeType::Map);
-  if (const auto given = section.optional_child("params")) {
-    if (!given->is_map()) given->fail("expected a map (handed to the plugin as JSON)");
-    p.params = YAML::Clone(given->yaml());
-  }
+  p.params = foreign_params(section, "handed to the plugin as JSON");
   return p;
 }
 

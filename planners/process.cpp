@@ -67,11 +67,7 @@ ProcessParams read_process_params(const ConfigNode& section) {
   }
   p.cwd = fs::absolute(base.empty() ? fs::current_path() : base).lexically_normal().string();
   if (p.cwd.size() > 1 && p.cwd.back() == '/') p.cwd.pop_back();
-  p.params = YAML::Node(YAML::NodeType::Map);
-  if (const auto given = section.optional_child("params")) {
-    if (!given->is_map()) given->fail("expected a map (handed to the process in hello)");
-    p.params = YAML::Clone(given->yaml());
-  }
+  p.params = foreign_params(section, "handed to the process in hello");
   p.limits = read_params<ProcessLimits>(section);
   return p;
 }

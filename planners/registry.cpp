@@ -111,6 +111,13 @@ PlannerCost planner_cost(const std::optional<ConfigNode>& given) {
   return row_of(section).cost(section);
 }
 
+YAML::Node foreign_params(const ConfigNode& section, const std::string& handed_to) {
+  const auto given = section.optional_child("params");
+  if (!given) return YAML::Node(YAML::NodeType::Map);
+  if (!given->is_map()) given->fail("expected a map (" + handed_to + ")");
+  return YAML::Clone(given->yaml());
+}
+
 double look_ahead_steps(int depth) {
   double steps = 0.0, level = 1.0;
   for (int d = 0; d < depth; ++d) steps += level *= kActionCount;

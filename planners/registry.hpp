@@ -63,6 +63,10 @@ void check_planner_cost(const std::optional<ConfigNode>& section, const Scenario
 YAML::Node resolved_planner_section(const std::optional<ConfigNode>& section);
 // Model steps of a full look-ahead to `depth` decisions (uniform, hybrid): 7 + 49 + ... + 7^depth.
 double look_ahead_steps(int depth);
+// The section's `params` for a planner outside quadplan (plugin, process), unchecked inside: an
+// empty map when absent; anything but a map fails, saying where it goes ("handed to the plugin
+// as JSON").
+YAML::Node foreign_params(const ConfigNode& section, const std::string& handed_to);
 // The name a planner goes by in tables: its section's `label`, else its kind.
 std::string planner_label(const std::optional<ConfigNode>& section);
 

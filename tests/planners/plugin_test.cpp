@@ -5,27 +5,19 @@
 #include <filesystem>
 
 #include "planners/registry.hpp"
+#include "tests/planners/moving_spheres.hpp"
 
 namespace quadplan {
 namespace {
 
-ConfigNode section(const std::string& yaml) {
-  return ConfigNode::root(YAML::Load(yaml), "test.yaml");
-}
+using testing::section;
 
 std::string plugin(const std::string& library, const std::string& params = "") {
   return "{kind: plugin, library: " + library + (params.empty() ? "" : ", params: " + params) + "}";
 }
 
 Scenario with_spheres() {
-  Scenario s;
-  s.vehicle.start = {-6, 0, 5};
-  s.vehicle.goal = Eigen::Vector3d(6, 0, 5);
-  s.task.max_steps = 80;
-  s.world.obstacles.count = 8;
-  s.world.obstacles.motion = MotionKind::kRandomWalk;
-  s.world.obstacles.speed = {0.2, 0.8};
-  return s;
+  return testing::moving_spheres(80);
 }
 
 // One episode: every position and the outcome.

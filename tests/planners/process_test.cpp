@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "planners/registry.hpp"
+#include "tests/planners/moving_spheres.hpp"
 
 namespace quadplan {
 namespace {
@@ -15,9 +16,7 @@ namespace {
 const std::string kTestPlanner = QUADPLAN_SOURCE_DIR "/tests/planners/process_test_planner.py";
 const std::string kGreedy = QUADPLAN_SOURCE_DIR "/examples/process_greedy.py";
 
-ConfigNode section(const std::string& yaml) {
-  return ConfigNode::root(YAML::Load(yaml), "test.yaml");
-}
+using testing::section;
 
 std::string process(const std::string& script, const std::string& params = "{}",
                     const std::string& extra = "") {
@@ -25,14 +24,7 @@ std::string process(const std::string& script, const std::string& params = "{}",
 }
 
 Scenario with_spheres() {
-  Scenario s;
-  s.vehicle.start = {-6, 0, 5};
-  s.vehicle.goal = Eigen::Vector3d(6, 0, 5);
-  s.task.max_steps = 60;
-  s.world.obstacles.count = 8;
-  s.world.obstacles.motion = MotionKind::kRandomWalk;
-  s.world.obstacles.speed = {0.2, 0.8};
-  return s;
+  return testing::moving_spheres(60);
 }
 
 struct Flight {
