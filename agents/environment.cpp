@@ -1,11 +1,9 @@
 #include "agents/environment.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "agents/scenario_limits.hpp"
-
-#include <algorithm>
-#include <cmath>
 
 #include "world/random.hpp"
 
@@ -83,9 +81,9 @@ const Observation& Environment::reset(const EpisodeLayout& layout) {
   return observation_;
 }
 
-StepResult Environment::step(int action) {
+StepResult Environment::step(const Eigen::Vector3d& direction) {
   StepResult result;
-  const Eigen::Vector3d accel = world_->vehicle_config().beta * action_direction(action);
+  const Eigen::Vector3d accel = world_->vehicle_config().beta * commanded_direction(direction);
   const Eigen::Vector3d& goal = world_->goal();
   result.min_clearance = world_->clearance();
   world_->begin_decision(static_cast<std::size_t>(observation_.step));

@@ -78,7 +78,11 @@ class Environment {
   // Starts episode with seed `episode_seed` (see world/random.hpp). Throws LayoutError.
   const Observation& reset(std::uint64_t episode_seed);
   const Observation& reset(const EpisodeLayout& layout);
-  StepResult step(int action);
+  // Holds one of the discrete actions for a decision period.
+  StepResult step(int action) { return step(action_direction(action)); }
+  // Holds the acceleration beta * commanded_direction(direction) (finite) for a decision period:
+  // step(k) is step(action_direction(k)) exactly.
+  StepResult step(const Eigen::Vector3d& direction);
 
   const Observation& observation() const { return observation_; }
   // Planners that plan on the distance map need it refreshed every decision.

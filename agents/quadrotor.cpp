@@ -17,6 +17,12 @@ const char* action_name(int action) {
   return names[action];
 }
 
+Eigen::Vector3d commanded_direction(const Eigen::Vector3d& a) {
+  // The tolerance keeps a/|a| (whose norm may round to just above 1) as it is when given again.
+  const double norm = a.norm();
+  return norm <= 1 + 1e-9 ? a : Eigen::Vector3d(a / norm);
+}
+
 DiscreteModel DiscreteModel::exact(const Eigen::Vector3d& theta, double beta, double T) {
   DiscreteModel m;
   for (int a = 0; a < 3; ++a) {

@@ -14,6 +14,9 @@ enum Action : int { kHover = 0, kPlusX, kMinusX, kPlusY, kMinusY, kPlusZ, kMinus
 // Unit command direction of an action (zero for hover).
 const Eigen::Vector3d& action_direction(int action);
 const char* action_name(int action);
+// The direction a continuous command flies: `a` itself when |a| <= 1 (within rounding), else a
+// scaled to |a| = 1. Idempotent, so a recorded direction replays exactly. `a` must be finite.
+Eigen::Vector3d commanded_direction(const Eigen::Vector3d& a);
 
 // Exact zero-order-hold discretisation of p' = v, v' = -theta v + beta u, per axis:
 //   p+ = p + pv v + bp u,   v+ = vv v + bv u   (u the unit command direction).

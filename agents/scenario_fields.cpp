@@ -210,6 +210,11 @@ void visit_fields(FieldVisitor& v, TaskConfig& t) {
            "reached within this distance of the goal");
   v.number("safety_distance", t.safety_distance, limits::kSafetyDistance,
            "clearance below which the reward is 0");
+  static const std::vector<std::pair<std::string, ActionSpace>> spaces = {
+      {"discrete", ActionSpace::kDiscrete}, {"continuous", ActionSpace::kContinuous}};
+  v.choice("actions", t.actions, spaces,
+           "what the planner commands: discrete (the seed's 7 actions) or continuous (an "
+           "acceleration direction a with |a| <= 1; plugin, process and Python planners only)");
 }
 
 void visit_fields(FieldVisitor& v, SensorConfig& s) {

@@ -2,7 +2,8 @@
  * direction best matches (goal - position) - brake * velocity. One parameter, `brake` (s,
  * default 1.5), from the section's `params`:
  *   planner: {kind: plugin, library: .../libquadplan_plugin_greedy.so, params: {brake: 1.5}}
- * It ignores the spheres: a planner for stress tests to break. */
+ * It ignores the spheres: a planner for stress tests to break. With task.actions: continuous
+ * (decide_direction) it flies that braked offset itself, shortened to length 1. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,7 +42,9 @@ static void* create(const char* params_json, char* error, size_t error_size) {
   return planner;
 }
 
-static void reset(void* planner, uint64_t seed) { (void)planner, (void)seed; }
+static void reset(void* planner, uint64_t seed) {
+  (void)planner, (void)seed;
+}
 
 static int32_t decide(void* planner, const quadplan_observation* o, char* error,
                       size_t error_size) {
@@ -61,10 +64,24 @@ static int32_t decide(void* planner, const quadplan_observation* o, char* error,
   return best;
 }
 
-static void destroy(void* planner) { free(planner); }
+static int32_t decide_direction(void* planner, const quadplan_observation* o, double direction[3],
+                                char* error, size_t error_size) {
+  (void)error, (void)error_size;
+  const double brake = ((const greedy*)planner)->brake;
+  double want[3];
+  for (int a = 0; a < 3; ++a) want[a] = o->goal[a] - o->position[a] - brake * o->velocity[a];
+  const double norm = sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]);
+  const double scale = norm > 1.0 ? norm : 1.0;
+  for (int a = 0; a < 3; ++a) direction[a] = want[a] / scale;
+  return 0;
+}
+
+static void destroy(void* planner) {
+  free(planner);
+}
 
 const quadplan_planner_api* quadplan_planner_plugin(void) {
-  static const quadplan_planner_api api = {QUADPLAN_PLANNER_ABI_VERSION, create, reset, decide,
-                                           destroy};
+  static const quadplan_planner_api api = {
+      QUADPLAN_PLANNER_ABI_VERSION, create, reset, decide, destroy, decide_direction};
   return &api;
 }

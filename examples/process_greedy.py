@@ -5,16 +5,22 @@ quadplan runs it as `planner: {kind: process, command: [python3, process_greedy.
 process per worker, and speaks protocol 1 with it in JSON lines (docs/your-planner.md):
 
   quadplan -> planner                                   planner -> quadplan
-  {"hello": {"protocol": 1, "params": {...}, ...}}      {"ready": true}  or  {"error": "why"}
+  {"hello": {"protocol": 1, "params": {...},            {"ready": true}  or  {"error": "why"}
+             "actions": "discrete", ...}}
   {"reset": {"seed": 42}}                               (nothing)
   {"observation": {"step": 0, "position": [x, y, z],    {"action": 3}    (0 .. 6)
                    "velocity": [...], "goal": [...], ...}}
+
+With the scenario's `task.actions: continuous`, hello says "actions": "continuous" and each
+answer is an acceleration direction, {"action": [ax, ay, az]} with length <= 1: this planner
+then flies the braked offset to the goal itself, shortened to length 1.
 
 Anything it prints on stdout must be an answer; write logs to stderr (quadplan keeps the last
 lines for the episode's record if the planner fails). The arithmetic is examples/plugin_greedy.c's,
 so the two fly the same trajectories bit for bit.
 """
 import json
+import math
 import sys
 
 
@@ -30,6 +36,14 @@ def decide(observation, brake):
     return best
 
 
+def decide_direction(observation, brake):
+    """The braked offset to the goal, shortened to length 1 (plugin_greedy.c's arithmetic)."""
+    goal, position, velocity = observation["goal"], observation["position"], observation["velocity"]
+    want = [goal[a] - position[a] - brake * velocity[a] for a in range(3)]
+    scale = max(1.0, math.sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]))
+    return [w / scale for w in want]
+
+
 def answer(message):
     sys.stdout.write(json.dumps(message) + "\n")
     sys.stdout.flush()  # a pipe is block-buffered: without this quadplan waits forever
@@ -37,14 +51,17 @@ def answer(message):
 
 def main():
     brake = 1.5  # s: how far ahead the velocity is taken into account
+    choose = decide
     for line in sys.stdin:
         message = json.loads(line)
         if "observation" in message:
-            answer({"action": decide(message["observation"], brake)})
+            answer({"action": choose(message["observation"], brake)})
         elif "reset" in message:
             pass  # a deterministic planner has nothing to reseed
         elif "hello" in message:
             brake = message["hello"]["params"].get("brake", brake)
+            if message["hello"].get("actions") == "continuous":
+                choose = decide_direction
             if isinstance(brake, bool) or not isinstance(brake, (int, float)) or not brake >= 0:
                 answer({"error": "brake: must be a number >= 0 (s)"})
                 return

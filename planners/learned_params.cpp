@@ -66,7 +66,7 @@ PlannerKind learned_row(const char* kind, const char* doc, const char* model_doc
   PlannerKind row;
   row.kind = kind;
   row.doc = doc;
-  row.make = [](const ConfigNode& section) {
+  row.make = [](const ConfigNode& section, ActionSpace) {
     read_learned<Params>(section);  // checked before the module (and libtorch) loads
     if (learned_factory() == nullptr) {
       section.fail("learned planners need the learning module (quadplan built with libtorch)");

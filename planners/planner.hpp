@@ -1,5 +1,6 @@
-// A planner picks one of the quadrotor's discrete actions from an observation. To add one:
-// derive from Planner, implement decide(), add one line to planners/registry.cpp.
+// A planner picks one of the quadrotor's discrete actions from an observation (or, in a scenario
+// with task.actions: continuous, an acceleration direction). To add one: derive from Planner,
+// implement decide(), add one line to planners/registry.cpp.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +26,12 @@ class Planner {
   virtual void reset(std::uint64_t seed) { (void)seed; }
   // The action to hold for the next decision period.
   virtual int decide(const Observation& observation) = 0;
+  // With task.actions: continuous, the acceleration direction a (|a| <= 1; longer ones are
+  // scaled to 1) to hold instead; called in place of decide(). Only kinds whose registry row
+  // says continuous_actions are asked.
+  virtual Eigen::Vector3d decide_direction(const Observation& observation) {
+    return action_direction(decide(observation));
+  }
   // Where the planning model takes clearance from; the environment refreshes the map for kMap.
   virtual ClearanceSource clearance_source() const { return ClearanceSource::kSpheres; }
   // Throws InputError when the planner cannot drive this scenario (a learned model trained for

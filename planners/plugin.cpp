@@ -20,6 +20,8 @@ constexpr const char* kEntry = "quadplan_planner_plugin";
 struct PluginLibrary {
   void* handle = nullptr;
   const quadplan_planner_api* api = nullptr;
+  // The table's decide_direction; NULL for a version-1 table, which ends before it.
+  decltype(quadplan_planner_api::decide_direction) decide_direction = nullptr;
   ~PluginLibrary() {
     if (handle != nullptr) dlclose(handle);
   }
@@ -45,16 +47,17 @@ std::shared_ptr<const PluginLibrary> load_library(const std::string& path,
   }
   library->api = entry();
   if (library->api == nullptr) field.fail(std::string(kEntry) + "() returned NULL");
-  if (library->api->abi_version != QUADPLAN_PLANNER_ABI_VERSION) {
-    field.fail("the plugin speaks planner ABI version " +
-               std::to_string(library->api->abi_version) + ", this quadplan version " +
-               std::to_string(QUADPLAN_PLANNER_ABI_VERSION) +
+  const std::uint32_t version = library->api->abi_version;
+  if (version != 1 && version != QUADPLAN_PLANNER_ABI_VERSION) {
+    field.fail("the plugin speaks planner ABI version " + std::to_string(version) +
+               ", this quadplan versions 1 and " + std::to_string(QUADPLAN_PLANNER_ABI_VERSION) +
                ": rebuild it against this quadplan's quadplan/planner_plugin.h");
   }
   const quadplan_planner_api& api = *library->api;
-  if (!api.create || !api.reset || !api.decide || !api.destroy) {
-    field.fail("the plugin's function table has a NULL entry (create, reset, decide, destroy)");
+  if (!api.create || !api.reset || !api.destroy) {
+    field.fail("the plugin's function table has a NULL entry (create, reset, destroy)");
   }
+  if (version >= 2) library->decide_direction = api.decide_direction;
   loaded[path] = library;
   return library;
 }
@@ -92,7 +95,39 @@ class PluginPlanner final : public Planner {
   void reset(std::uint64_t seed) override { library_->api->reset(planner_, seed); }
 
   int decide(const Observation& o) override {
-    quadplan_observation c{};
+    char error[512] = "";
+    const std::int32_t action =
+        library_->api->decide(planner_, &observation(o), error, sizeof error);
+    if (action < 0 || action >= kActionCount) {
+      // The planner's failure, not the input's: that episode ends with planner_error.
+      error[sizeof error - 1] = '\0';
+      throw PlannerError(action == -1 && error[0] != '\0'
+                             ? std::string("the plugin's decide failed: ") + error
+                             : "the plugin's decide returned " + std::to_string(action) +
+                                   ", not an action in [0, " + std::to_string(kActionCount) + ")");
+    }
+    return action;
+  }
+
+  Eigen::Vector3d decide_direction(const Observation& o) override {
+    char error[512] = "";
+    double direction[3] = {0, 0, 0};
+    const std::int32_t status =
+        library_->decide_direction(planner_, &observation(o), direction, error, sizeof error);
+    if (status != 0) {
+      error[sizeof error - 1] = '\0';
+      throw PlannerError(status == -1 && error[0] != '\0'
+                             ? std::string("the plugin's decide_direction failed: ") + error
+                             : "the plugin's decide_direction returned " + std::to_string(status) +
+                                   ", not 0");
+    }
+    return {direction[0], direction[1], direction[2]};
+  }
+
+ private:
+  // The C view of an observation, in storage kept from one call to the next.
+  const quadplan_observation& observation(const Observation& o) {
+    quadplan_observation& c = c_;
     c.step = o.step;
     c.time = o.time;
     for (int a = 0; a < 3; ++a) {
@@ -112,28 +147,31 @@ class PluginPlanner final : public Planner {
     c.spheres = spheres_.data();
     c.feature_count = static_cast<std::int32_t>(o.features.size());
     c.features = o.features.data();
-    char error[512] = "";
-    const std::int32_t action = library_->api->decide(planner_, &c, error, sizeof error);
-    if (action < 0 || action >= kActionCount) {
-      // The planner's failure, not the input's: that episode ends with planner_error.
-      error[sizeof error - 1] = '\0';
-      throw PlannerError(action == -1 && error[0] != '\0'
-                             ? std::string("the plugin's decide failed: ") + error
-                             : "the plugin's decide returned " + std::to_string(action) +
-                                   ", not an action in [0, " + std::to_string(kActionCount) + ")");
-    }
-    return action;
+    return c;
   }
 
- private:
   std::shared_ptr<const PluginLibrary> library_;
   void* planner_;
   std::vector<double> spheres_;
+  quadplan_observation c_{};
 };
 
-std::unique_ptr<Planner> make_plugin_planner(const ConfigNode& section) {
+std::unique_ptr<Planner> make_plugin_planner(const ConfigNode& section, ActionSpace actions) {
   const PluginParams p = read_plugin_params(section);
   const auto library = load_library(p.library, *p.field);
+  if (actions == ActionSpace::kContinuous && library->decide_direction == nullptr) {
+    p.field->fail(library->api->abi_version == 1
+                      ? "task.actions is continuous, but the plugin speaks ABI version 1, which "
+                        "has no decide_direction: rebuild it against this quadplan's "
+                        "quadplan/planner_plugin.h and give decide_direction"
+                      : "task.actions is continuous, but the plugin's decide_direction is NULL "
+                        "(it commands discrete actions only)");
+  }
+  if (actions == ActionSpace::kDiscrete && library->api->decide == nullptr) {
+    p.field->fail(
+        "the plugin's decide is NULL (it commands directions only): set task.actions: "
+        "continuous");
+  }
   const std::string json = to_json(p.params).dump();
   char error[512] = "";
   void* planner = library->api->create(json.c_str(), error, sizeof error);
@@ -153,6 +191,7 @@ PlannerKind plugin_planner() {
   row.kind = "plugin";
   row.doc = "a planner of your own in a shared library (C ABI: quadplan/planner_plugin.h)";
   row.make = make_plugin_planner;
+  row.continuous_actions = true;
   row.resolve = [](const ConfigNode& section) {
     const PluginParams p = read_plugin_params(section);
     YAML::Node map(YAML::NodeType::Map);

@@ -37,7 +37,8 @@ struct ProcessParams {
   std::string cwd;                   // absolute: the folder the process runs in
   YAML::Node params;                 // handed over in hello
   ProcessLimits limits;
-  std::optional<ConfigNode> field;  // `command`, for messages
+  std::optional<ConfigNode> field;               // `command`, for messages
+  ActionSpace actions = ActionSpace::kDiscrete;  // the scenario's, said in hello
 };
 
 ProcessParams read_process_params(const ConfigNode& section) {
@@ -100,7 +101,8 @@ void append_vector(std::string& line, const char* key, const Eigen::Vector3d& v)
 
 class ProcessPlanner final : public Planner {
  public:
-  explicit ProcessPlanner(ProcessParams p) : p_(std::move(p)) {
+  explicit ProcessPlanner(ProcessParams p)
+      : p_(std::move(p)), continuous_(p_.actions == ActionSpace::kContinuous) {
     std::string why;
     if (!start(why)) p_.field->fail(why);
   }
@@ -115,28 +117,28 @@ class ProcessPlanner final : public Planner {
   }
 
   int decide(const Observation& o) override {
-    if (!process_.running()) throw PlannerError(prefix() + "is not running");
-    write_observation(o);
-    std::string why;
-    const auto until = deadline(p_.limits.timeout_ms);
-    if (!process_.write(line_, until, why) || !process_.read_line(answer_, until, why)) {
-      fail(why == "did not answer in time" ? timeout_text() : why, o.step);
-    }
-    const nlohmann::json reply = nlohmann::json::parse(answer_, nullptr, false);
-    if (reply.is_object()) {
-      const auto action = reply.find("action");
-      if (action != reply.end() && action->is_number_integer() && action->get<long long>() >= 0 &&
-          action->get<long long>() < kActionCount) {
-        return action->get<int>();
-      }
-      const auto error = reply.find("error");
-      if (error != reply.end() && error->is_string()) {
-        fail("reported an error: " + error->get<std::string>(), o.step);
-      }
+    const nlohmann::json action = ask(o);
+    if (action.is_number_integer() && action.get<long long>() >= 0 &&
+        action.get<long long>() < kActionCount) {
+      return action.get<int>();
     }
     fail("answered " + quoted_answer() + ", not {\"action\": 0.." +
              std::to_string(kActionCount - 1) + "}",
          o.step);
+  }
+
+  Eigen::Vector3d decide_direction(const Observation& o) override {
+    const nlohmann::json action = ask(o);
+    if (action.is_array() && action.size() == 3) {
+      Eigen::Vector3d a;
+      bool numbers = true;
+      for (int i = 0; i < 3; ++i) {
+        numbers = numbers && action[i].is_number();
+        if (numbers) a[i] = action[i].get<double>();
+      }
+      if (numbers) return a;
+    }
+    fail("answered " + quoted_answer() + ", not {\"action\": [ax, ay, az]}", o.step);
   }
 
  private:
@@ -153,6 +155,25 @@ class ProcessPlanner final : public Planner {
     return "'" + shown + (answer_.size() > 80 ? "...'" : "'");
   }
 
+  // Sends the observation; the answer's `action` (null when it has none), or fail()s.
+  nlohmann::json ask(const Observation& o) {
+    if (!process_.running()) throw PlannerError(prefix() + "is not running");
+    write_observation(o);
+    std::string why;
+    const auto until = deadline(p_.limits.timeout_ms);
+    if (!process_.write(line_, until, why) || !process_.read_line(answer_, until, why)) {
+      fail(why == "did not answer in time" ? timeout_text() : why, o.step);
+    }
+    nlohmann::json reply = nlohmann::json::parse(answer_, nullptr, false);
+    if (!reply.is_object()) return nullptr;
+    const auto error = reply.find("error");
+    if (error != reply.end() && error->is_string() && !reply.contains("action")) {
+      fail("reported an error: " + error->get<std::string>(), o.step);
+    }
+    const auto action = reply.find("action");
+    return action == reply.end() ? nlohmann::json() : std::move(*action);
+  }
+
   // Starts the process and says hello; false with the whole reason in `why`.
   bool start(std::string& why) {
     if (!process_.start(p_.command, p_.cwd, why)) {
@@ -162,6 +183,7 @@ class ProcessPlanner final : public Planner {
     nlohmann::json hello = {{"hello",
                              {{"protocol", kProtocol},
                               {"params", to_json(p_.params)},
+                              {"actions", continuous_ ? "continuous" : "discrete"},
                               {"action_count", kActionCount}}}};
     const auto until = deadline(p_.limits.start_timeout_ms);
     if (process_.write(hello.dump() + "\n", until, why) &&
@@ -220,6 +242,7 @@ class ProcessPlanner final : public Planner {
   }
 
   ProcessParams p_;
+  const bool continuous_;
   ChildProcess process_;
   std::string line_, answer_;
 };
@@ -230,9 +253,12 @@ PlannerKind process_planner() {
   PlannerKind row;
   row.kind = "process";
   row.doc = "a planner of your own as another program, in JSON lines on its stdin and stdout";
-  row.make = [](const ConfigNode& section) -> std::unique_ptr<Planner> {
-    return std::make_unique<ProcessPlanner>(read_process_params(section));
+  row.make = [](const ConfigNode& section, ActionSpace actions) -> std::unique_ptr<Planner> {
+    ProcessParams p = read_process_params(section);
+    p.actions = actions;
+    return std::make_unique<ProcessPlanner>(std::move(p));
   };
+  row.continuous_actions = true;
   row.resolve = [](const ConfigNode& section) {
     const ProcessParams p = read_process_params(section);
     YAML::Node map(YAML::NodeType::Map);

@@ -11,11 +11,12 @@ PlannerKind python_planner() {
   row.doc =
       "a planner object from Python (quadplan.run, bench, stress with planner=): flown "
       "from Python only";
-  row.make = [](const ConfigNode& section) -> std::unique_ptr<Planner> {
+  row.make = [](const ConfigNode& section, ActionSpace) -> std::unique_ptr<Planner> {
     section.fail(
         "kind python: a planner object from Python; fly this file from Python with "
         "quadplan.run(FILE, planner=YourPlanner())");
   };
+  row.continuous_actions = true;  // as the object decides: quadplan.run checks its answers
   row.resolve = [](const ConfigNode& section) {
     YAML::Node map(YAML::NodeType::Map);
     map["class"] = section.string("class", "");

@@ -42,9 +42,17 @@ ConfigNode default_section() {
 
 }  // namespace
 
-std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& given) {
+std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& given, ActionSpace actions) {
   const ConfigNode section = given ? *given : default_section();
-  std::unique_ptr<Planner> planner = row_of(section).make(section);
+  const PlannerKind& row = row_of(section);
+  if (actions == ActionSpace::kContinuous && !row.continuous_actions) {
+    const std::string message = "planner kind " + row.kind +
+                                " commands the 7 discrete actions only; task.actions: continuous "
+                                "takes a plugin, process or Python planner";
+    if (given && section.has("kind")) section.child("kind").fail(message);
+    section.fail(message);
+  }
+  std::unique_ptr<Planner> planner = row.make(section, actions);
   section.finish();
   return planner;
 }
@@ -94,7 +102,14 @@ void check_cost(const PlannerCost& cost, const ConfigNode& section, const Scenar
 
 std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
                                       const Scenario& scenario, int threads) {
-  std::unique_ptr<Planner> planner = make_planner(section);
+  if (!section && scenario.task.actions == ActionSpace::kContinuous) {
+    throw InputError(
+        scenario.error_at("task.actions",
+                          "continuous, but the scenario names no planner and the default (uniform) "
+                          "commands the 7 discrete actions only; give a plugin, process or Python "
+                          "planner"));
+  }
+  std::unique_ptr<Planner> planner = make_planner(section, scenario.task.actions);
   check_planner_cost(section, scenario, threads);
   planner->check_scenario(scenario);
   return planner;

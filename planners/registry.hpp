@@ -29,9 +29,10 @@ struct PlannerCost {
 struct PlannerKind {
   std::string kind;
   std::string doc;  // one line
-  // Reads the section's parameters (each range checked) and builds the planner; the caller
+  // Reads the section's parameters (each range checked) and builds the planner for a scenario
+  // whose task.actions is `actions` (always kDiscrete unless continuous_actions); the caller
   // rejects the section's other keys (finish()).
-  std::function<std::unique_ptr<Planner>(const ConfigNode& section)> make;
+  std::function<std::unique_ptr<Planner>(const ConfigNode& section, ActionSpace actions)> make;
   // Every parameter with its value, defaults filled in (`kind` and `label` not included).
   std::function<YAML::Node(const ConfigNode& section)> resolve;
   // Its cost at these parameters (read and checked as make does).
@@ -39,15 +40,18 @@ struct PlannerKind {
   // The declared parameters, for the reference tables.
   std::function<std::vector<FieldDoc>()> parameters;
   bool needs_learning_module = false;  // built by planners/learning (libtorch), loaded at run time
+  bool continuous_actions = false;  // can fly task.actions: continuous (Planner::decide_direction)
 };
 
 const std::vector<PlannerKind>& planner_registry();
 std::vector<std::string> planner_kinds();
 
-// Reads, checks and consumes the section (unknown fields throw InputError). Without a section
-// the default planner is `uniform` with its defaults.
-std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section);
-// The same, checked against the scenario it will drive (Planner::check_scenario) and against the
+// Reads, checks and consumes the section (unknown fields throw InputError), for discrete actions
+// (or `actions`). Without a section the default planner is `uniform` with its defaults.
+std::unique_ptr<Planner> make_planner(const std::optional<ConfigNode>& section,
+                                      ActionSpace actions = ActionSpace::kDiscrete);
+// The same, for the scenario's task.actions (a kind that cannot command directions is refused
+// there), checked against the scenario it will drive (Planner::check_scenario) and against the
 // limits on its cost: the search trees of `threads` workers flying at once (one planner each)
 // within limits::kTreeBytes, an episode's model steps (task.max_steps decisions) within
 // limits::kEpisodeModelSteps. InputError names the parameter (or task.max_steps).
@@ -110,7 +114,9 @@ PlannerKind declared_planner(std::string kind, std::string doc,
   PlannerKind row;
   row.kind = std::move(kind);
   row.doc = std::move(doc);
-  row.make = [build](const ConfigNode& section) { return build(read_params<Params>(section)); };
+  row.make = [build](const ConfigNode& section, ActionSpace) {
+    return build(read_params<Params>(section));
+  };
   row.resolve = [](const ConfigNode& section) {
     return written_params(read_params<Params>(section));
   };

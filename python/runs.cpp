@@ -48,20 +48,7 @@ class PythonPlanner final : public Planner {
 
   int decide(const Observation& o) override {
     py::gil_scoped_acquire gil;
-    py::array observation;
-    if (obs_type_ == ObsType::kFeatures) {
-      observation =
-          py::array_t<float>(static_cast<py::ssize_t>(o.features.size()), o.features.data());
-    } else {
-      py::array_t<double> state(static_cast<py::ssize_t>(9 + 7 * o.obstacles.size()));
-      write_state(o, state.mutable_data());
-      observation = state;
-    }
-    py::dict info;
-    info["step"] = o.step;
-    info["time"] = o.time;
-    info["seed"] = seed_value(seed_);
-    const py::object action = decide_(observation, info);
+    const py::object action = ask(o);
     // An integer (Python's or numpy's) in range: anything else is the planner's fault.
     if (py::isinstance<py::bool_>(action) || !py::hasattr(action, "__index__")) {
       throw InputError("planner.decide returned " + py::repr(action).cast<std::string>() +
@@ -75,7 +62,47 @@ class PythonPlanner final : public Planner {
     return static_cast<int>(a);
   }
 
+  // task.actions: continuous: three finite numbers (a list, a tuple, a numpy array).
+  Eigen::Vector3d decide_direction(const Observation& o) override {
+    py::gil_scoped_acquire gil;
+    const py::object action = ask(o);
+    const auto bad = [&] {
+      return InputError("planner.decide returned " + py::repr(action).cast<std::string>() +
+                        ": expected an acceleration direction of 3 finite numbers (task.actions "
+                        "is continuous)");
+    };
+    if (py::isinstance<py::str>(action) || py::isinstance<py::bytes>(action)) throw bad();
+    py::array_t<double> values;
+    try {
+      values = py::array_t<double, py::array::forcecast>::ensure(action);
+    } catch (const py::error_already_set&) {
+      throw bad();
+    }
+    if (!values || values.ndim() != 1 || values.size() != 3) throw bad();
+    const Eigen::Vector3d a(values.at(0), values.at(1), values.at(2));
+    if (!a.allFinite()) throw bad();
+    return a;
+  }
+
  private:
+  // decide(observation, info) with the GIL held.
+  py::object ask(const Observation& o) {
+    py::array observation;
+    if (obs_type_ == ObsType::kFeatures) {
+      observation =
+          py::array_t<float>(static_cast<py::ssize_t>(o.features.size()), o.features.data());
+    } else {
+      py::array_t<double> state(static_cast<py::ssize_t>(9 + 7 * o.obstacles.size()));
+      write_state(o, state.mutable_data());
+      observation = state;
+    }
+    py::dict info;
+    info["step"] = o.step;
+    info["time"] = o.time;
+    info["seed"] = seed_value(seed_);
+    return decide_(observation, info);
+  }
+
   py::object decide_, reset_;
   ObsType obs_type_;
   std::uint64_t seed_ = 0;
@@ -93,7 +120,8 @@ nlohmann::json trajectory_json(const EpisodeResult& e) {
   nlohmann::json rows = nlohmann::json::array();
   for (const TrajectoryRow& r : e.trajectory) {
     rows.push_back({r.time, r.position.x(), r.position.y(), r.position.z(), r.velocity.x(),
-                    r.velocity.y(), r.velocity.z(), r.action, r.reward, r.clearance});
+                    r.velocity.y(), r.velocity.z(), r.action, r.reward, r.clearance,
+                    r.direction.x(), r.direction.y(), r.direction.z()});
   }
   return rows;
 }

@@ -38,14 +38,17 @@ add_library(quadplan_plugin_bad_abi MODULE planners/plugin_bad_abi.c)
 target_include_directories(quadplan_plugin_bad_abi PRIVATE ${PROJECT_SOURCE_DIR}/planners/include)
 add_library(quadplan_plugin_failing MODULE planners/plugin_failing.c)
 target_include_directories(quadplan_plugin_failing PRIVATE ${PROJECT_SOURCE_DIR}/planners/include)
+add_library(quadplan_plugin_v1 MODULE planners/plugin_v1.c)
+target_include_directories(quadplan_plugin_v1 PRIVATE ${PROJECT_SOURCE_DIR}/planners/include)
 quadplan_test(planners_plugin_test planners/plugin_test.cpp quadplan_planners)
 target_compile_definitions(planners_plugin_test PRIVATE
   QUADPLAN_PLUGIN_HOVER="$<TARGET_FILE:quadplan_plugin_hover>"
   QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
   QUADPLAN_PLUGIN_BAD_ABI="$<TARGET_FILE:quadplan_plugin_bad_abi>"
-  QUADPLAN_PLUGIN_FAILING="$<TARGET_FILE:quadplan_plugin_failing>")
+  QUADPLAN_PLUGIN_FAILING="$<TARGET_FILE:quadplan_plugin_failing>"
+  QUADPLAN_PLUGIN_V1="$<TARGET_FILE:quadplan_plugin_v1>")
 add_dependencies(planners_plugin_test quadplan_plugin_hover quadplan_plugin_greedy quadplan_plugin_bad_abi
-  quadplan_plugin_failing)
+  quadplan_plugin_failing quadplan_plugin_v1)
 quadplan_test(planners_process_test planners/process_test.cpp quadplan_planners)
 target_compile_definitions(planners_process_test PRIVATE
   QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
@@ -61,6 +64,13 @@ quadplan_test(tools_run_folder_test tools/runs/run_folder_test.cpp quadplan_tool
 quadplan_test(tools_bench_test tools/bench/bench_test.cpp quadplan_tools_bench)
 quadplan_test(tools_scale_test tools/cli/scale_test.cpp quadplan_app)
 quadplan_test(tools_read_back_test tools/runs/read_back_test.cpp quadplan_tools_runs)
+quadplan_test(tools_continuous_actions_test tools/cli/continuous_actions_test.cpp quadplan_app)
+target_compile_definitions(tools_continuous_actions_test PRIVATE
+  QUADPLAN_PLUGIN_GREEDY="$<TARGET_FILE:quadplan_plugin_greedy>"
+  QUADPLAN_PLUGIN_FAILING="$<TARGET_FILE:quadplan_plugin_failing>"
+  QUADPLAN_PLUGIN_V1="$<TARGET_FILE:quadplan_plugin_v1>")
+add_dependencies(tools_continuous_actions_test quadplan_plugin_greedy quadplan_plugin_failing
+  quadplan_plugin_v1)
 # mpirun's ranks (under the sanitizers without the leak check: see the test).
 if(QUADPLAN_HAVE_MPI)
   quadplan_test(tools_mpi_test tools/mpi/mpi_test.cpp quadplan_tools_mpi)

@@ -39,8 +39,10 @@ REGISTERED = {
 }
 
 # The columns of run(..., trajectories=True)'s arrays: one row per decision, the last one the
-# final state (action -1), as in a run folder's trajectory CSV.
-TRAJECTORY_COLUMNS = ("time", "x", "y", "z", "vx", "vy", "vz", "action", "reward", "clearance")
+# final state (action -1, direction 0), as in a run folder's trajectory CSV; ax, ay, az is the
+# acceleration direction flown (the action's own when discrete; action -1 when continuous).
+TRAJECTORY_COLUMNS = ("time", "x", "y", "z", "vx", "vy", "vz", "action", "reward", "clearance",
+                      "ax", "ay", "az")
 
 
 class Box:

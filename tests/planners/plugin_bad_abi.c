@@ -2,6 +2,6 @@
 #include <quadplan/planner_plugin.h>
 
 const quadplan_planner_api* quadplan_planner_plugin(void) {
-  static const quadplan_planner_api api = {99, 0, 0, 0, 0};
+  static const quadplan_planner_api api = {99, 0, 0, 0, 0, 0};
   return &api;
 }

@@ -111,7 +111,7 @@ TEST(Plugin, BadLibrariesAreClearErrors) {
                 .find("exports no quadplan_planner_plugin()"),
             std::string::npos);
   EXPECT_NE(message_of(plugin(QUADPLAN_PLUGIN_BAD_ABI))
-                .find("the plugin speaks planner ABI version 99, this quadplan version 1"),
+                .find("the plugin speaks planner ABI version 99, this quadplan versions 1 and 2"),
             std::string::npos);
   EXPECT_EQ(message_of(plugin(QUADPLAN_PLUGIN_GREEDY, "{brake: -1}")),
             "test.yaml:1: params: the plugin refused its params: brake: must be a number >= 0 "

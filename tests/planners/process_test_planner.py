@@ -2,7 +2,8 @@
 """A process planner for the tests: hovers, and fails on purpose as its params say.
 
 params: random (true: a random action each decision, not drawn from the seed: a planner that
-is not deterministic), fail (exit, kill, hang, garbage, error, long_line, stderr_flood; none),
+is not deterministic), cycle (true: action step % 7), direction (a list answered as it is, for
+task.actions: continuous), fail (exit, kill, hang, garbage, error, long_line, stderr_flood; none),
 at_step (the decision it fails at, 3), every (fail only in episodes whose seed is a multiple
 of it, 1), hello (ready, refuse, garbage, silent: how it answers hello).
 """
@@ -13,6 +14,7 @@ import signal
 import sys
 import time
 
+DIRECTIONS = [[0, 0, 0], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]]
 
 def answer(message):
     sys.stdout.write(json.dumps(message) + "\n")
@@ -20,11 +22,12 @@ def answer(message):
 
 
 def main():
-    params, seed = {}, 0
+    params, seed, continuous = {}, 0, False
     for line in sys.stdin:
         message = json.loads(line)
         if "hello" in message:
             params = message["hello"]["params"]
+            continuous = message["hello"]["actions"] == "continuous"
             hello = params.get("hello", "ready")
             if hello == "refuse":
                 answer({"error": "no such mode"})
@@ -61,7 +64,15 @@ def main():
                 if fail == "stderr_flood":
                     for i in range(20000):
                         print(f"noise line {i}", file=sys.stderr)
-            answer({"action": random.SystemRandom().randrange(7) if params.get("random") else 0})
+            if "direction" in params:
+                answer({"action": params["direction"]})
+                continue
+            action = 0
+            if params.get("random"):
+                action = random.SystemRandom().randrange(7)
+            elif params.get("cycle"):
+                action = step % 7
+            answer({"action": DIRECTIONS[action] if continuous else action})
 
 
 if __name__ == "__main__":

@@ -79,7 +79,7 @@ std::vector<Frame> physics_frames(const Scenario& s, const EpisodeResult& e) {
   env.set_physics_observer(keep);
   for (int k = 0; k < e.steps; ++k) {
     decision = k;
-    env.step(e.trajectory[k].action);
+    env.step(e.trajectory[k].direction);
     frames.back().decision = k + 1;
     if ((env.observation().vehicle.position - e.trajectory[k + 1].position).norm() > 1e-6) {
       throw InputError("episode " + std::to_string(e.index) + ": decision " +

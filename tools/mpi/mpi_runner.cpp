@@ -68,6 +68,7 @@ std::vector<char> encode(const EpisodeResult& e) {
     w.put(r.position);
     w.put(r.velocity);
     w.put(r.action);
+    w.put(r.direction);
     w.put(r.reward);
     w.put(r.clearance);
   }
@@ -100,6 +101,7 @@ EpisodeResult decode_episode(const std::vector<char>& bytes) {
     row.position = r.vector();
     row.velocity = r.vector();
     row.action = r.get<int>();
+    row.direction = r.vector();
     row.reward = r.get<double>();
     row.clearance = r.get<double>();
   }

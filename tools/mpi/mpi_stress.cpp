@@ -85,8 +85,8 @@ std::vector<char> encode(const StressEpisode& e) {
   w.put(e.trajectory_hash);
   w.put(e.obstacles);
   w.put(e.culprit);
-  w.put(e.actions.size());
-  for (const std::int8_t a : e.actions) w.put(a);
+  w.put(e.directions.size());
+  for (const Eigen::Vector3d& d : e.directions) w.put(d);
   w.put(e.draws.size());
   for (const SiteDraw& d : e.draws) {
     w.put(d.site.stream);
@@ -112,8 +112,8 @@ StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
   e.trajectory_hash = r.get<std::uint64_t>();
   e.obstacles = r.get<int>();
   e.culprit = r.get<int>();
-  e.actions.resize(r.get<std::size_t>());
-  for (std::int8_t& a : e.actions) a = r.get<std::int8_t>();
+  e.directions.resize(r.get<std::size_t>());
+  for (Eigen::Vector3d& d : e.directions) d = r.vector();
   e.draws.resize(r.get<std::size_t>());
   for (SiteDraw& d : e.draws) {
     d.site.stream = r.get<std::uint64_t>();

@@ -2,6 +2,7 @@
 #include "tools/runs/run_folder.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -32,23 +33,38 @@ fs::path obstacles_file(int index) {
   return fs::path(kTrajectoriesFolder) / (episode_stem(index).string() + "-obstacles.csv");
 }
 
+const char* trajectory_header(ActionSpace actions) {
+  return actions == ActionSpace::kContinuous ? kContinuousTrajectoryHeader : kTrajectoryHeader;
+}
+
 }  // namespace run_folder
 
 using namespace run_folder;
 
-std::string trajectory_csv(const EpisodeResult& e) {
+std::string trajectory_csv(const EpisodeResult& e, ActionSpace actions) {
   std::ostringstream out;
   out << std::setprecision(9);
-  out << kTrajectoryHeader << '\n';
+  out << trajectory_header(actions) << '\n';
+  const bool continuous = actions == ActionSpace::kContinuous;
   for (std::size_t k = 0; k < e.trajectory.size(); ++k) {
     const TrajectoryRow& r = e.trajectory[k];
     out << k << ',' << r.time << ',' << r.position.x() << ',' << r.position.y() << ','
         << r.position.z() << ',' << r.velocity.x() << ',' << r.velocity.y() << ',' << r.velocity.z()
         << ',';
-    if (r.action >= 0)
-      out << action_name(r.action) << ',' << r.reward << ',' << r.clearance;
-    else
-      out << ",,";
+    if (k + 1 == e.trajectory.size()) {
+      out << (continuous ? ",,,," : ",,");  // the final state: no decision there
+    } else {
+      if (continuous) {
+        for (int a = 0; a < 3; ++a) {
+          char text[32];
+          *std::to_chars(text, text + sizeof text - 1, r.direction[a]).ptr = '\0';
+          out << text << ',';
+        }
+      } else {
+        out << action_name(r.action) << ',';
+      }
+      out << r.reward << ',' << r.clearance;
+    }
     out << '\n';
   }
   return out.str();

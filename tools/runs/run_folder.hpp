@@ -35,8 +35,12 @@ std::filesystem::path trajectory_file(int index);
 std::filesystem::path obstacles_file(int index);
 
 // The CSV headers, hence the columns' order. The last trajectory row (the final state) leaves
-// action, reward and clearance empty.
+// action, reward and clearance empty. With task.actions: continuous the action is the direction
+// flown, ax, ay, az, written exactly (shortest round-trip text) so that it replays.
 inline constexpr char kTrajectoryHeader[] = "step,time,x,y,z,vx,vy,vz,action,reward,clearance";
+inline constexpr char kContinuousTrajectoryHeader[] =
+    "step,time,x,y,z,vx,vy,vz,ax,ay,az,reward,clearance";
+const char* trajectory_header(ActionSpace actions);
 inline constexpr char kObstaclesHeader[] = "step,time,obstacle,x,y,z,radius";
 
 // The keys of an episodes.jsonl line.
@@ -64,7 +68,7 @@ inline constexpr char kPlannerError[] = "planner_error";      // only with that 
 // The files' contents, as written. bench.json's entries extend summary_json.
 nlohmann::json summary_json(const Scenario& scenario, const Summary& summary, int threads);
 nlohmann::json episode_json(const EpisodeResult& episode);  // one episodes.jsonl line
-std::string trajectory_csv(const EpisodeResult& episode);
+std::string trajectory_csv(const EpisodeResult& episode, ActionSpace actions);
 std::string obstacles_csv(const EpisodeResult& episode);
 
 // One run's files into `folder`, which is created (its parent must exist). Throws

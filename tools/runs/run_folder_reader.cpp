@@ -218,7 +218,8 @@ void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e
 
   // steps <= task.max_steps, so the row counts (and the files' sizes) are bounded.
   const std::uintmax_t decisions = static_cast<std::uintmax_t>(e.steps) + 1;
-  const Csv t(dir, trajectory_file(e.index), kTrajectoryHeader, decisions,
+  const bool continuous = s.task.actions == ActionSpace::kContinuous;
+  const Csv t(dir, trajectory_file(e.index), trajectory_header(s.task.actions), decisions,
               std::to_string(decisions) + " rows (steps + 1 in " + where + ")",
               texts ? &texts->trajectory : nullptr);
   if (t.rows.size() != decisions) {
@@ -235,13 +236,24 @@ void read_episode_files(const fs::path& dir, const Scenario& s, EpisodeResult& e
     row.velocity = {t.number(r, 5), t.number(r, 6), t.number(r, 7)};
     // The last row is the final state: no action there, hence no reward or clearance.
     const bool last = r + 1 == t.rows.size();
-    row.action = last ? -1 : action_index(t.rows[r][8]);
-    if (!last && row.action < 0) {
-      bad_input(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
+    std::size_t column = 8;
+    if (!last && continuous) {
+      row.direction = {t.number(r, 8), t.number(r, 9), t.number(r, 10)};
+      if (row.direction.norm() > 1 + 1e-9) {
+        bad_input(t.file, t.line(r), "ax, ay, az: a direction longer than 1");
+      }
+      column = 11;
+    } else if (!last) {
+      row.action = action_index(t.rows[r][8]);
+      if (row.action < 0) {
+        bad_input(t.file, t.line(r), "action: unknown action '" + t.rows[r][8] + "'");
+      }
+      row.direction = action_direction(row.action);
+      column = 9;
     }
     if (!last) {
-      row.reward = t.number(r, 9);
-      row.clearance = t.number(r, 10);
+      row.reward = t.number(r, column);
+      row.clearance = t.number(r, column + 1);
     }
     e.trajectory.push_back(row);
   }

@@ -241,7 +241,7 @@ void RunWriter::write(const EpisodeResult& e) {
     std::error_code ec;
     fs::remove(file, ec);
     fs::remove(folder_ / obstacles_file(e.index), ec);
-    write_file(file, trajectory_csv(e));
+    write_file(file, trajectory_csv(e, scenario_.task.actions));
     write_file(folder_ / obstacles_file(e.index), obstacles_csv(e));
   }
   // The line comes last and is flushed: once it is in the file, the episode is done for good

@@ -73,11 +73,23 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
     planner_failed = true;
     r.planner_error = e.what();
   }
+  const bool continuous = scenario.task.actions == ActionSpace::kContinuous;
   while (!planner_failed) {
     const auto begin = Clock::now();
-    int action = kHover;
+    int action = -1;
+    Eigen::Vector3d direction;
     try {
-      action = planner.decide(*obs);
+      if (continuous) {
+        direction = planner.decide_direction(*obs);
+        if (!direction.allFinite()) {
+          throw PlannerError("the planner commanded a direction that is not finite (decision " +
+                             std::to_string(obs->step) + ")");
+        }
+        direction = commanded_direction(direction);
+      } else {
+        action = planner.decide(*obs);
+        direction = action_direction(action);
+      }
     } catch (const PlannerError& e) {
       // The episode ends where the planner failed: the last row has no action, as at any end.
       planner_failed = true;
@@ -87,10 +99,11 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
     r.decision_times_s.push_back(
         recorded_time(std::chrono::duration<double>(Clock::now() - begin).count()));
     const Eigen::Vector3d before = obs->vehicle.position;
-    const StepResult step = env.step(action);
+    const StepResult step = env.step(direction);
     obs = &env.observation();
     TrajectoryRow& row = r.trajectory.back();
     row.action = action;
+    row.direction = direction;
     row.reward = step.reward;
     row.clearance = std::min(step.clearance, no_sphere);
     r.episode_return += step.reward;
@@ -112,6 +125,7 @@ EpisodeResult fly_episode(const Scenario& scenario, int index, const EpisodeLayo
     h.add(row.position);
     h.add(row.velocity);
     h.add(row.action);
+    if (continuous) h.add(row.direction);  // discrete: the action says it (hashes as before)
   }
   for (const Eigen::Vector3d& c : r.obstacle_centers) h.add(c);
   r.trajectory_hash = h.value();

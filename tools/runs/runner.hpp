@@ -22,9 +22,12 @@ struct TrajectoryRow {
   double time = 0.0;  // s
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-  int action = -1;         // -1 on the final row (no decision taken there)
+  int action = -1;         // -1 on the final row and with task.actions: continuous
   double reward = 0.0;     // reward of the step that followed
   double clearance = 0.0;  // m at the end of that step; the box's diagonal with no spheres
+  // The acceleration direction flown (commanded_direction of the planner's; an action's own
+  // direction when discrete); zero on the final row.
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
 };
 
 struct EpisodeResult {

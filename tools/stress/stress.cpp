@@ -250,9 +250,7 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
   if (e.failed) {
     e.layout = std::move(layout);
     // What its replay is checked against (a planner that is not deterministic diverges).
-    for (const TrajectoryRow& row : r.trajectory) {
-      if (row.action >= 0) e.actions.push_back(static_cast<std::int8_t>(row.action));
-    }
+    for (int k = 0; k < r.steps; ++k) e.directions.push_back(r.trajectory[k].direction);
   }
   return e;
 }

@@ -149,7 +149,8 @@ struct StressEpisode {
   std::vector<SiteDraw> draws;
   int culprit = -1;  // the random sphere nearest the vehicle when it came closest to one; -1: none
   std::optional<EpisodeLayout> layout;  // kept for failures only
-  std::vector<std::int8_t> actions;     // the planner's, decision by decision: failures only
+  // The directions flown (an action's own when discrete), decision by decision: failures only.
+  std::vector<Eigen::Vector3d> directions;
 };
 
 // An estimate of P(failure) under the scenario's prior.

@@ -74,15 +74,17 @@ EpisodeResult replay(const fs::path& file,
   return run_episode(s, 0, planner_factory);
 }
 
-// The first decision at which the replay's action differs from the search's, or -1: a planner
-// that is not deterministic given the episode's seed diverges on replay.
-int first_divergence(const std::vector<std::int8_t>& actions, const EpisodeResult& replayed) {
-  const std::size_t n = std::min(actions.size(), replayed.trajectory.size());
+// The first decision at which the replay's action (its direction, exactly) differs from the
+// search's, or -1: a planner that is not deterministic given the episode's seed diverges there.
+int first_divergence(const std::vector<Eigen::Vector3d>& directions,
+                     const EpisodeResult& replayed) {
+  const std::size_t n =
+      std::min(directions.size(), static_cast<std::size_t>(std::max(0, replayed.steps)));
   for (std::size_t k = 0; k < n; ++k) {
-    if (replayed.trajectory[k].action != actions[k]) return static_cast<int>(k);
+    if (replayed.trajectory[k].direction != directions[k]) return static_cast<int>(k);
   }
   // One ended sooner: the shorter one's end is where they part.
-  return actions.size() == static_cast<std::size_t>(replayed.steps) ? -1 : static_cast<int>(n);
+  return directions.size() == static_cast<std::size_t>(replayed.steps) ? -1 : static_cast<int>(n);
 }
 
 struct SavedFailure {
@@ -345,7 +347,7 @@ int command_stress(const StressArgs& args) {
                                           f.replayed.outcome == e.outcome}};
     if (f.replayed.outcome == Outcome::kPlannerError)
       row["planner_error"] = f.replayed.planner_error;
-    const int diverged = first_divergence(e.actions, f.replayed);
+    const int diverged = first_divergence(e.directions, f.replayed);
     row["diverged_at_decision"] =
         diverged >= 0 ? nlohmann::json(diverged) : nlohmann::json(nullptr);
     if (diverged >= 0 && args.report) {
