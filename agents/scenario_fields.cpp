@@ -214,7 +214,7 @@ void visit_fields(FieldVisitor& v, TaskConfig& t) {
       {"discrete", ActionSpace::kDiscrete}, {"continuous", ActionSpace::kContinuous}};
   v.choice("actions", t.actions, spaces,
            "what the planner commands: discrete (the seed's 7 actions) or continuous (an "
-           "acceleration direction a with |a| <= 1; plugin, process and Python planners only)");
+           "acceleration direction of length at most 1; plugin, process and Python planners only)");
 }
 
 void visit_fields(FieldVisitor& v, SensorConfig& s) {

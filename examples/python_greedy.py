@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """A planner of your own as a Python object: steers toward the goal, braking as it nears it
 (examples/plugin_greedy.c's arithmetic, so the two fly the same trajectories bit for bit).
+GreedyDirection is the same for a scenario with task.actions: continuous: it flies the braked
+offset to the goal itself, shortened to length 1.
 
     PYTHONPATH=build/python build/venv/bin/python examples/python_greedy.py scenarios/moving.yaml
 
 runs it on the scenario's episodes, then searches for where it fails (subset simulation, two
 threads: the class makes one object per worker) and prints the failures it hands back.
 """
+import math
 import sys
 
 import quadplan
@@ -29,6 +32,15 @@ class Greedy:
                 best_value = abs(want)
                 best = 1 + 2 * axis + (1 if want < 0 else 0)  # +x, -x, +y, -y, +z, -z
         return best
+
+
+class GreedyDirection(Greedy):
+    def decide(self, observation):
+        """An acceleration direction (3 numbers, length <= 1) for task.actions: continuous."""
+        want = [observation[6 + a] - observation[a] - self.brake * observation[3 + a]
+                for a in range(3)]
+        scale = max(1.0, math.sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]))
+        return [w / scale for w in want]
 
 
 def main(scenario):

@@ -78,18 +78,44 @@ void GymEnv::started_episode(std::uint64_t seed) {
   }
 }
 
-const StepResult& GymEnv::step(int action) {
+void GymEnv::check_can_step() const {
   if (!started()) throw InputError("step() before reset()");
   if (done()) {
     throw InputError(std::string("step() after the episode ended (") + outcome_name(last_.outcome) +
                      "): call reset()");
   }
+}
+
+const StepResult& GymEnv::step(int action) {
+  check_can_step();
+  if (continuous()) {
+    throw InputError("action " + std::to_string(action) +
+                     ": task.actions is continuous: give an acceleration direction of 3 numbers");
+  }
   if (action < 0 || action >= kActionCount) {
     throw InputError("action " + std::to_string(action) + ": must be in [0, " +
                      std::to_string(kActionCount) + ")");
   }
-  if (options_.record) record_.trajectory.back().action = action;
-  last_ = env_.step(action);
+  return advance(action, action_direction(action));
+}
+
+const StepResult& GymEnv::step_direction(const Eigen::Vector3d& direction) {
+  check_can_step();
+  if (!continuous()) {
+    throw InputError(
+        "action: a direction, but task.actions is discrete: give an action in [0, " +
+        std::to_string(kActionCount) + ")");
+  }
+  if (!direction.allFinite()) throw InputError("action: a direction of finite numbers, got NaN or inf");
+  return advance(-1, commanded_direction(direction));
+}
+
+const StepResult& GymEnv::advance(int action, const Eigen::Vector3d& direction) {
+  if (options_.record) {
+    record_.trajectory.back().action = action;
+    record_.trajectory.back().direction = direction;
+  }
+  last_ = env_.step(direction);
   if (last_.outcome == Outcome::kReached) {
     last_.reward += options_.gamma * goal_value(options_.gamma);
   }

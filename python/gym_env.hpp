@@ -54,9 +54,14 @@ class GymEnv {
   // The stream's next episode; a new env's stream is the scenario's episodes in order.
   void reset_next();
   void set_stream(const SeedStream& stream) { stream_ = stream; }
-  // Throws InputError for an action outside [0, kActionCount) or a step after the episode ended.
-  // Its reward is the environment's plus, on reaching the goal, the goal's absorbing value.
+  // Throws InputError for an action outside [0, kActionCount), a step after the episode ended or
+  // (task.actions: continuous) any action index. Its reward is the environment's plus, on
+  // reaching the goal, the goal's absorbing value.
   const StepResult& step(int action);
+  // task.actions: continuous: the acceleration direction (finite; longer than 1 is scaled to 1),
+  // else InputError, as step(int) for a discrete scenario.
+  const StepResult& step_direction(const Eigen::Vector3d& direction);
+  bool continuous() const { return scenario_.task.actions == ActionSpace::kContinuous; }
   // Frees the renderer; the env stays usable (reset() and render() make what they need again).
   void close() { renderer_.reset(); }
 
@@ -88,6 +93,8 @@ class GymEnv {
 
  private:
   void started_episode(std::uint64_t seed);
+  void check_can_step() const;
+  const StepResult& advance(int action, const Eigen::Vector3d& direction);
   void write_state();
   void record_decision();
 

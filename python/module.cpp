@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -127,6 +128,11 @@ class PyPlanner {
       episode_ = env.episodes_started();
     }
     reset_by_hand_ = false;
+    if (env.continuous()) {
+      throw InputError(
+          "decide(): quadplan's planners command the 7 discrete actions, and this env's "
+          "task.actions is continuous");
+    }
     return planner_->decide(env.observation());
   }
   // Replaces the reset the next decide() would make.
@@ -210,6 +216,19 @@ PYBIND11_MODULE(_core, m) {
              return py::make_tuple(obs_view(env, self), s.reward, s.terminated, s.truncated,
                                    step_info(env));
            })
+      .def("step_direction",
+           [](py::object self, const std::array<double, 3>& direction) {
+             GymEnv& env = self.cast<GymEnv&>();
+             const Exclusive hold(env.busy);
+             StepResult s;
+             {
+               py::gil_scoped_release release;
+               s = env.step_direction({direction[0], direction[1], direction[2]});
+             }
+             return py::make_tuple(obs_view(env, self), s.reward, s.terminated, s.truncated,
+                                   step_info(env));
+           })
+      .def_property_readonly("continuous", &GymEnv::continuous)
       .def(
           "render",
           [](GymEnv& env, int width, int height) {
@@ -297,6 +316,21 @@ PYBIND11_MODULE(_core, m) {
              py::gil_scoped_release release;
              v.step(a);
            })
+      .def("step_directions",
+           [](VectorEnv& v, const py::array_t<double, py::array::forcecast>& directions) {
+             if (directions.ndim() != 2 || directions.shape(1) != 3) {
+               throw InputError("actions: expected an (" + std::to_string(v.num_envs()) +
+                                ", 3) array of directions");
+             }
+             const Exclusive hold(v.busy);
+             std::vector<Eigen::Vector3d> d(directions.shape(0));
+             for (py::ssize_t i = 0; i < directions.shape(0); ++i) {
+               d[i] = {directions.at(i, 0), directions.at(i, 1), directions.at(i, 2)};
+             }
+             py::gil_scoped_release release;
+             v.step(d);
+           })
+      .def_property_readonly("continuous", &VectorEnv::continuous)
       // Copies, or with copy_obs false views over the buffers (the next step overwrites them).
       .def("obs",
            [](py::object self, bool final_rows) {

@@ -171,17 +171,46 @@ void VectorEnv::reset(const std::vector<std::uint64_t>& seeds) {
 }
 
 void VectorEnv::step(const std::vector<int>& actions) {
-  if (actions.size() != envs_.size()) {
-    throw InputError("actions: expected " + std::to_string(envs_.size()) + ", got " +
-                     std::to_string(actions.size()));
+  if (continuous()) {
+    throw InputError("actions: task.actions is continuous: give an (N, 3) array of directions");
   }
+  check_count(actions.size());
   for (std::size_t i = 0; i < actions.size(); ++i) {
     if (actions[i] < 0 || actions[i] >= kActionCount) {
       throw InputError("actions[" + std::to_string(i) + "] = " + std::to_string(actions[i]) +
                        ": must be in [0, " + std::to_string(kActionCount) + ")");
     }
-    if (!envs_[i]->started()) throw InputError("step() before reset()");
   }
+  step_each(actions, [](GymEnv& e, int action) { return e.step(action); });
+}
+
+void VectorEnv::step(const std::vector<Eigen::Vector3d>& directions) {
+  if (!continuous()) {
+    throw InputError("actions: directions, but task.actions is discrete: give N actions in [0, " +
+                     std::to_string(kActionCount) + ")");
+  }
+  check_count(directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    if (!directions[i].allFinite()) {
+      throw InputError("actions[" + std::to_string(i) + "]: a direction of finite numbers");
+    }
+  }
+  step_each(directions,
+            [](GymEnv& e, const Eigen::Vector3d& direction) { return e.step_direction(direction); });
+}
+
+void VectorEnv::check_count(std::size_t actions) const {
+  if (actions != envs_.size()) {
+    throw InputError("actions: expected " + std::to_string(envs_.size()) + ", got " +
+                     std::to_string(actions));
+  }
+  for (const auto& e : envs_) {
+    if (!e->started()) throw InputError("step() before reset()");
+  }
+}
+
+template <class Action, class Step>
+void VectorEnv::step_each(const std::vector<Action>& actions, Step step) {
   // Envs are handed out one at a time, not in fixed shares: a thread the machine runs late then
   // takes fewer, instead of holding the others up. Each env's results do not depend on which.
   std::atomic<int> next{0};
@@ -195,7 +224,7 @@ void VectorEnv::step(const std::vector<int>& actions) {
         record_row(i, false);
         continue;
       }
-      const StepResult s = e.step(actions[i]);
+      const StepResult s = step(e, actions[i]);
       rewards_[i] = s.reward;
       terminated_[i] = s.terminated;
       truncated_[i] = s.truncated;

@@ -70,11 +70,14 @@ class VectorEnv {
   // reset from its stream, at this step or the next as `autoreset` says (a next-step reset
   // ignores the action). Throws InputError for a bad action or a layout that cannot be built.
   void step(const std::vector<int>& actions);
+  // task.actions: continuous: env i flies directions[i] (GymEnv::step_direction).
+  void step(const std::vector<Eigen::Vector3d>& directions);
   // Env i's scene (GymEnv::render); needs options.record.
   render::Image render(int i, const render::RenderParams& params) {
     return envs_[i]->render(params);
   }
   void close();  // frees the renderers
+  bool continuous() const { return envs_.front()->continuous(); }
 
   int num_envs() const { return static_cast<int>(envs_.size()); }
   int obs_size() const { return envs_.front()->obs_size(); }
@@ -106,6 +109,10 @@ class VectorEnv {
  private:
   void copy_obs(int i, bool final_row);
   void record_row(int i, bool final_row);
+  void check_count(std::size_t actions) const;  // N of them, every env reset
+  // Steps every env with step(env, actions[i]) on the pool, resetting ended ones (see step()).
+  template <class Action, class Step>
+  void step_each(const std::vector<Action>& actions, Step step);
 
   std::vector<std::unique_ptr<GymEnv>> envs_;
   Autoreset autoreset_;

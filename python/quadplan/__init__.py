@@ -98,7 +98,10 @@ def _box(low, high, shape, dtype):
     return Box(low, high, shape, dtype)
 
 
-def _actions(num_envs=None):
+def _actions(num_envs=None, continuous=False):
+    if continuous:  # an acceleration direction, |a| <= 1 (a longer one is shortened to 1)
+        shape = (3,) if num_envs is None else (num_envs, 3)
+        return _box(-1.0, 1.0, shape, np.float32)
     if gymnasium is None:
         return Discrete(ACTION_COUNT, () if num_envs is None else (num_envs,))
     if num_envs is None:
@@ -162,6 +165,34 @@ def _seed(value, name="seed"):
     return _whole(value, name, _SEED_END, "[0, 2**64 - 1]")
 
 
+def _direction(value, name="action"):
+    """An acceleration direction: 3 finite numbers, as float64."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        a = None
+    if a is None or a.shape != (3,) or not np.isfinite(a).all():
+        raise InputError(f"{name}: expected an acceleration direction of 3 finite numbers "
+                         f"(task.actions is continuous), got {value!r}")
+    return a
+
+
+def _direction_array(actions, num_envs):
+    """The directions as an (N, 3) float64 array, each checked as Env.step checks its action."""
+    try:
+        a = np.asarray(actions, dtype=np.float64)
+    except (TypeError, ValueError):
+        a = None
+    if a is None or a.shape != (num_envs, 3):
+        raise InputError(f"actions: expected an ({num_envs}, 3) array of directions, got "
+                         f"{getattr(a, 'shape', actions)!r}")
+    bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
+    if bad.size:
+        raise InputError(f"actions[{int(bad[0])}]: a direction of finite numbers, got "
+                         f"{a[int(bad[0])]}")
+    return a
+
+
 def _action_array(actions, num_envs):
     """The actions as int64, each checked as Env.step checks its action, naming actions[i]."""
     a = np.asarray(actions)
@@ -213,7 +244,10 @@ class Env(_EnvBase):
     copy_obs=False it is a read-only view of the C++ buffer that the next step() or reset()
     overwrites, for users who copy what they keep. obs_type "features" gives the learned
     planners' float32 features (6 + sensor.rays); "state" gives float64 position, velocity, goal
-    and each sphere's centre, velocity and radius. The action is one of ACTIONS (Discrete(7)).
+    and each sphere's centre, velocity and radius. The action is one of ACTIONS (Discrete(7)), or
+    with the scenario's task.actions: continuous an acceleration direction a, Box(-1, 1, (3,)):
+    the vehicle accelerates by beta * a, a longer than 1 shortened to length 1 (a Box cannot
+    hold a ball, and its corners are sqrt(3) long).
 
     The reward is the task `quadplan train` learns: 1 / (1 + distance to the goal) per step while
     clear of the spheres by task.safety_distance (else 0), and on the step that reaches the goal
@@ -248,7 +282,7 @@ class Env(_EnvBase):
         self.metadata = dict(Env.metadata, render_fps=self._core.decision_rate)
         low, high, dtype = _obs_bounds(self._core, obs_type)
         self.observation_space = _box(low, high, low.shape, dtype)
-        self.action_space = _actions()
+        self.action_space = _actions(continuous=self._core.continuous)
 
     def __getstate__(self):
         return self._args
@@ -280,6 +314,8 @@ class Env(_EnvBase):
         return self._core.reset(seed)
 
     def step(self, action):
+        if self._core.continuous:
+            return self._core.step_direction(_direction(action))
         return self._core.step(_action(action))
 
     def render(self):
@@ -365,9 +401,9 @@ class VectorEnv(_VectorBase):
                          "render_modes": ["rgb_array"], "render_fps": self._core.decision_rate}
         low, high, dtype = _obs_bounds(self._core, obs_type)
         self.single_observation_space = _box(low, high, low.shape, dtype)
-        self.single_action_space = _actions()
+        self.single_action_space = _actions(continuous=self._core.continuous)
         self.observation_space = _box(low, high, (self.num_envs,) + low.shape, dtype)
-        self.action_space = _actions(self.num_envs)
+        self.action_space = _actions(self.num_envs, self._core.continuous)
         self._outcomes = np.array(OUTCOMES, dtype=object)
         self._all = np.ones(self.num_envs, dtype=bool)
 
@@ -392,7 +428,10 @@ class VectorEnv(_VectorBase):
 
     def step(self, actions):
         core = _open(self._core, "step()")
-        core.step(_action_array(actions, self.num_envs))
+        if core.continuous:
+            core.step_directions(_direction_array(actions, self.num_envs))
+        else:
+            core.step(_action_array(actions, self.num_envs))
         terminated, truncated = core.terminated(), core.truncated()
         info = self._info()
         done = terminated | truncated

@@ -41,7 +41,9 @@ class VecEnv(_SB3VecEnv):
         return obs
 
     def step_async(self, actions):
-        self._actions = np.asarray(actions).reshape(self.num_envs)
+        # One action per env: an index, or a direction of 3 (task.actions: continuous).
+        self._actions = np.asarray(actions).reshape(
+            (self.num_envs,) + self.venv.single_action_space.shape)
 
     def step_wait(self):
         obs, rewards, terminated, truncated, info = self.venv.step(self._actions)

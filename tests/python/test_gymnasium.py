@@ -58,6 +58,15 @@ class RegistryTest(unittest.TestCase):
                     warnings.filterwarnings("ignore", "(?s).*Box observation space m.*infinity")
                     check_env(env.unwrapped, skip_render_check=False)
 
+    def test_continuous_actions_check(self):
+        env = quadplan.Env(quadplan.REGISTERED["quadplan/Moving-v0"],
+                           overrides={"task.actions": "continuous"})
+        self.assertIsInstance(env.action_space, gymnasium.spaces.Box)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            warnings.filterwarnings("ignore", "(?s).*Box observation space m.*infinity")
+            check_env(env, skip_render_check=True)
+
     def test_make_with_the_module_prefix_imports_it(self):
         # Gymnasium 1.x loads no plugins: "module:id" imports the module, then makes the id.
         code = ("import gymnasium; env = gymnasium.make('quadplan:quadplan/Paper-v0'); "

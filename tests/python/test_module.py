@@ -348,5 +348,100 @@ class PythonPlannerStressTest(unittest.TestCase):
         self.assertEqual(stressed["planner"]["class"], "PythonPlannerTest.Hover")
 
 
+def load_example(name):
+    spec = importlib.util.spec_from_file_location(
+        name, os.path.join(support.SOURCE, "examples", name + ".py"))
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    return example
+
+
+class ContinuousActionsTest(unittest.TestCase):
+    """task.actions: continuous from Python: a Box action space in Env and VectorEnv, directions
+    from planner objects in run and stress."""
+
+    CONTINUOUS = {"task.actions": "continuous", "task.max_steps": 40}
+
+    def test_env_takes_directions_and_an_axis_flies_its_discrete_action(self):
+        path = support.scenario("moving.yaml")
+        env = quadplan.Env(path, overrides=self.CONTINUOUS, obs_type="state")
+        discrete = quadplan.Env(path, overrides={"task.max_steps": 40}, obs_type="state")
+        self.assertEqual(env.action_space.shape, (3,))
+        np.testing.assert_array_equal(env.action_space.low, [-1, -1, -1])
+        np.testing.assert_array_equal(env.action_space.high, [1, 1, 1])
+        env.reset(seed=5)
+        discrete.reset(seed=5)
+        for action, direction in ((1, [1, 0, 0]), (4, (0, -1, 0)), (0, np.zeros(3))):
+            a, b = env.step(direction), discrete.step(action)
+            np.testing.assert_array_equal(a[0], b[0])  # the same state, bit for bit
+            self.assertEqual(a[1:4], b[1:4])
+        with self.assertRaisesRegex(quadplan.InputError, "3 finite numbers"):
+            env.step(1)
+        with self.assertRaisesRegex(quadplan.InputError, "3 finite numbers"):
+            env.step([np.nan, 0, 0])
+        with self.assertRaisesRegex(TypeError, r"expected an integer in \[0, 7\)"):
+            discrete.step([1, 0, 0])
+        # A corner of the Box is shortened to length 1: it flies what the unit diagonal flies.
+        corner, unit = quadplan.Env(path, overrides=self.CONTINUOUS, obs_type="state"), env
+        corner.reset(seed=6)
+        unit.reset(seed=6)
+        np.testing.assert_array_equal(corner.step([1, 1, 1])[0],
+                                      unit.step(np.ones(3) / np.sqrt(3))[0])
+        with self.assertRaisesRegex(quadplan.InputError, "continuous"):
+            quadplan.Planner({"kind": "greedy"}).decide(env)
+
+    def test_vector_env_steps_each_env_as_a_lone_env(self):
+        path = support.scenario("moving.yaml")
+        vec = quadplan.VectorEnv(path, 2, overrides=self.CONTINUOUS, obs_type="state")
+        self.assertEqual((vec.single_action_space.shape, vec.action_space.shape), ((3,), (2, 3)))
+        lone = [quadplan.Env(path, overrides=self.CONTINUOUS, obs_type="state") for _ in range(2)]
+        vec.reset(seed=10)
+        for i, e in enumerate(lone):
+            e.reset(seed=10 + i)
+        rng = np.random.default_rng(1)
+        for _ in range(5):
+            actions = rng.uniform(-1, 1, (2, 3)).astype(np.float32)
+            obs, rewards, *_ = vec.step(actions)
+            for i, e in enumerate(lone):
+                np.testing.assert_array_equal(obs[i], e.step(actions[i])[0])
+        with self.assertRaisesRegex(quadplan.InputError, r"\(2, 3\)"):
+            vec.step([0, 1])
+
+    def test_a_python_direction_planner_flies_what_the_plugin_and_process_fly(self):
+        path = support.scenario("moving.yaml")
+        example = load_example("python_greedy")
+        mine = quadplan.run(path, episodes=4, planner=example.GreedyDirection(brake=1.2),
+                            obs_type="state", overrides=self.CONTINUOUS, trajectories=True)
+        process = {"kind": "process", "params": {"brake": 1.2}, "command": [
+            sys.executable, os.path.join(support.SOURCE, "examples", "process_greedy.py")]}
+        theirs = quadplan.run(path, episodes=4,
+                              overrides=dict(self.CONTINUOUS, planner=json.dumps(process)))
+        self.assertEqual([e["trajectory_hash"] for e in mine["episode_results"]],
+                         [e["trajectory_hash"] for e in theirs["episode_results"]])
+        rows = mine["episode_results"][0]["trajectory"]
+        columns = quadplan.TRAJECTORY_COLUMNS
+        direction = rows[:-1, columns.index("ax"):columns.index("az") + 1]
+        self.assertTrue((rows[:-1, columns.index("action")] == -1).all())
+        self.assertTrue((np.linalg.norm(direction, axis=1) <= 1 + 1e-9).all())
+        self.assertTrue((np.count_nonzero(direction, axis=1) > 1).any())  # off the axes
+        stressed = quadplan.stress(path, method="subset", episodes=120, keep=1, obs_type="state",
+                                   planner=example.GreedyDirection, overrides=self.CONTINUOUS)
+        for failure in stressed["failures"]:
+            self.assertTrue(failure["replays"])
+            self.assertIsNone(failure["diverged_at_decision"])
+            self.assertIn("actions: continuous", failure["scenario"])
+
+    def test_bad_directions_and_discrete_planners_are_clear_errors(self):
+        path = support.data("tiny.yaml")
+        for bad in (1, [1, 0], "abc", [0, float("inf"), 0]):
+            with self.subTest(action=bad):
+                planner = type("P", (), {"decide": lambda self, obs: self.value, "value": bad})()
+                with self.assertRaisesRegex(quadplan.InputError, "3 finite numbers"):
+                    quadplan.run(path, episodes=1, planner=planner,
+                                 overrides={"task.actions": "continuous"})
+        with self.assertRaisesRegex(quadplan.InputError, "discrete actions only"):
+            quadplan.run(path, episodes=1, overrides={"task.actions": "continuous"})
+
+
 if __name__ == "__main__":
     unittest.main()

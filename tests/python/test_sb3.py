@@ -32,6 +32,19 @@ class CheckerTest(unittest.TestCase):
                                    render_size=(32, 32))
                 check_env(env, warn=True, skip_render_check=False)
 
+    def test_check_env_of_continuous_actions(self):
+        env = quadplan.Env(TINY, overrides={"task.actions": "continuous"})
+        check_env(env, warn=True)
+        # PPO's Gaussian policy on the Box: its actions (clipped to the Box) fly, a batch of
+        # envs through the adapter too.
+        venv = quadplan.sb3.VecEnv(TINY, num_envs=2, overrides={"task.actions": "continuous"})
+        model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, seed=1,
+                    device="cpu")
+        model.learn(total_timesteps=128)
+        action, _ = model.predict(env.reset(seed=1)[0])
+        self.assertEqual(action.shape, (3,))
+        env.step(action)
+
 
 class TerminalObservationTest(unittest.TestCase):
     def test_dummy_vec_env_keeps_the_last_observation(self):

@@ -127,16 +127,22 @@ TEST_F(MpiTest, ThreeRanksWriteWhatOneProcessWrites) {
   EXPECT_EQ(success("one"), success("three"));
 }
 
-// A plugin loaded on every rank (the resolved section names its library absolutely).
+// A plugin loaded on every rank (the resolved section names its library absolutely), with
+// discrete actions and with continuous ones (the ranks send the directions flown).
 TEST_F(MpiTest, APluginPlannerOverThreeRanksWritesWhatOneProcessWrites) {
-  const std::string run = " run " + kDefault +
-                          " --quiet --episodes 12 --set 'planner={kind: plugin, library: " +
-                          QUADPLAN_PLUGIN_GREEDY + "}' --out ";
-  ASSERT_EQ(in_dir(quadplan_ + run + "one").status, 0);
-  const auto r = in_dir(kMpirun + quadplan_ + run + "three --threads 2");
-  ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(episodes_of(dir_ / "one"), episodes_of(dir_ / "three"));
-  EXPECT_TRUE(trajectories_of(dir_ / "one") == trajectories_of(dir_ / "three"));
+  for (const std::string actions : {"discrete", "continuous"}) {
+    SCOPED_TRACE(actions);
+    const std::string planner = " --set task.actions=" + actions +
+                                " --set 'planner={kind: plugin, library: " +
+                                QUADPLAN_PLUGIN_GREEDY + "}'";
+    const std::string run = " run " + kDefault + " --quiet --episodes 12" + planner + " --out ";
+    ASSERT_EQ(in_dir(quadplan_ + run + actions + "-one").status, 0);
+    const auto r = in_dir(kMpirun + quadplan_ + run + actions + "-three --threads 2");
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(episodes_of(dir_ / (actions + "-one")), episodes_of(dir_ / (actions + "-three")));
+    EXPECT_TRUE(trajectories_of(dir_ / (actions + "-one")) ==
+                trajectories_of(dir_ / (actions + "-three")));
+  }
 }
 
 TEST_F(MpiTest, ABenchOverThreeRanksEqualsOneProcess) {
@@ -212,6 +218,24 @@ TEST_F(MpiTest, AProcessPlannerUnderThreeRanksIsTheOneProcessSearch) {
   const nlohmann::json summary = nlohmann::json::parse(one.at("summary.json"));
   EXPECT_GE(summary["failures_found"].get<int>(), 3) << summary;
   EXPECT_NE(one.at("summary.json").find("planner_error"), std::string::npos);
+}
+
+// A stress search of a plugin commanding continuous directions: the ranks send each failure's
+// directions for the replay's check, and the search is the one-process search.
+TEST_F(MpiTest, AContinuousPluginStressOverThreeRanksIsTheOneProcessSearch) {
+  const std::string stress = " stress " + std::string(QUADPLAN_SOURCE_DIR) +
+                             "/scenarios/moving.yaml --set task.actions=continuous --set "
+                             "'planner={kind: plugin, library: " +
+                             QUADPLAN_PLUGIN_GREEDY + "}' --method subset --episodes 120 "
+                             "--keep 2 --quiet --out ";
+  ASSERT_EQ(in_dir(quadplan_ + stress + "stress-one").status, 0);
+  const auto r = in_dir(kMpirun + quadplan_ + stress + "stress-three --threads 2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto one = stress_files_of(dir_ / "stress-one");
+  EXPECT_TRUE(one == stress_files_of(dir_ / "stress-three"));
+  const nlohmann::json summary = nlohmann::json::parse(one.at("summary.json"));
+  ASSERT_GE(summary["failures"].size(), 1u) << summary;
+  for (const auto& f : summary["failures"]) EXPECT_TRUE(f["diverged_at_decision"].is_null()) << f;
 }
 
 TEST_F(MpiTest, BadInputExitsTwoOnEveryRank) {
