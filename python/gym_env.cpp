@@ -102,11 +102,11 @@ const StepResult& GymEnv::step(int action) {
 const StepResult& GymEnv::step_direction(const Eigen::Vector3d& direction) {
   check_can_step();
   if (!continuous()) {
-    throw InputError(
-        "action: a direction, but task.actions is discrete: give an action in [0, " +
-        std::to_string(kActionCount) + ")");
+    throw InputError("action: a direction, but task.actions is discrete: give an action in [0, " +
+                     std::to_string(kActionCount) + ")");
   }
-  if (!direction.allFinite()) throw InputError("action: a direction of finite numbers, got NaN or inf");
+  if (!direction.allFinite())
+    throw InputError("action: a direction of finite numbers, got NaN or inf");
   return advance(-1, commanded_direction(direction));
 }
 

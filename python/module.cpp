@@ -396,7 +396,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("native_seconds", &native_seconds, py::arg("scenario_path"), py::arg("overrides"),
         py::arg("obs_type"), py::arg("actions"), py::arg("num_envs"), py::arg("seed"));
   m.def("bench", &bench_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("episodes"),
-        py::arg("threads"), py::arg("planner"));
+        py::arg("threads"), py::arg("planner"), py::arg("out"), py::arg("force"));
   m.def("stress", &stress_json, py::arg("scenario_path"), py::arg("overrides"), py::arg("method"),
         py::arg("episodes"), py::arg("seed"), py::arg("threads"), py::arg("failure"),
         py::arg("keep"), py::arg("shrink"), py::arg("params"), py::arg("label"), py::arg("out"),

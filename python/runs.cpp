@@ -251,43 +251,41 @@ std::string run_json(const std::string& path, const std::vector<std::string>& ov
 }
 
 std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
-                       std::optional<int> episodes, int threads, const py::object& planner) {
+                       std::optional<int> episodes, int threads, const py::object& planner,
+                       const std::optional<std::string>& out, bool force) {
   if (threads < 1) throw InputError("threads: must be >= 1, got " + std::to_string(threads));
-  const Scenario point = load_scenario(path, run_overrides(overrides, episodes, std::nullopt));
-  check_bench_scenario(point);
-  std::string planner_name;
-  const PlannerFactory factory =
-      planner.is_none() ? PlannerFactory() : python_planner_factory(planner, threads, planner_name);
-  nlohmann::json planners = nlohmann::json::array();
-  for (const ConfigNode& section : point.compare) {
-    Scenario scenario = point;
-    scenario.planner = section;
-    scenario.compare.clear();
-    const Summary summary = run_scenario(scenario, threads);
-    nlohmann::json entry = {{"label", planner_label(section)},
-                            {"kind", planner_kind(scenario)},
-                            {"parameters", to_json(resolved_planner_section(section))}};
-    entry.update(summary_json(scenario, summary, threads));
-    planners.push_back(std::move(entry));
+  if (episodes && *episodes < 1) {
+    throw InputError("episodes: must be >= 1, got " + std::to_string(*episodes));
   }
-  if (factory) {  // the object as one more row, on the same episodes
-    Scenario scenario = point;
-    scenario.compare.clear();
-    const Summary summary = run_scenario(scenario, threads, {}, factory);
-    nlohmann::json entry = summary_json(scenario, summary, threads);
-    entry.update({{"label", planner_name},
-                  {"kind", "python"},
-                  {"planner", "python"},
-                  {"parameters", {{"kind", "python"}, {"class", planner_name}}},
-                  {"planner_config", {{"kind", "python"}, {"class", planner_name}}}});
-    planners.push_back(std::move(entry));
+  BenchArgs args;
+  args.scenario = path;
+  args.sets = overrides;
+  args.episodes = episodes.value_or(0);
+  args.threads = threads;
+  args.force = force;
+  args.quiet = true;
+  args.report = false;
+  if (!planner.is_none()) {
+    args.planner_factory = python_planner_factory(planner, threads, args.planner_class);
   }
-  return json_text({{"scenario", point.name},
-                    {"scenario_file", point.file},
-                    {"seed", point.seed},
-                    {"episodes", point.episodes},
-                    {"threads", threads},
-                    {"planners", planners}});
+  // Without `out`, the CLI's folder is written where it cannot meet anything of the user's
+  // (without trajectories), read back and removed.
+  std::optional<TemporaryFolder> scratch;
+  if (out) {
+    args.out = *out;
+  } else {
+    scratch.emplace("quadplan-bench");
+    args.out = (scratch->path() / "bench").string();
+    args.trajectories = "none";
+  }
+  {
+    py::gil_scoped_release release;
+    command_bench(args);
+  }
+  const fs::path dir = normalized_output_path(args.out);
+  nlohmann::json bench = nlohmann::json::parse(read_text(dir / "bench.json"));
+  bench["out"] = out ? nlohmann::json(dir.string()) : nlohmann::json(nullptr);
+  return json_text(bench);
 }
 
 std::string stress_json(const std::string& path, const std::vector<std::string>& overrides,

@@ -19,9 +19,11 @@ std::string run_json(const std::string& path, const std::vector<std::string>& ov
                      std::optional<int> episodes, std::optional<std::uint64_t> seed, int threads,
                      bool trajectories, const py::object& planner,
                      const std::optional<std::string>& out, bool force);
-// The compare: rows, then the planner object (when not None) as one more row.
+// `quadplan bench`: the compare: rows, then the planner object (when not None) as one more row,
+// into `out` (when given) or a temporary folder; bench.json returned with "out".
 std::string bench_json(const std::string& path, const std::vector<std::string>& overrides,
-                       std::optional<int> episodes, int threads, const py::object& planner);
+                       std::optional<int> episodes, int threads, const py::object& planner,
+                       const std::optional<std::string>& out, bool force);
 // `quadplan stress` with its folder written to `out` (when given) or to a temporary folder,
 // and summary.json returned with each failure's scenario text; the planner object (when not
 // None) instead of the scenario's planner.

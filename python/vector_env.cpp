@@ -195,8 +195,9 @@ void VectorEnv::step(const std::vector<Eigen::Vector3d>& directions) {
       throw InputError("actions[" + std::to_string(i) + "]: a direction of finite numbers");
     }
   }
-  step_each(directions,
-            [](GymEnv& e, const Eigen::Vector3d& direction) { return e.step_direction(direction); });
+  step_each(directions, [](GymEnv& e, const Eigen::Vector3d& direction) {
+    return e.step_direction(direction);
+  });
 }
 
 void VectorEnv::check_count(std::size_t actions) const {

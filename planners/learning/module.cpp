@@ -267,6 +267,12 @@ int train(const TrainOptions& options) {
                        ? fs::path("out") / ("train-" + options.algo + "-" + options.net)
                        : fs::path(options.out),
                    key_value_section(options.params, "--param")};
+  if (setup.scenario.task.actions == ActionSpace::kContinuous) {
+    throw InputError(setup.scenario.error_at(
+        "task.actions",
+        "continuous, but quadplan train learns the seed's 7 discrete actions; "
+        "train a continuous policy in Python on quadplan.Env (a Box action space)"));
+  }
   if (options.resume) {
     if (!fs::is_regular_file(setup.out / "checkpoint.pt")) {
       throw InputError("--resume: " + (setup.out / "checkpoint.pt").string() + " does not exist");

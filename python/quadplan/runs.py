@@ -65,15 +65,19 @@ def run(scenario_path, overrides=None, episodes=None, seed=None, threads=1, traj
 
 
 def bench(scenario_path, overrides=None, episodes=None, threads=1, planner=None,
-          obs_type="features"):
+          obs_type="features", out=None, force=False):
     """Runs every planner of the scenario's `compare:` list on the same episodes, as
-    `quadplan bench` does (without --sweep), and returns bench.json's fields. Writes nothing.
+    `quadplan bench` does (without --sweep), and returns bench.json's fields, with "out". The
+    bench folder (a run folder per planner, table.md, index.html) is written to `out` when
+    given (refused if it holds anything quadplan did not write, replaced only with force) and is
+    otherwise left nowhere.
 
     planner: an object of yours, as for run(), flown on the same episodes as one more row of
     "planners" (label: its class, kind "python"); an object on one thread, a class on any."""
     python_planner = None if planner is None else _python_planner(planner, obs_type)
     return json.loads(_core.bench(os.fspath(scenario_path), _override_list(overrides), episodes,
-                                  int(threads), python_planner))
+                                  int(threads), python_planner,
+                                  None if out is None else os.fspath(out), bool(force)))
 
 
 def stress(scenario_path, overrides=None, method="random", episodes=1000, seed=None, threads=1,

@@ -313,9 +313,26 @@ class PythonPlannerStressTest(unittest.TestCase):
                          [e["trajectory_hash"] for e in theirs["episode_results"]])
         self.assertGreater(mine["mean_path_length_m"], 1.0)
 
-    def test_bench_adds_the_object_as_a_row(self):
+    def test_bench_adds_the_object_as_a_row_and_writes_the_clis_folder_when_asked(self):
         path = support.data("tiny-bench.yaml")
         result = quadplan.bench(path, episodes=2, planner=PythonPlannerTest.Hover())
+        self.assertIsNone(result["out"])
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "bench")
+            written = quadplan.bench(path, episodes=2, planner=PythonPlannerTest.Hover(), out=out)
+            self.assertEqual(written["out"], out)
+            with open(os.path.join(out, "bench.json")) as f:
+                self.assertEqual(json.load(f)["planners"], written["planners"])
+            with open(os.path.join(out, "PythonPlannerTest.Hover", "summary.json")) as f:
+                self.assertEqual(json.load(f)["planner_config"],
+                                 {"label": "PythonPlannerTest.Hover", "kind": "python",
+                                  "class": "PythonPlannerTest.Hover"})
+            for label in ("hover", "greedy", "uniform2", "PythonPlannerTest.Hover"):
+                self.assertTrue(os.path.isdir(os.path.join(out, label, "trajectories")), label)
+            self.assertTrue(os.path.isfile(os.path.join(out, "table.md")))
+            with self.assertRaisesRegex(quadplan.InputError, "quadplan"):
+                quadplan.bench(path, episodes=2, out=out)
+            quadplan.bench(path, episodes=2, out=out, force=True)
         rows = {p["label"]: p for p in result["planners"]}
         self.assertEqual(rows["PythonPlannerTest.Hover"]["kind"], "python")
         self.assertEqual(rows["PythonPlannerTest.Hover"]["success_fraction"],

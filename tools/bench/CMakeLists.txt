@@ -1,5 +1,6 @@
 add_library(quadplan_tools_bench
   bench_command.cpp
+  bench_inputs.cpp
   bench_report.cpp
   bench_page.cpp
   plot_command.cpp

@@ -130,6 +130,7 @@ struct BenchRun {
   RunWriterOptions writing;
   bool resume = false;
   const std::atomic<bool>* stop = nullptr;
+  std::function<std::unique_ptr<Planner>()> python_planner;  // flies the `kind: python` row
 };
 
 nlohmann::json planner_entry(const Scenario& scenario, const ConfigNode& section,
@@ -169,6 +170,7 @@ std::optional<PlannerResult> run_planner(const Scenario& point, const ConfigNode
     options.first_episode = writer.next_episode();
     options.end_episode = end;
     options.stop = run.stop;
+    if (result.kind == "python") options.planner_factory = run.python_planner;
     const int before = writer.resumed_episodes();
     options.on_episode_done = [&](int done, int) {
       progress.bar.update(progress.done_before + before + done, progress.total);
@@ -313,77 +315,6 @@ std::string write_bench_reports(const fs::path& dir, const std::vector<BenchPoin
 
 }  // namespace
 
-void check_bench_scenario(const Scenario& scenario) {
-  if (scenario.compare.empty()) {
-    throw InputError(scenario.error_at(
-        "compare",
-        "missing; quadplan bench compares the planners listed there, e.g. compare: [{label: "
-        "still, kind: hover}, {label: deep, kind: uniform, depth: 4}]"));
-  }
-  for (const ConfigNode& section : scenario.compare) {
-    make_planner(section, scenario);
-    // Each label names a folder next to these files.
-    const std::string label = planner_label(section);
-    const std::set<std::string> taken = {"table.md",
-                                         "bench.json",
-                                         kBenchPage,
-                                         kStillsFolder,
-                                         std::string(kSuccessPlot) + ".png",
-                                         std::string(kSuccessPlot) + ".svg",
-                                         std::string(kDecisionTimePlot) + ".png",
-                                         std::string(kDecisionTimePlot) + ".svg"};
-    if (taken.count(label)) {
-      section.child("label").fail("'" + label + "' is taken by the bench's own file; rename it");
-    }
-  }
-  check_layouts(scenario);
-}
-
-Sweep parse_sweep(const std::string& text) {
-  const auto bad = [&](const std::string& message) {
-    throw InputError("--sweep " + text + ": " + message);
-  };
-  const auto equals = text.find('=');
-  if (equals == std::string::npos) bad("expected key.path=v1,v2,...");
-  Sweep sweep;
-  sweep.key = trim(text.substr(0, equals));
-  if (sweep.key.empty()) bad("empty key; expected key.path=v1,v2,...");
-  std::set<std::string> seen;
-  for (const std::string& part : split_top_level(text.substr(equals + 1), bad)) {
-    const std::string value = trim(part);
-    if (value.empty()) bad("empty value; expected key.path=v1,v2,...");
-    // Each value names a folder, DIR/<key.path>=<value>.
-    for (const char c : value) {
-      if (c == '/' || static_cast<unsigned char>(c) < 0x20) {
-        bad("value '" + value + "' cannot name a folder (it holds '/' or a control character)");
-      }
-    }
-    if (!seen.insert(value).second) bad("value '" + value + "' given twice");
-    sweep.values.push_back(value);
-  }
-  return sweep;
-}
-
-CLI::App* add_bench_command(CLI::App& app, BenchArgs& args) {
-  CLI::App* bench = app.add_subcommand(
-      "bench", "run every planner of the scenario's compare: list on the same episodes");
-  bench->add_option("scenario", args.scenario, "scenario file (YAML) with a compare: list")
-      ->required();
-  bench->add_option("--out", args.out, "output folder (default out/<scenario name>-bench)");
-  bench->add_option("--episodes", args.episodes, "number of episodes")->check(CLI::PositiveNumber);
-  bench->add_option("--threads", args.threads, "worker threads per planner run")
-      ->check(CLI::Range(1, 256));
-  bench->add_option("--set", args.sets, "override a field: key.path=value (repeatable)");
-  bench->add_option("--sweep", args.sweep,
-                    "repeat the comparison for each value: key.path=v1,v2,...");
-  bench->add_flag("--force", args.force, "replace a non-empty output folder");
-  bench->add_flag("--quiet", args.quiet, "no progress bar");
-  add_scale_options(*bench, args.shard, args.trajectories, args.resume);
-  bench->add_flag("--plot", args.plot,
-                  "also plots (success, decision time: PNG and SVG) and stills for index.html");
-  return bench;
-}
-
 std::string write_merged_bench_reports(const fs::path& dir, const nlohmann::json& shard_bench) {
   nlohmann::json json = shard_bench;
   json.erase("shard");
@@ -423,13 +354,37 @@ std::string write_merged_bench_reports(const fs::path& dir, const nlohmann::json
   return write_bench_reports(dir, points, sweep, json);
 }
 
+namespace {
+
+// The Python object as the last row of every point's compare list, once the list is checked
+// (a `kind: python` section flies only with its object).
+void add_python_row(std::vector<BenchPoint>& points, const std::string& class_name) {
+  for (BenchPoint& point : points) {
+    for (const ConfigNode& section : point.scenario.compare) {
+      if (planner_label(section) == class_name) {
+        section.fail("label '" + class_name +
+                     "' is the Python planner's row too (its class); rename one");
+      }
+    }
+    YAML::Node row(YAML::NodeType::Map);
+    row["label"] = class_name;
+    row["kind"] = "python";
+    row["class"] = class_name;
+    point.scenario.compare.push_back(ConfigNode::root(row, point.scenario.file));
+  }
+}
+
+}  // namespace
+
 int command_bench(const BenchArgs& args) {
   std::optional<Sweep> sweep;
   if (!args.sweep.empty()) sweep = parse_sweep(args.sweep);
   std::vector<BenchPoint> points = load_points(args, sweep);
+  if (args.planner_factory) add_python_row(points, args.planner_class);
   const Scenario& first = points.front().scenario;
   BenchRun run;
   run.threads = args.threads;
+  run.python_planner = args.planner_factory;
   run.writing.threads = args.threads;
   run.writing.trajectories = parse_kept_trajectories(args.trajectories);
   if (!args.shard.empty()) run.writing.shard = parse_shard(args.shard);
@@ -476,8 +431,10 @@ int command_bench(const BenchArgs& args) {
   write_bench_report(temp, args.plot);
   fs::remove(temp / kResumeFile);
   out.commit();
-  std::cout << table;
-  std::cout << "results in " << display_path(out.path()) << "/\n";
+  if (args.report) {
+    std::cout << table;
+    std::cout << "results in " << display_path(out.path()) << "/\n";
+  }
   return 0;
 }
 

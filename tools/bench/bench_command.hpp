@@ -4,11 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "agents/scenario.hpp"
+#include "planners/planner.hpp"
 
 namespace quadplan {
 
@@ -24,7 +27,12 @@ struct BenchArgs {
   std::string shard;                 // "K/N"; empty: every episode
   std::string trajectories = "all";  // which episodes keep their trajectory files
   bool resume = false;
-  bool plot = false;  // plots and stills too (tools/bench/bench_page.hpp); index.html always
+  bool plot = false;   // plots and stills too (tools/bench/bench_page.hpp); index.html always
+  bool report = true;  // print the table and where the results are
+  // A planner object from Python (quadplan.bench(planner=...)): one more row after compare's,
+  // labelled and recorded {kind: python, class: planner_class}; one planner per worker.
+  std::function<std::unique_ptr<Planner>()> planner_factory;
+  std::string planner_class;
 };
 
 // Registers the `bench` subcommand, filling `args` when parsed.

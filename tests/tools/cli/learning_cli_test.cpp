@@ -123,7 +123,8 @@ TEST_F(LearningCli, BadTrainArgumentsExitWithStatus2AndWriteNothing) {
   const fs::path out = dir_ / "train";
   for (const std::string args :
        {"--algo a2c --net mlp", "--algo dqn --net cnn", "--algo ppo --net vae --param lr=-1",
-        "--algo ppo --net vae --param nonsense", "--algo dqn --net mlp --steps 0"}) {
+        "--algo ppo --net vae --param nonsense", "--algo dqn --net mlp --steps 0",
+        "--algo dqn --net mlp --set task.actions=continuous"}) {
     const Result r = quadplan("train " + kTiny + " " + args + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << args;

@@ -316,7 +316,8 @@ TEST_F(ScaleTest, SigintExits130KeepsThePartialFolderAndResumes) {
 TEST_F(ScaleTest, CtrlCLeavesAProcessPlannersEpisodesWholeAndResumes) {
   const std::string run = "run " + kDefault +
                           " --quiet --episodes 30 --threads 2 --set 'planner={kind: process, "
-                          "command: [python3, " + std::string(QUADPLAN_SOURCE_DIR) +
+                          "command: [python3, " +
+                          std::string(QUADPLAN_SOURCE_DIR) +
                           "/tests/planners/process_test_planner.py]}' --out ";
   ASSERT_EQ(in_dir(run + "whole").status, 0);
   auto stopped = std::make_unique<testing::BackgroundRun>(testing::BackgroundRun::Options{

@@ -132,9 +132,9 @@ TEST_F(MpiTest, ThreeRanksWriteWhatOneProcessWrites) {
 TEST_F(MpiTest, APluginPlannerOverThreeRanksWritesWhatOneProcessWrites) {
   for (const std::string actions : {"discrete", "continuous"}) {
     SCOPED_TRACE(actions);
-    const std::string planner = " --set task.actions=" + actions +
-                                " --set 'planner={kind: plugin, library: " +
-                                QUADPLAN_PLUGIN_GREEDY + "}'";
+    const std::string planner =
+        " --set task.actions=" + actions +
+        " --set 'planner={kind: plugin, library: " + QUADPLAN_PLUGIN_GREEDY + "}'";
     const std::string run = " run " + kDefault + " --quiet --episodes 12" + planner + " --out ";
     ASSERT_EQ(in_dir(quadplan_ + run + actions + "-one").status, 0);
     const auto r = in_dir(kMpirun + quadplan_ + run + actions + "-three --threads 2");
@@ -226,7 +226,8 @@ TEST_F(MpiTest, AContinuousPluginStressOverThreeRanksIsTheOneProcessSearch) {
   const std::string stress = " stress " + std::string(QUADPLAN_SOURCE_DIR) +
                              "/scenarios/moving.yaml --set task.actions=continuous --set "
                              "'planner={kind: plugin, library: " +
-                             QUADPLAN_PLUGIN_GREEDY + "}' --method subset --episodes 120 "
+                             QUADPLAN_PLUGIN_GREEDY +
+                             "}' --method subset --episodes 120 "
                              "--keep 2 --quiet --out ";
   ASSERT_EQ(in_dir(quadplan_ + stress + "stress-one").status, 0);
   const auto r = in_dir(kMpirun + quadplan_ + stress + "stress-three --threads 2");
