@@ -172,6 +172,16 @@ class TemporaryFolder {
   fs::path path_;
 };
 
+// Where a CLI command called from Python writes its folder: `out`, or without it a folder of
+// its own under the system's temporary folder (`scratch`, removed with it), where it cannot meet
+// anything of the user's.
+std::string command_folder(const std::optional<std::string>& out,
+                           std::optional<TemporaryFolder>& scratch, const std::string& name) {
+  if (out) return *out;
+  scratch.emplace("quadplan-" + name);
+  return (scratch->path() / name).string();
+}
+
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -268,16 +278,9 @@ std::string bench_json(const std::string& path, const std::vector<std::string>& 
   if (!planner.is_none()) {
     args.planner_factory = python_planner_factory(planner, threads, args.planner_class);
   }
-  // Without `out`, the CLI's folder is written where it cannot meet anything of the user's
-  // (without trajectories), read back and removed.
   std::optional<TemporaryFolder> scratch;
-  if (out) {
-    args.out = *out;
-  } else {
-    scratch.emplace("quadplan-bench");
-    args.out = (scratch->path() / "bench").string();
-    args.trajectories = "none";
-  }
+  args.out = command_folder(out, scratch, "bench");
+  if (!out) args.trajectories = "none";  // read back and removed: only bench.json is
   {
     py::gil_scoped_release release;
     command_bench(args);
@@ -315,15 +318,8 @@ std::string stress_json(const std::string& path, const std::vector<std::string>&
   if (!planner.is_none()) {
     args.planner_factory = python_planner_factory(planner, threads, args.planner_class);
   }
-  // Without `out`, the folder is written where it cannot meet anything of the user's, read
-  // back and removed.
   std::optional<TemporaryFolder> scratch;
-  if (out) {
-    args.out = *out;
-  } else {
-    scratch.emplace("quadplan-stress");
-    args.out = (scratch->path() / "stress").string();
-  }
+  args.out = command_folder(out, scratch, "stress");
   {
     py::gil_scoped_release release;
     command_stress(args);
