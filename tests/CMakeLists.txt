@@ -106,7 +106,7 @@ if(QUADPLAN_PYTHON_BUILD)
     message(WARNING "quadplan: no ${QUADPLAN_TEST_VENV_PYTHON} (tools/install-deps makes it): "
                     "the Python tests will fail")
   endif()
-  foreach(name env vector_env module render learning gymnasium sb3 no_gymnasium)
+  foreach(name env vector_env module render learning gymnasium sb3 ompl no_gymnasium)
     set(interpreter ${QUADPLAN_TEST_VENV_PYTHON})
     if(name STREQUAL "no_gymnasium")
       set(interpreter ${Python3_EXECUTABLE})

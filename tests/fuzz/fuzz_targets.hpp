@@ -118,7 +118,7 @@ inline Outcome run_results_input(std::string_view input, const ScratchDir& scrat
     }
     const BenchData bench = read_results_folder(dir);
     for (const BenchPointData& point : bench.points) {
-      for (const char c : ompl_log(bench, point)) {
+      for (const char c : ompl::log_text(ompl::experiment_of(bench, point))) {
         if (static_cast<unsigned char>(c) < 0x20 && c != '\n') {
           throw std::logic_error("a control character in the OMPL log");
         }

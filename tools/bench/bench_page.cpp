@@ -32,28 +32,40 @@ std::string url_of(const std::string& relative) {
   return out;
 }
 
+// Decision times span 1e-7 s (hover) to seconds: microseconds to 3 significant digits separate
+// them all, where a fixed number of decimals of milliseconds showed 0.000 for several.
+std::string microseconds(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", seconds * 1e6);
+  return text;
+}
+
 std::string planner_table_html(const BenchPointData& point) {
   std::ostringstream t;
   t << "<table>\n<tr><th>label</th><th>kind</th><th>episodes</th><th>success</th><th>95% CI</th>"
-       "<th>collisions</th><th>out of bounds</th><th>time limits</th><th>mean decision (ms)</th>"
+       "<th>collisions</th><th>out of bounds</th><th>time limits</th><th>planner errors</th>"
+       "<th>mean decision (us)</th><th>p99 decision (us)</th><th>mean steps</th>"
        "<th>mean path length (m)</th><th>wall (s)</th></tr>\n";
   for (const BenchPlanner& p : point.planners) {
-    int collisions = 0, out_of_bounds = 0, time_limits = 0;
-    double path = 0.0;
+    int collisions = 0, out_of_bounds = 0, time_limits = 0, planner_errors = 0;
+    double path = 0.0, steps = 0.0;
     for (const EpisodeRecord& r : p.runs) {
       collisions += r.outcome == "collision";
       out_of_bounds += r.outcome == "out_of_bounds";
       time_limits += r.outcome == "time_limit";
+      planner_errors += r.outcome == "planner_error";
       path += r.path_length;
+      steps += r.steps;
     }
+    const double runs = std::max<double>(1.0, static_cast<double>(p.runs.size()));
     t << "<tr><td><a href=\"" << url_of(fs::path(point.folder) / p.label / "") << "\">"
       << html_escaped(p.label) << "</a></td><td>" << html_escaped(p.kind) << "</td><td>"
       << p.episodes << "</td><td>" << fixed(p.success_fraction, 3) << "</td><td>"
       << fixed(p.ci_low, 3) << "-" << fixed(p.ci_high, 3) << "</td><td>" << collisions
-      << "</td><td>" << out_of_bounds << "</td><td>" << time_limits << "</td><td>"
-      << fixed(p.mean_decision_time * 1e3, 3) << "</td><td>"
-      << fixed(p.runs.empty() ? 0.0 : path / p.runs.size(), 2) << "</td><td>"
-      << fixed(p.wall_time, 2) << "</td></tr>\n";
+      << "</td><td>" << out_of_bounds << "</td><td>" << time_limits << "</td><td>" << planner_errors
+      << "</td><td>" << microseconds(p.mean_decision_time) << "</td><td>"
+      << microseconds(p.p99_decision_time) << "</td><td>" << fixed(steps / runs, 1) << "</td><td>"
+      << fixed(path / runs, 2) << "</td><td>" << fixed(p.wall_time, 2) << "</td></tr>\n";
   }
   t << "</table>\n";
   return t.str();
@@ -185,9 +197,18 @@ std::string bench_page_html(const BenchData& bench, const std::vector<BenchStill
         << "</figcaption></figure>\n";
     }
   }
-  const auto found = bench.record.find("command");
-  const std::string command =
-      found != bench.record.end() && found->is_string() ? found->get<std::string>() : "";
+  const auto text_of = [&](const char* key) {
+    const auto found = bench.record.find(key);
+    return found != bench.record.end() && found->is_string() ? found->get<std::string>() : "";
+  };
+  const auto cores = bench.record.find("cores");
+  std::string machine = text_of("cpu");
+  if (cores != bench.record.end() && cores->is_number_integer()) {
+    machine += ", " + std::to_string(cores->get<long long>()) + " cores";
+  }
+  if (!text_of("hostname").empty()) machine += " (" + text_of("hostname") + ")";
+  if (!machine.empty()) h << "<p>Machine: " << html_escaped(machine) << "</p>\n";
+  const std::string command = text_of("command");
   if (!command.empty()) h << "<p>Command: <code>" << html_escaped(command) << "</code></p>\n";
   h << "</body>\n</html>\n";
   return h.str();

@@ -135,6 +135,7 @@ std::vector<BenchPlanner> read_planners(const nlohmann::json& list, const fs::pa
       bad_input(file, 0, at + ": episodes, successes and success_ci95 disagree");
     }
     planner.mean_decision_time = number(p, "mean_decision_time_s", file, 0, at);
+    planner.p99_decision_time = number(p, "p99_decision_time_s", file, 0, at);
     planner.wall_time = number(p, "wall_time_s", file, 0, at);
     planner.run_dir = bench_dir / folder / planner.label;
     planner.runs =
@@ -174,6 +175,7 @@ std::vector<EpisodeRecord> read_episode_records(const fs::path& file, int expect
       sum += t;
       max = std::max(max, t);
     }
+    r.planning_time = sum;
     r.mean_decision_time = e.decision_times_s.empty() ? 0.0 : sum / e.decision_times_s.size();
     r.max_decision_time = max;
     records.push_back(std::move(r));
@@ -273,10 +275,14 @@ namespace {
 bool numeric_values(const BenchData& bench) {
   for (const BenchPointData& p : bench.points) {
     char* end = nullptr;
-    std::strtod(p.value.c_str(), &end);
-    if (p.value.empty() || end == nullptr || *end != '\0') return false;
+    const double v = std::strtod(p.value.c_str(), &end);
+    if (p.value.empty() || end == nullptr || *end != '\0' || !std::isfinite(v)) return false;
   }
   return true;
+}
+
+double number_of(const BenchPointData& point) {
+  return std::strtod(point.value.c_str(), nullptr);
 }
 
 // The planners' labels in order of first appearance (a sweep may change the compare list).
@@ -293,7 +299,8 @@ std::vector<std::string> labels_of(const BenchData& bench) {
 
 std::string title_of(const BenchData& bench, const std::string& what) {
   std::ostringstream t;
-  t << what << ": " << bench.scenario << ", " << bench.episodes << " episodes per planner";
+  t << what << ": " << bench.scenario << ", " << bench.episodes << " episodes per planner"
+    << (bench.sweep_key.empty() ? "" : " and value");
   return t.str();
 }
 
@@ -304,6 +311,9 @@ std::string success_script(const BenchData& bench) {
   s << "set title " << gnuplot_quoted(title_of(bench, "Success")) << " noenhanced\n"
     << "set ylabel 'success fraction (Wilson 95% interval)'\nset yrange [0:1.05]\n"
     << "set grid ytics\nset key outside right top noenhanced\n";
+  if (bench.sweep_key.empty()) {
+    s << "set xlabel 'planner (bar: success fraction; whiskers: Wilson 95% interval)'\n";
+  }
   if (bench.sweep_key.empty()) {
     s << "$d << EOD\n";
     for (std::size_t i = 0; i < bench.points[0].planners.size(); ++i) {
@@ -329,18 +339,29 @@ std::string success_script(const BenchData& bench) {
     }
     s << ") noenhanced\nset xrange [-0.3:" << bench.points.size() - 0.7 << "]\n";
   } else {
-    s << "set offsets graph 0.03, graph 0.03, 0, 0\n";
+    // The data's own range (gnuplot would widen it to whole tics), with a margin for the dodge.
+    s << "set autoscale xfix\nset offsets graph 0.04, graph 0.04, 0, 0\n";
   }
+  // Planners with equal values would hide one another: each is moved a little sideways (at most
+  // 1% of the x range each side), with its own point and dash types.
+  double lowest = 0.0, highest = static_cast<double>(bench.points.size()) - 1.0;
+  if (numeric) {
+    lowest = highest = number_of(bench.points.front());
+    for (const BenchPointData& point : bench.points) {
+      lowest = std::min(lowest, number_of(point));
+      highest = std::max(highest, number_of(point));
+    }
+  }
+  const double spread = labels.size() > 1 ? 0.02 * std::max(highest - lowest, 1e-9) : 0.0;
+  const auto dodge = [&](std::size_t l) {
+    return labels.size() > 1 ? spread * (static_cast<double>(l) / (labels.size() - 1) - 0.5) : 0.0;
+  };
   for (std::size_t l = 0; l < labels.size(); ++l) {
     s << "$p" << l << " << EOD\n";
     for (std::size_t i = 0; i < bench.points.size(); ++i) {
       for (const BenchPlanner& p : bench.points[i].planners) {
         if (p.label != labels[l]) continue;
-        if (numeric) {
-          s << bench.points[i].value;
-        } else {
-          s << i;
-        }
+        s << (numeric ? number_of(bench.points[i]) : static_cast<double>(i)) + dodge(l);
         s << ' ' << p.success_fraction << ' ' << p.ci_low << ' ' << p.ci_high << '\n';
       }
     }
@@ -349,8 +370,8 @@ std::string success_script(const BenchData& bench) {
   s << "set style fill transparent solid 0.15 noborder\nplot ";
   for (std::size_t l = 0; l < labels.size(); ++l) {
     s << (l ? ", " : "") << "$p" << l << " using 1:3:4 with filledcurves lc " << l + 1
-      << " notitle, $p" << l << " using 1:2 with linespoints lw 2 pt 7 lc " << l + 1 << " title "
-      << gnuplot_quoted(labels[l]);
+      << " notitle, $p" << l << " using 1:2 with linespoints lw 2 pt " << 5 + 2 * (l % 4)
+      << " ps 1.2 dt " << l % 5 + 1 << " lc " << l + 1 << " title " << gnuplot_quoted(labels[l]);
   }
   s << '\n';
   return s.str();
@@ -364,6 +385,8 @@ std::string decision_script(const BenchData& bench) {
   if (!bench.sweep_key.empty()) what += " (all values of " + bench.sweep_key + ")";
   s << "set title " << gnuplot_quoted(title_of(bench, what)) << " noenhanced\n"
     << "set ylabel 'mean decision time of an episode (us)'\nset logscale y\nset grid ytics\n"
+    << "set xlabel 'planner (box: quartiles; whiskers: to 1.5 x the interquartile range; "
+       "points: beyond)'\n"
     << "unset key\nset style fill solid 0.4 border -1\nset boxwidth 0.5\n"
     << "set style boxplot outliers pointtype 7\nset pointsize 0.4\n";
   s << "set xtics (";

@@ -18,6 +18,7 @@ struct EpisodeRecord {
   double episode_return = 0.0;
   double path_length = 0.0;         // m
   double min_clearance = 0.0;       // m
+  double planning_time = 0.0;       // s, the sum of its decision times
   double mean_decision_time = 0.0;  // s
   double max_decision_time = 0.0;   // s
   bool success() const { return outcome == "reached"; }
@@ -33,6 +34,7 @@ struct BenchPlanner {
   double success_fraction = 0.0;
   double ci_low = 0.0, ci_high = 0.0;  // Wilson 95%
   double mean_decision_time = 0.0;     // s
+  double p99_decision_time = 0.0;      // s, over every decision of its episodes
   double wall_time = 0.0;              // s
   std::filesystem::path run_dir;       // absolute
   std::vector<EpisodeRecord> runs;     // from its episodes.jsonl, in index order

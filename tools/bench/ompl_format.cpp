@@ -1,106 +1,19 @@
 #include "tools/bench/ompl_format.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <cctype>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "agents/config_node.hpp"
+#include "agents/environment.hpp"
 #include "tools/runs/run_folder.hpp"
 #include "tools/runs/run_folder_input.hpp"
 
 namespace quadplan {
 namespace fs = std::filesystem;
-
-namespace ompl {
-
-const char* const kOutcomes[4] = {"reached", "collision", "out_of_bounds", "time_limit"};
-
-int outcome_index(const std::string& outcome) {
-  for (int i = 0; i < 4; ++i) {
-    if (outcome == kOutcomes[i]) return i;
-  }
-  return -1;  // read_episode_records accepts only those four
-}
-
-std::string file_text(const fs::path& file) {
-  constexpr std::uintmax_t kMaxText = 16u << 20;  // bytes: scenario.yaml's limit
-  return read_input_file(file.parent_path(), file.filename(), kMaxText, "a run's scenario");
-}
-
-std::string experiment_name(const BenchData& bench, const BenchPointData& point) {
-  return point.folder.empty() ? bench.scenario : bench.scenario + " " + point.folder;
-}
-
-std::string record_text(const BenchData& bench, const char* key, const std::string& fallback) {
-  const auto it = bench.record.find(key);
-  return it != bench.record.end() && it->is_string() ? it->get<std::string>() : fallback;
-}
-
-std::string version_of(const BenchData& bench) {
-  return record_text(bench, "quadplan_version", "unknown") + "-" +
-         record_text(bench, "git_revision", "unknown");
-}
-
-std::string cpuinfo_of(const BenchData& bench) {
-  std::string cpu = record_text(bench, "cpu", "unknown");
-  const auto cores = bench.record.find("cores");
-  if (cores != bench.record.end() && cores->is_number_integer()) {
-    cpu += ", " + std::to_string(cores->get<long long>()) + " cores";
-  }
-  return cpu;
-}
-
-double total_time(const BenchPointData& point) {
-  double total = 0.0;
-  for (const BenchPlanner& p : point.planners) total += p.wall_time;
-  return total;
-}
-
-// The planner's resolved parameters, one "name = value" each (OMPL's common properties).
-std::vector<std::pair<std::string, std::string>> settings_of(const BenchPlanner& p) {
-  std::vector<std::pair<std::string, std::string>> settings = {{"kind", p.kind}};
-  if (p.parameters.is_object()) {
-    for (const auto& [key, value] : p.parameters.items()) {
-      if (key == "label" || key == "kind") continue;
-      settings.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
-    }
-  }
-  return settings;
-}
-
-std::string settings_text(const BenchPlanner& p) {
-  nlohmann::json json = p.parameters.is_object() ? p.parameters : nlohmann::json::object();
-  json["kind"] = p.kind;
-  return json.dump();
-}
-
-// One row's values as text, in run_columns() order; "" for none.
-std::vector<std::string> run_values(const EpisodeRecord& r) {
-  auto real = [](double v) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.9g", v);
-    return std::string(text);
-  };
-  return {
-      r.success() ? "1" : "0", real(r.mean_decision_time), std::to_string(outcome_index(r.outcome)),
-      std::to_string(r.steps), real(r.path_length),        real(r.min_clearance),
-      real(r.episode_return),  real(r.max_decision_time),  std::to_string(r.index)};
-}
-
-std::string column_name(const RunColumn& c) {
-  std::string name = c.name;
-  for (char& ch : name) {
-    if (ch == ' ') ch = '_';
-  }
-  return name;
-}
-
-}  // namespace ompl
-
-using namespace ompl;
 
 namespace {
 
@@ -109,6 +22,76 @@ std::string token(const std::string& text) {
   std::string out;
   for (const unsigned char c : text) out.push_back(std::isspace(c) ? '_' : static_cast<char>(c));
   return out.empty() ? "-" : out;
+}
+
+// The shortest text that reads back as the same double: the databases keep every digit.
+std::string number_text(double v) {
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+
+std::string record_text(const BenchData& bench, const char* key, const std::string& fallback) {
+  const auto it = bench.record.find(key);
+  return it != bench.record.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+std::string file_text(const fs::path& file) {
+  constexpr std::uintmax_t kMaxText = 16u << 20;  // bytes: scenario.yaml's limit
+  return read_input_file(file.parent_path(), file.filename(), kMaxText, "a run's scenario");
+}
+
+// The point's scenario as its planners flew it, with its compare list in place of the first
+// planner's section, after comments saying what each run property means.
+std::string setup_text(const BenchPointData& point) {
+  const fs::path file = point.planners.front().run_dir / run_folder::kScenarioFile;
+  YAML::Node scenario;
+  try {
+    scenario = YAML::Load(file_text(file));
+  } catch (const YAML::Exception& e) {
+    throw InputError(file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!scenario.IsMap()) throw InputError(file.string() + ": expected a map (a scenario)");
+  scenario.remove("planner");
+  YAML::Node compare(YAML::NodeType::Sequence);
+  for (const BenchPlanner& p : point.planners) {
+    YAML::Node section = YAML::Load(p.parameters.is_object() ? p.parameters.dump() : "{}");
+    section["label"] = p.label;
+    compare.push_back(section);
+  }
+  scenario["compare"] = compare;
+  YAML::Emitter out;
+  out << scenario;
+  std::string text = "# quadplan: each run is one episode. Its properties:\n";
+  for (const RunColumn& c : run_columns()) {
+    text += std::string("#   ") + c.name + ": " + c.doc + "\n";
+  }
+  return text + out.c_str() + "\n";
+}
+
+// The swept value as an experiment property of this point; none without a sweep.
+std::vector<ompl::Property> properties_of(const BenchData& bench, const BenchPointData& point) {
+  if (bench.sweep_key.empty()) return {};
+  double number = 0.0;
+  const char* begin = point.value.data();
+  const char* end = begin + point.value.size();
+  const auto [stop, error] = std::from_chars(begin, end, number);
+  const bool numeric = error == std::errc() && stop == end && std::isfinite(number);
+  // OMPL's reader splits the line at " = ": the value must not hold one.
+  std::string value = point.value;
+  for (std::size_t at; (at = value.find(" = ")) != std::string::npos;) value.replace(at, 3, "=");
+  return {{ompl::property_name(bench.sweep_key), numeric ? "REAL" : "TEXT", value}};
+}
+
+std::vector<std::string> run_values(const EpisodeRecord& r) {
+  int outcome = -1;
+  for (std::size_t i = 0; i < std::size(kEndOutcomes); ++i) {
+    if (r.outcome == outcome_name(kEndOutcomes[i])) outcome = static_cast<int>(i);
+  }
+  return {r.success() ? "1" : "0",          number_text(r.planning_time),
+          std::to_string(outcome),          std::to_string(r.steps),
+          number_text(r.path_length),       number_text(r.min_clearance),
+          number_text(r.episode_return),    number_text(r.mean_decision_time),
+          number_text(r.max_decision_time), std::to_string(r.index)};
 }
 
 // ---- reading a run folder as a one-planner bench ---------------------------------------------
@@ -163,11 +146,16 @@ BenchData read_run_as_bench(const fs::path& given) {
 
 const std::vector<RunColumn>& run_columns() {
   static const std::vector<RunColumn> columns = {
-      {"solved", "BOOLEAN"},   {"time", "REAL"},
-      {"outcome", "INTEGER"},  {"steps", "INTEGER"},
-      {"path length", "REAL"}, {"min clearance", "REAL"},
-      {"return", "REAL"},      {"max decision time", "REAL"},
-      {"episode", "INTEGER"}};
+      {"solved", "BOOLEAN", "1 when it reached the goal"},
+      {"time", "REAL", "its planning time, the sum of its decision times (s)"},
+      {"outcome", "ENUM", "how it ended (the outcome enum)"},
+      {"steps", "INTEGER", "decisions taken"},
+      {"path length", "REAL", "the distance flown (m)"},
+      {"min clearance", "REAL", "the least distance to a sphere over every physics step (m)"},
+      {"return", "REAL", "the sum of its rewards"},
+      {"mean decision time", "REAL", "its decision times' mean (s)"},
+      {"max decision time", "REAL", "its longest decision (s)"},
+      {"episode", "INTEGER", "its index in the scenario (its seed derives from it)"}};
   return columns;
 }
 
@@ -179,46 +167,112 @@ BenchData read_results_folder(const fs::path& dir) {
   return is_bench_folder(dir) ? read_bench(dir) : read_run_as_bench(dir);
 }
 
-std::string ompl_log(const BenchData& bench, const BenchPointData& point) {
-  std::ostringstream log;
-  log.precision(9);
-  log << "quadplan version " << token(version_of(bench)) << '\n'
-      << "Experiment " << token(experiment_name(bench, point)) << '\n';
-  // The swept value, when a number, as an experiment property.
-  char* end = nullptr;
-  const double value = std::strtod(point.value.c_str(), &end);
-  if (!point.value.empty() && *end == '\0' && std::isfinite(value)) {
-    log << "1 experiment properties\n" << token(bench.sweep_key) << " REAL=" << value << '\n';
+namespace ompl {
+
+std::string property_name(const std::string& key) {
+  std::string name;
+  for (const unsigned char c : key) name.push_back(std::isalnum(c) ? static_cast<char>(c) : '_');
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) name.insert(0, "_");
+  return name;
+}
+
+std::string column_name(const RunColumn& c) {
+  std::string name = c.name;
+  for (char& ch : name) {
+    if (ch == ' ') ch = '_';
   }
-  log << "Running on " << token(record_text(bench, "hostname", "unknown")) << '\n'
-      << "Starting at " << token(record_text(bench, "date", "unknown")) << '\n'
-      << "<<<|\n"
-      << file_text(point.planners.front().run_dir / run_folder::kScenarioFile);
-  if (log.str().back() != '\n') log << '\n';
-  log << "|>>>\n<<<|\n"
-      << cpuinfo_of(bench) << "\n|>>>\n"
-      << bench.seed << " is the random seed\n"
-      << bench.time_limit << " seconds per run\n"
-      << 0.0 << " MB per run\n"
-      << point.planners.front().episodes << " runs per planner\n"
-      << total_time(point) << " seconds spent to collect the data\n"
-      << "1 enum type\noutcome";
-  for (const char* o : kOutcomes) log << '|' << o;
-  log << '\n' << point.planners.size() << " planners\n";
+  return name;
+}
+
+std::vector<std::string> outcome_enum() {
+  std::vector<std::string> names = {"outcome"};
+  for (const Outcome o : kEndOutcomes) names.emplace_back(outcome_name(o));
+  return names;
+}
+
+std::string settings_text(const PlannerRuns& planner) {
+  std::string text;
+  for (const auto& [name, value] : planner.settings) text += name + " = " + value + "\n;";
+  return text;
+}
+
+Experiment experiment_of(const BenchData& bench, const BenchPointData& point) {
+  Experiment x;
+  x.version = token(record_text(bench, "quadplan_version", "unknown") + "-" +
+                    record_text(bench, "git_revision", "unknown"));
+  x.name = token(bench.scenario);
+  x.properties = properties_of(bench, point);
+  x.hostname = token(record_text(bench, "hostname", "unknown"));
+  x.date = token(record_text(bench, "date", "unknown"));
+  x.setup = setup_text(point);
+  std::string cpu = record_text(bench, "cpu", "unknown");
+  const auto cores = bench.record.find("cores");
+  if (cores != bench.record.end() && cores->is_number_integer()) {
+    cpu += ", " + std::to_string(cores->get<long long>()) + " cores";
+  }
+  x.cpuinfo = cpu + "\n";
+  x.seed = std::to_string(bench.seed);
+  x.time_limit = number_text(bench.time_limit);
+  x.memory_limit = "0";
+  x.run_count = std::to_string(point.planners.front().episodes);
+  double total = 0.0;
+  for (const BenchPlanner& p : point.planners) total += p.wall_time;
+  x.total_time = number_text(total);
   for (const BenchPlanner& p : point.planners) {
-    const auto settings = settings_of(p);
-    log << token(p.label) << '\n' << settings.size() << " common properties\n";
-    for (const auto& [name, value] : settings) log << name << " = " << token(value) << '\n';
+    PlannerRuns planner;
+    planner.name = token(p.label);
+    planner.settings.emplace_back("kind", token(p.kind));
+    if (p.parameters.is_object()) {
+      for (const auto& [key, value] : p.parameters.items()) {
+        if (key == "label" || key == "kind") continue;
+        planner.settings.emplace_back(
+            token(key), token(value.is_string() ? value.get<std::string>() : value.dump()));
+      }
+    }
+    for (const EpisodeRecord& r : p.runs) planner.runs.push_back(run_values(r));
+    x.planners.push_back(std::move(planner));
+  }
+  return x;
+}
+
+std::string log_text(const Experiment& x) {
+  std::ostringstream log;
+  log << "quadplan version " << x.version << '\n' << "Experiment " << x.name << '\n';
+  if (!x.properties.empty()) {
+    log << x.properties.size() << " experiment properties\n";
+    for (const Property& p : x.properties)
+      log << p.name << ' ' << p.type << " = " << p.value << '\n';
+  }
+  log << "Running on " << x.hostname << '\n'
+      << "Starting at " << x.date << '\n'
+      << "<<<|\n"
+      << x.setup << "|>>>\n"
+      << "<<<|\n"
+      << x.cpuinfo << "|>>>\n"
+      << x.seed << " is the random seed\n"
+      << x.time_limit << " seconds per run\n"
+      << x.memory_limit << " MB per run\n"
+      << x.run_count << " runs per planner\n"
+      << x.total_time << " seconds spent to collect the data\n"
+      << "1 enum type\n";
+  const std::vector<std::string> outcomes = outcome_enum();
+  for (std::size_t i = 0; i < outcomes.size(); ++i) log << (i ? "|" : "") << outcomes[i];
+  log << '\n' << x.planners.size() << " planners\n";
+  for (const PlannerRuns& p : x.planners) {
+    log << p.name << '\n' << p.settings.size() << " common properties\n";
+    for (const auto& [name, value] : p.settings) log << name << " = " << value << '\n';
     log << run_columns().size() << " properties for each run\n";
     for (const RunColumn& c : run_columns()) log << c.name << ' ' << c.type << '\n';
     log << p.runs.size() << " runs\n";
-    for (const EpisodeRecord& r : p.runs) {
-      for (const std::string& v : run_values(r)) log << v << "; ";
+    for (const std::vector<std::string>& run : p.runs) {
+      for (const std::string& v : run) log << v << "; ";
       log << '\n';
     }
     log << ".\n";
   }
   return log.str();
 }
+
+}  // namespace ompl
 
 }  // namespace quadplan

@@ -72,13 +72,16 @@ void plot_into(const fs::path& csv, const fs::path& stem, const std::string& tit
   const std::string data = checked_curve(csv);
   std::ostringstream s;
   s << "set title " << gnuplot_quoted(title) << " noenhanced\n"
-    << "set xlabel 'environment steps'\nset ylabel 'success rate (last 50 training episodes)'\n"
-    << "set y2label 'mean return'\nset yrange [0:1.05]\nset ytics nomirror\nset y2tics\n"
-    << "set grid\nset key bottom right\nset format x '%.0s%c'\n"
+    << "set xlabel 'environment steps (thousands)'\n"
+    << "set ylabel 'success rate (last 50 training episodes)'\n"
+    // From 0, so that a flat return reads flat (autoscaled, 3.60 to 3.68 looked like a peak).
+    << "set y2label 'mean return (last 50 training episodes)'\nset yrange [0:1.05]\n"
+    << "set y2range [0:*]\nset ytics nomirror\nset y2tics\n"
+    << "set grid\nset key bottom right\nset format x '%g'\n"
     << "$c << EOD\n"
     << data << "EOD\n"
-    << "plot $c using 1:3 with lines lw 2 title 'success rate', "
-       "$c using 1:2 axes x1y2 with lines lw 1.5 dt 2 title 'mean return'\n";
+    << "plot $c using ($1/1000):3 with lines lw 2 title 'success rate', "
+       "$c using ($1/1000):2 axes x1y2 with lines lw 1.5 dt 2 title 'mean return'\n";
   for (const char* extension : {".png", ".svg"}) {
     fs::path file = stem;
     file += extension;

@@ -25,7 +25,10 @@
 
 namespace quadplan {
 namespace fs = std::filesystem;
-using namespace ompl;
+using ompl::column_name;
+using ompl::experiment_of;
+using ompl::outcome_enum;
+using ompl::settings_text;
 namespace {
 
 // ---- SQLite ---------------------------------------------------------------------------------
@@ -127,7 +130,7 @@ constexpr char kSchema[] = R"(
 CREATE TABLE IF NOT EXISTS experiments
   (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512), totaltime REAL, timelimit REAL,
    memorylimit REAL, runcount INTEGER, version VARCHAR(128), hostname VARCHAR(1024),
-   cpuinfo TEXT, date DATETIME, seed INTEGER, setup TEXT);
+   cpuinfo TEXT, date DATETIME, seed VARCHAR(24), setup TEXT);
 CREATE TABLE IF NOT EXISTS plannerConfigs
   (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512) NOT NULL, settings TEXT);
 CREATE TABLE IF NOT EXISTS enums
@@ -181,73 +184,107 @@ void check_existing(Db& db) {
   }
 }
 
-// Adds one experiment; false when the database holds it already (same name, date, host and
-// setup): appending a folder twice does not count its episodes twice.
-bool insert_experiment(Db& db, const BenchData& bench, const BenchPointData& point) {
-  const std::string name = experiment_name(bench, point);
-  const std::string date = record_text(bench, "date", "");
-  const std::string host = record_text(bench, "hostname", "unknown");
-  const std::string setup = file_text(point.planners.front().run_dir / run_folder::kScenarioFile);
+// A column of `table`, added as OMPL's reader adds it (ALTER TABLE ... ADD name TYPE) when it
+// is missing.
+void ensure_column(Db& db, const std::string& table, const std::string& name,
+                   const std::string& type) {
+  if (!columns_of(db, table).count(name)) {
+    db.exec("ALTER TABLE " + table + " ADD COLUMN \"" + name + "\" " + type);
+  }
+}
+
+// Binds a log value as OMPL's reader does: the text itself, or NULL for "", "nan" and "inf".
+void bind_value(Statement& s, int at, const std::string& value) {
+  if (value.empty() || value == "nan" || value == "inf") {
+    s.bind_null(at);
+  } else {
+    s.bind(at, value);
+  }
+}
+
+// Adds one experiment as OMPL's reader adds it from the experiment's log, the same texts bound
+// to the same columns; false when the database holds it already (same name, date, host, setup,
+// total time and experiment properties): appending a folder twice does not count its episodes
+// twice, and a plain bench is not taken for a sweep's point of the same setup.
+bool insert_experiment(Db& db, const ompl::Experiment& x) {
+  for (const ompl::Property& p : x.properties) ensure_column(db, "experiments", p.name, p.type);
   {
-    Statement seen(db,
-                   "SELECT COUNT(*) FROM experiments WHERE name = ? AND date IS ? AND hostname = "
-                   "? AND setup = ?");
-    seen.bind(1, name).bind(3, host).bind(4, setup);
-    if (date.empty()) {
-      seen.bind_null(2);
-    } else {
-      seen.bind(2, date);
+    static const std::set<std::string> standard = {
+        "id",      "name",     "totaltime", "timelimit", "memorylimit", "runcount",
+        "version", "hostname", "cpuinfo",   "date",      "seed",        "setup"};
+    std::string sql =
+        "SELECT COUNT(*) FROM experiments WHERE name = ? AND date = ? AND hostname = ? AND "
+        "setup = ? AND totaltime = ?";
+    // Every property column the table has: this experiment's value (compared under the
+    // column's affinity, as stored), or NULL where it has none.
+    std::vector<const std::string*> values;
+    for (const std::string& column : columns_of(db, "experiments")) {
+      if (standard.count(column)) continue;
+      sql += " AND \"" + column + "\" IS ?";
+      values.push_back(nullptr);
+      for (const ompl::Property& p : x.properties) {
+        if (p.name == column) values.back() = &p.value;
+      }
+    }
+    Statement seen(db, sql);
+    seen.bind(1, x.name).bind(2, x.date).bind(3, x.hostname).bind(4, x.setup);
+    seen.bind(5, std::stod(x.total_time));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const int at = 6 + static_cast<int>(i);
+      if (values[i] == nullptr) {
+        seen.bind_null(at);
+      } else {
+        seen.bind(at, *values[i]);
+      }
     }
     seen.step();
     if (seen.integer(0) > 0) return false;
   }
-  Statement e(db,
-              "INSERT INTO experiments (name, totaltime, timelimit, memorylimit, runcount, "
-              "version, hostname, cpuinfo, date, seed, setup) VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-  e.bind(1, name).bind(2, total_time(point)).bind(3, bench.time_limit).bind(4, 0.0);
-  e.bind(5, static_cast<long long>(point.planners.front().episodes)).bind(6, version_of(bench));
-  e.bind(7, host).bind(8, cpuinfo_of(bench));
-  if (date.empty()) {
-    e.bind_null(9);
-  } else {
-    e.bind(9, date);
+  std::string columns =
+                  "name, totaltime, timelimit, memorylimit, runcount, version, hostname, "
+                  "cpuinfo, date, seed, setup",
+              marks = "?,?,?,?,?,?,?,?,?,?,?";
+  for (const ompl::Property& p : x.properties) {
+    columns += ", \"" + p.name + "\"";
+    marks += ",?";
   }
-  e.bind(10, bench.seed).bind(11, setup);
+  Statement e(db, "INSERT INTO experiments (" + columns + ") VALUES (" + marks + ")");
+  // The script converts these five with float() and int(); the rest it binds as text.
+  e.bind(1, x.name).bind(2, std::stod(x.total_time)).bind(3, std::stod(x.time_limit));
+  e.bind(4, std::stod(x.memory_limit)).bind(5, std::stoll(x.run_count));
+  e.bind(6, x.stored_version()).bind(7, x.hostname).bind(8, x.cpuinfo).bind(9, x.date);
+  e.bind(10, x.seed).bind(11, x.setup);
+  for (std::size_t i = 0; i < x.properties.size(); ++i) {
+    e.bind(12 + static_cast<int>(i), x.properties[i].value);
+  }
   e.step();
   const long long experiment = sqlite3_last_insert_rowid(db.get());
 
-  std::string columns, marks;
+  std::string run_columns_sql, run_marks;
   for (const RunColumn& c : run_columns()) {
-    columns += ", \"" + column_name(c) + "\"";
-    marks += ",?";
+    run_columns_sql += ", \"" + column_name(c) + "\"";
+    run_marks += ",?";
   }
-  Statement run(
-      db, "INSERT INTO runs (experimentid, plannerid" + columns + ") VALUES (?,?" + marks + ")");
-  for (const BenchPlanner& p : point.planners) {
+  Statement run(db, "INSERT INTO runs (experimentid, plannerid" + run_columns_sql +
+                        ") VALUES (?,?" + run_marks + ")");
+  for (const ompl::PlannerRuns& p : x.planners) {
     const std::string settings = settings_text(p);
     long long planner = 0;
     Statement find(db, "SELECT id FROM plannerConfigs WHERE name = ? AND settings = ?");
-    find.bind(1, p.label).bind(2, settings);
+    find.bind(1, p.name).bind(2, settings);
     if (find.step()) {
       planner = find.integer(0);
     } else {
       Statement add(db, "INSERT INTO plannerConfigs (name, settings) VALUES (?, ?)");
-      add.bind(1, p.label).bind(2, settings);
+      add.bind(1, p.name).bind(2, settings);
       add.step();
       planner = sqlite3_last_insert_rowid(db.get());
     }
-    for (const EpisodeRecord& r : p.runs) {
+    for (const std::vector<std::string>& values : p.runs) {
       run.reset();
       run.bind(1, experiment).bind(2, planner);
-      const std::vector<std::string> values = run_values(r);
       for (std::size_t i = 0; i < values.size(); ++i) {
-        const std::string type = run_columns()[i].type;
-        const int at = static_cast<int>(i) + 3;
-        if (type == "REAL") {
-          run.bind(at, std::stod(values[i]));
-        } else {
-          run.bind(at, std::stoll(values[i]));
-        }
+        bind_value(run, static_cast<int>(i) + 3, values[i]);
       }
       run.step();
     }
@@ -259,23 +296,25 @@ void write_db(Db& db, const std::vector<BenchData>& inputs, int& added, int& ski
   db.exec("PRAGMA foreign_keys = ON; BEGIN IMMEDIATE");
   try {
     db.exec(kSchema);
-    // A database from OMPL's script lacks quadplan's run columns: added as the script does.
-    const std::set<std::string> have = columns_of(db, "runs");
-    for (const RunColumn& c : run_columns()) {
-      if (!have.count(column_name(c))) {
-        db.exec("ALTER TABLE runs ADD COLUMN \"" + column_name(c) + "\" " + c.type);
+    // A database from OMPL's script (or an older quadplan) may lack run columns: added as the
+    // script adds them.
+    for (const RunColumn& c : run_columns()) ensure_column(db, "runs", column_name(c), c.type);
+    // The outcome enum, unless the database names it already (as the script does).
+    const std::vector<std::string> outcomes = outcome_enum();
+    Statement known(db, "SELECT COUNT(*) FROM enums WHERE name = ?");
+    known.bind(1, outcomes[0]);
+    known.step();
+    if (known.integer(0) == 0) {
+      Statement e(db, "INSERT INTO enums (name, value, description) VALUES (?, ?, ?)");
+      for (std::size_t i = 1; i < outcomes.size(); ++i) {
+        e.reset();
+        e.bind(1, outcomes[0]).bind(2, static_cast<long long>(i - 1)).bind(3, outcomes[i]);
+        e.step();
       }
-    }
-    Statement e(db, "INSERT OR IGNORE INTO enums (name, value, description) VALUES (?, ?, ?)");
-    for (int i = 0; i < 4; ++i) {
-      e.reset();
-      e.bind(1, std::string("outcome")).bind(2, static_cast<long long>(i));
-      e.bind(3, std::string(kOutcomes[i]));
-      e.step();
     }
     for (const BenchData& bench : inputs) {
       for (const BenchPointData& point : bench.points) {
-        (insert_experiment(db, bench, point) ? added : skipped) += 1;
+        (insert_experiment(db, experiment_of(bench, point)) ? added : skipped) += 1;
       }
     }
     db.exec("COMMIT");
@@ -400,7 +439,7 @@ int command_export(const ExportArgs& args) {
   std::vector<std::string> names;
   for (const BenchPointData& point : bench.points) {
     const std::string name = (point.folder.empty() ? bench.scenario : point.folder) + ".log";
-    write_file(out.staging() / name, ompl_log(bench, point));
+    write_file(out.staging() / name, ompl::log_text(experiment_of(bench, point)));
     names.push_back(name);
   }
   out.commit();

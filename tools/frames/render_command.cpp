@@ -113,10 +113,12 @@ render::Scene frame_scene(const Scenario& s, const EpisodeResult& e, const Frame
 }
 
 // Distinct hues, none of them the obstacles' red, the goals' black or the start's green.
+// Ten colours far apart (no two blues: episodes 0 and 7 were told apart by their legend only),
+// none red or black, the spheres' and the goals' colours.
 const Eigen::Vector3f kPalette[] = {
-    {0.10f, 0.25f, 0.95f}, {1.00f, 0.50f, 0.05f}, {0.58f, 0.40f, 0.74f}, {0.09f, 0.75f, 0.81f},
-    {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.74f, 0.74f, 0.13f}, {0.10f, 0.10f, 0.45f},
-    {0.40f, 0.60f, 1.00f}, {0.45f, 0.45f, 0.45f}};
+    {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.80f, 0.10f, 0.80f},
+    {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.95f, 0.10f},
+    {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
 
 std::string episode_stem(int index) {
   return "episode-" + std::to_string(index);
@@ -220,21 +222,29 @@ std::vector<render::Scene::Label> frame_labels(const Scenario& s, const EpisodeR
   return labels;
 }
 
-std::vector<render::Scene::Label> overlay_legend(const std::vector<EpisodeResult>& episodes,
+std::vector<render::Scene::Label> overlay_legend(const Scenario& s,
+                                                 const std::vector<EpisodeResult>& episodes,
                                                  int line) {
   std::vector<render::Scene::Label> labels;
   const int margin = 8, shown = std::min<int>(20, static_cast<int>(episodes.size()));
+  // What the still is, and whose spheres it draws (one episode's: each has its own).
+  std::string title =
+      s.name + ": " + std::to_string(episodes.size()) + " episodes of " + planner_label(s.planner);
+  if (!episodes.empty()) {
+    title += "; spheres of episode " + std::to_string(episodes.front().index) + " at its start";
+  }
+  labels.push_back({title, margin, margin});
   for (int i = 0; i < shown; ++i) {
     const EpisodeResult& e = episodes[i];
     render::Scene::Label l{"episode " + std::to_string(e.index) + ": " + outcome_name(e.outcome),
-                           margin, margin + i * (line + 6)};
+                           margin, margin + (i + 1) * (line + 6)};
     l.swatch = true;
     l.swatch_color = kPalette[i % std::size(kPalette)];
     labels.push_back(l);
   }
   if (static_cast<int>(episodes.size()) > shown) {
     labels.push_back({"... and " + std::to_string(episodes.size() - shown) + " more", margin,
-                      margin + shown * (line + 6)});
+                      margin + (shown + 1) * (line + 6)});
   }
   return labels;
 }
@@ -364,7 +374,8 @@ int command_render(const RenderArgs& args) {
     }
     render::SceneRenderer renderer(how.params);
     render::Scene scene = overlay_scene(scenario, episodes);
-    if (how.label != "none") scene.labels = overlay_legend(episodes, renderer.text().line_height());
+    if (how.label != "none")
+      scene.labels = overlay_legend(scenario, episodes, renderer.text().line_height());
     render::write_png(out.staging() / "overlay.png", renderer.render(scene));
     out.commit();
     std::cout << "image in " << display_path(out.path() / "overlay.png") << " (" << episodes.size()

@@ -75,9 +75,11 @@ void render_run(const std::filesystem::path& dir, const Scenario& scenario,
 // are those of the first episode at its start (the same in every episode of a layout with only
 // static placed spheres, such as scenarios/fan.yaml).
 render::Scene overlay_scene(const Scenario& scenario, const std::vector<EpisodeResult>& episodes);
-// overlay_scene's legend: a colour swatch per episode with its outcome (the first 20, then a
-// count of the rest), `line_height` px apart.
-std::vector<render::Scene::Label> overlay_legend(const std::vector<EpisodeResult>& episodes,
+// overlay_scene's title (the scenario, the planner, whose spheres are drawn) and legend: a colour
+// swatch per episode with its outcome (the first 20, then a count of the rest), `line_height` px
+// apart.
+std::vector<render::Scene::Label> overlay_legend(const Scenario& scenario,
+                                                 const std::vector<EpisodeResult>& episodes,
                                                  int line_height);
 
 // Registers the `render` subcommand, filling `args` when parsed.

@@ -107,16 +107,41 @@ std::string progress_csv(const std::vector<ProgressRow>& rows) {
   return out.str();
 }
 
-// Failures found against episodes flown, and the best robustness so far on a second axis. The
+// Failures found against episodes flown, and the best robustness so far on a second axis, under
+// the estimate of P(failure) with its interval; a dotted line where the method's levels end
+// (cem's search before its importance-sampling phase, subset's levels before its chains in the
+// failure region), after which failures come faster by design, not at a rate of the prior. The
 // rows go into the script as data (a datablock), never a path.
 void plot_progress(const fs::path& dir, const std::vector<ProgressRow>& rows,
-                   const std::string& title) {
+                   const std::string& title, const FailureEstimate& estimate) {
   std::ostringstream script;
-  script << "set title " << gnuplot_quoted(title) << " noenhanced\n"
-         << "set xlabel 'episodes flown'\nset ylabel 'failures found'\n"
+  const auto g3 = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  const std::string p = "P(failure) = " + g3(estimate.estimate) + ", 95% interval " +
+                        g3(estimate.ci_low) + " to " + g3(estimate.ci_high) + " (" +
+                        estimate.estimator + ", " + std::to_string(estimate.episodes) +
+                        " episodes)";
+  // The estimate on a line of its own under the title (a quoted text holds no newline).
+  script << "set tmargin 5\nset title " << gnuplot_quoted(title) << " noenhanced offset 0, 1\n"
+         << "set label " << gnuplot_quoted(p)
+         << " at graph 0.5, graph 1 center offset 0, 1.2 noenhanced\n"
+         << "set xlabel 'episodes flown'\nset ylabel 'failures found (so far)'\n"
          << "set y2label 'best robustness (m)'\nset y2tics\nset ytics nomirror\n"
-         << "set key top left\nset grid\nset xrange [0:*]\nset yrange [0:*]\n"
-         << "$progress << EOD\n";
+         << "set key top left\nset grid\nset xrange [0:*]\nset yrange [0:*]\n";
+  int levels_end = -1;
+  for (const ProgressRow& r : rows) {
+    if (!std::isnan(r.level)) levels_end = r.episodes;
+  }
+  if (levels_end > 0 && levels_end < rows.back().episodes) {
+    script << "set arrow from " << levels_end << ", graph 0 to " << levels_end
+           << ", graph 1 nohead dt 3 lw 1.5\n"
+           << "set label 'levels end: the search before, sampling of failures after' at "
+           << levels_end << ", graph 0.5 rotate by 90 offset -1, 0 center noenhanced\n";
+  }
+  script << "$progress << EOD\n";
   for (const ProgressRow& r : rows) {
     script << r.episodes << ' ' << r.failures << ' ' << format_number(r.best_robustness) << '\n';
   }
@@ -318,7 +343,8 @@ int command_stress(const StressArgs& args) {
 
   write_file(dir / "progress.csv", progress_csv(result.progress));
   plot_progress(dir, result.progress,
-                scenario.name + ": " + planner_label(scenario.planner) + ", " + args.method);
+                scenario.name + ": " + planner_label(scenario.planner) + ", " + args.method,
+                result.estimate);
 
   if (args.render > 0) {
     EpisodeVideo how;

@@ -46,9 +46,18 @@ TEST_F(Plot, BenchPlotDrawsSuccessBarsDecisionBoxesStillsAndThePage) {
     EXPECT_TRUE(info.ok) << still;
     EXPECT_EQ(info.width, 480) << still;
   }
+  // The plots say what they draw: the x axis, what the whiskers and boxes are.
+  EXPECT_NE(text_of(out / "success.svg").find("whiskers: Wilson 95% interval"), std::string::npos);
+  EXPECT_NE(text_of(out / "decision_time.svg").find("box: quartiles"), std::string::npos);
   const std::string page = text_of(out / "index.html");
   EXPECT_NE(page.find("<img src=\"success.png\""), std::string::npos) << page;
   EXPECT_NE(page.find("stills/hover/episode-0.png"), std::string::npos) << page;
+  // Decision times in a unit that separates hover's from the others', p99, steps, the machine.
+  for (const char* part : {"<th>mean decision (us)</th><th>p99 decision (us)</th><th>mean "
+                           "steps</th>",
+                           "<p>Machine: "}) {
+    EXPECT_NE(page.find(part), std::string::npos) << part;
+  }
   // Still quadplan's folder: --force replaces it.
   EXPECT_EQ(quadplan("bench " + data("tiny-bench.yaml") + " --quiet --force --out " + out.string())
                 .status,
@@ -72,6 +81,8 @@ TEST_F(Plot, PlotOfASweepAfterTheBenchKeepsTheFolderQuadplans) {
   for (const char* label : {"hover", "greedy", "uniform2"}) {
     EXPECT_NE(svg.find(std::string(">") + label + "<"), std::string::npos) << label;
   }
+  EXPECT_NE(svg.find("3 episodes per planner and value"), std::string::npos);
+  EXPECT_NE(svg.find(">task.max_steps<"), std::string::npos);  // the x axis' label
   EXPECT_TRUE(fs::exists(out / "stills/task.max_steps=5/greedy/episode-0.png"));
   EXPECT_EQ(quadplan("bench " + data("tiny-bench.yaml") + " --quiet --force --out " + out.string())
                 .status,
@@ -94,6 +105,9 @@ TEST_F(Plot, LearningCurvesOfATrainingFolderAndOfCsvFiles) {
   EXPECT_EQ(png.height, 450);
   EXPECT_GT(png.drawn, 0.01);
   EXPECT_TRUE(quadplan::testing::is_svg(dir_ / "train/learning_curve.svg", 800, 450));
+  // Steps in thousands with their decimals ("1k 2k 2k" was 1000, 1500, 2000 rounded).
+  EXPECT_NE(text_of(dir_ / "train/learning_curve.svg").find("environment steps (thousands)"),
+            std::string::npos);
 
   write("a.csv", curve);
   write("b.csv", curve);

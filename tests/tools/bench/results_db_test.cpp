@@ -61,11 +61,12 @@ TEST_F(ResultsDb, TwoBenchesAndARunInOmplsSchemaReadBySqlite3) {
   EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM runs"), "27");  // (1 + 2 values) x 3 planners x 3
   // The same label and settings are one configuration; uniform2 differs at no value.
   EXPECT_EQ(sql(db, "SELECT COUNT(*) FROM plannerConfigs"), "3");
-  EXPECT_EQ(sql(db, "SELECT name FROM experiments ORDER BY id"),
-            "tiny-bench\ntiny-bench task.max_steps=10\ntiny-bench task.max_steps=20");
+  // A sweep is one problem (one name) with a parameter column, as OMPL's reader stores it.
+  EXPECT_EQ(sql(db, "SELECT name, task_max_steps FROM experiments ORDER BY id"),
+            "tiny-bench|\ntiny-bench|10.0\ntiny-bench|20.0");
   EXPECT_EQ(sql(db, "SELECT runcount, seed, timelimit FROM experiments WHERE id = 1"), "3|7|4.0");
   EXPECT_EQ(sql(db, "SELECT description FROM enums WHERE name = 'outcome' ORDER BY value"),
-            "reached\ncollision\nout_of_bounds\ntime_limit");
+            "reached\ncollision\nout_of_bounds\ntime_limit\nplanner_error");
   // One planner's success, as bench.json has it.
   std::ifstream in(a / "bench.json");
   const nlohmann::json bench = nlohmann::json::parse(in);
@@ -79,7 +80,7 @@ TEST_F(ResultsDb, TwoBenchesAndARunInOmplsSchemaReadBySqlite3) {
                 "steps IS NULL OR path_length IS NULL OR min_clearance IS NULL OR return IS NULL"),
             "0");
   EXPECT_NE(
-      sql(db, "SELECT settings FROM plannerConfigs WHERE name = 'uniform2'").find("\"depth\":2"),
+      sql(db, "SELECT settings FROM plannerConfigs WHERE name = 'uniform2'").find("depth = 2\n;"),
       std::string::npos);
 
   // Appending: the same folders again add nothing; a run folder adds one experiment.
@@ -204,8 +205,8 @@ TEST_F(ResultsDb, TwoCommandsCreatingOneDatabaseBothAddTheirExperiment) {
   }
 }
 
-// The log, line by line, against benchmark.md's EBNF (quadplan writes the version, no
-// experiment properties without a sweep, the cpuinfo, num_runs and one enum).
+// The log, line by line, against benchmark.md's EBNF as OMPL's reader parses it (quadplan writes
+// the version, the swept field as an experiment property, the cpuinfo, num_runs and one enum).
 void check_ompl_log(const std::string& log, int planners, int runs, bool property) {
   std::istringstream in(log);
   std::string line;
@@ -222,7 +223,7 @@ void check_ompl_log(const std::string& log, int planners, int runs, bool propert
   next("Experiment " + word, "experiment");
   if (property) {
     next("1 experiment properties", "exp_property_count");
-    next(word + " (BOOLEAN|INTEGER|REAL)=" + real, "exp_property");
+    next("[A-Za-z_][A-Za-z0-9_]* (REAL|TEXT) = .+", "exp_property");
   }
   next("Running on " + word, "hostname");
   next("Starting at " + word, "date");
@@ -243,7 +244,7 @@ void check_ompl_log(const std::string& log, int planners, int runs, bool propert
   next(integer + " runs per planner", "num_runs");
   next(real + " seconds spent to collect the data", "total_time");
   next("1 enum type", "num_enums");
-  next("outcome\\|reached\\|collision\\|out_of_bounds\\|time_limit", "enum");
+  next("outcome\\|reached\\|collision\\|out_of_bounds\\|time_limit\\|planner_error", "enum");
   next(std::to_string(planners) + " planners", "num_planners");
   for (int p = 0; p < planners; ++p) {
     next(word, "planner_name");
@@ -252,7 +253,7 @@ void check_ompl_log(const std::string& log, int planners, int runs, bool propert
     for (int i = 0; i < common; ++i) next("[^=]+ = " + word, "planner_property");
     next(integer + " properties for each run", "run_properties count");
     const int properties = std::stoi(line);
-    for (int i = 0; i < properties; ++i) next(".+ (BOOLEAN|INTEGER|REAL)", "property");
+    for (int i = 0; i < properties; ++i) next(".+ (BOOLEAN|ENUM|INTEGER|REAL)", "property");
     next(std::to_string(runs) + " runs", "run count");
     std::string measurement = "";
     for (int i = 0; i < properties; ++i) measurement += "(" + real + "|)?; ";
@@ -278,8 +279,11 @@ TEST_F(ResultsDb, OmplLogFollowsTheEbnfFieldByField) {
   ASSERT_EQ(r.status, 0) << r.out;
   const std::string log = text_of(dir_ / "log-b/task.max_steps=20.log");
   check_ompl_log(log, 3, 2, true);
-  EXPECT_NE(log.find("task.max_steps REAL=20\n"), std::string::npos) << log;
-  EXPECT_NE(log.find("solved BOOLEAN\ntime REAL\noutcome INTEGER\n"), std::string::npos) << log;
+  EXPECT_NE(
+      log.find("\nExperiment tiny-bench\n1 experiment properties\ntask_max_steps REAL = 20\n"),
+      std::string::npos)
+      << log;
+  EXPECT_NE(log.find("solved BOOLEAN\ntime REAL\noutcome ENUM\n"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -357,6 +358,34 @@ TEST_F(RenderCliTest, OverlayDrawsEveryEpisodeInItsOwnColour) {
   EXPECT_NE(scene.paths[0].color, scene.paths[1].color);
   EXPECT_EQ(scene.goals.size(), 2u);
   EXPECT_EQ(scene.paths[1].points.size(), episodes[1].trajectory.size());
+  // A title that says what is drawn and whose spheres, then the legend.
+  const auto labels = overlay_legend(s, episodes, 12);
+  ASSERT_EQ(labels.size(), 3u);
+  EXPECT_EQ(labels[0].text, "tiny: 2 episodes of hover; spheres of episode 0 at its start");
+  EXPECT_EQ(labels[1].swatch_color, scene.paths[0].color);
+  // Ten colours apart: no two alike, and no two saturated ones of nearly one hue (episodes 0 and
+  // 7 were both saturated blues, 11 degrees apart, told apart by the legend only).
+  std::vector<EpisodeResult> ten(10, episodes[0]);
+  const render::Scene many = overlay_scene(s, ten);
+  const auto hue = [](const Eigen::Vector3f& c) {  // degrees, HSV's
+    const float hi = c.maxCoeff(), lo = c.minCoeff(), d = hi - lo;
+    float h = hi == c[0] ? std::fmod((c[1] - c[2]) / d, 6.0f)
+                         : (hi == c[1] ? (c[2] - c[0]) / d + 2 : (c[0] - c[1]) / d + 4);
+    return std::fmod(60 * h + 360, 360.0f);
+  };
+  const auto saturated = [](const Eigen::Vector3f& c) {
+    return c.maxCoeff() - c.minCoeff() >= 0.6f * c.maxCoeff();
+  };
+  for (int a = 0; a < 10; ++a) {
+    for (int b = a + 1; b < 10; ++b) {
+      const Eigen::Vector3f &x = many.paths[a].color, &y = many.paths[b].color;
+      EXPECT_GT((x - y).norm(), 0.25f) << a << " " << b;
+      if (saturated(x) && saturated(y)) {
+        const float apart = std::abs(hue(x) - hue(y));
+        EXPECT_GE(std::min(apart, 360 - apart), 15.0f) << a << " " << b;
+      }
+    }
+  }
   // Simulated instead of read: the same still.
   ASSERT_EQ(quadplan("render " + kTiny + " --overlay --quiet --out " + out("sim")).status, 0);
   EXPECT_EQ(bytes_of(dir_ / "sim" / "overlay.png"), bytes_of(dir_ / "overlay" / "overlay.png"));
