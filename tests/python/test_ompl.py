@@ -112,6 +112,13 @@ class OmplReaderTest(unittest.TestCase):
         theirs = os.path.join(support.scratch(), "ompl.db")
         ompl_read(theirs, logs)
         self.assertIn("1 already there, skipped", quadplan_db(theirs, folder))
+        # A sweep's points are told apart by their parameter, and each found again.
+        sweep = bench("--episodes", "2", "--sweep", "task.max_steps=10,20")
+        swept = os.path.join(support.scratch(), "swept.db")
+        ompl_read(swept, logs_of(sweep))
+        self.assertIn("added 1 experiment", quadplan_db(swept, folder))
+        self.assertIn("2 already there, skipped", quadplan_db(swept, sweep))
+        self.assertEqual(query(swept, "SELECT COUNT(*) FROM experiments")[0][0], 3)
         ours = os.path.join(support.scratch(), "quadplan.db")
         quadplan_db(ours, folder)
         ompl_read(ours, logs)

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "tests/tools/image_check.hpp"
@@ -82,6 +83,18 @@ TEST_F(Plot, PlotOfASweepAfterTheBenchKeepsTheFolderQuadplans) {
     EXPECT_NE(svg.find(std::string(">") + label + "<"), std::string::npos) << label;
   }
   EXPECT_NE(svg.find("3 episodes per planner and value"), std::string::npos);
+  // No series hidden under another: tiny-bench's planners all fail (success 0 at every value),
+  // and each line is still drawn apart (gnuplot's SVG: the legend's segment, then the data).
+  std::set<std::string> lines;
+  for (const char* label : {"hover", "greedy", "uniform2"}) {
+    const auto group = svg.find(std::string("<title>") + label + "</title>");
+    ASSERT_NE(group, std::string::npos) << label;
+    const auto d = svg.find(" d='M", group);
+    const auto data = svg.find(" M", d + 5);
+    ASSERT_NE(data, std::string::npos) << label;
+    lines.insert(svg.substr(data, svg.find('\'', data) - data));
+  }
+  EXPECT_EQ(lines.size(), 3u) << "two planners' lines coincide";
   EXPECT_NE(svg.find(">task.max_steps<"), std::string::npos);  // the x axis' label
   EXPECT_TRUE(fs::exists(out / "stills/task.max_steps=5/greedy/episode-0.png"));
   EXPECT_EQ(quadplan("bench " + data("tiny-bench.yaml") + " --quiet --force --out " + out.string())
