@@ -85,6 +85,7 @@ std::vector<char> encode(const StressEpisode& e) {
   w.put(e.trajectory_hash);
   w.put(e.obstacles);
   w.put(e.culprit);
+  w.put(e.steps);
   w.put(e.directions.size());
   for (const Eigen::Vector3d& d : e.directions) w.put(d);
   w.put(e.draws.size());
@@ -112,6 +113,7 @@ StressEpisode decode_stress_episode(const std::vector<char>& bytes) {
   e.trajectory_hash = r.get<std::uint64_t>();
   e.obstacles = r.get<int>();
   e.culprit = r.get<int>();
+  e.steps = r.get<int>();
   e.directions.resize(r.get<std::size_t>());
   for (Eigen::Vector3d& d : e.directions) d = r.vector();
   e.draws.resize(r.get<std::size_t>());

@@ -238,6 +238,7 @@ StressEpisode fly_stress_episode(const Scenario& scenario, const FailureKinds& f
   apply_noise_seeds(proposal, layout);
   const EpisodeResult r = fly_episode(scenario, index, layout, env, planner);
   e.outcome = r.outcome;
+  e.steps = r.steps;
   e.robustness = robustness(scenario, r, failure);
   e.failed = failure.contains(r.outcome);
   e.log_weight = variates.log_weight();
@@ -370,6 +371,7 @@ class Search final : public StressSearch {
   void account(const std::vector<StressEpisode>& batch) {
     for (const StressEpisode& e : batch) {
       ++result_.episodes_simulated;
+      result_.decisions += e.steps;
       result_.layouts_refused += e.layout_refused;
       best_ = std::min(best_, e.robustness);
       if (!e.failed) continue;

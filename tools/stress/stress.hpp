@@ -144,6 +144,7 @@ struct StressEpisode {
   double noise_log_likelihood = 0.0;  // the random walks' part of it
   bool failed = false;
   bool layout_refused = false;  // the proposal's draws gave no layout (placement gave up)
+  int steps = 0;                // decisions flown
   std::uint64_t trajectory_hash = 0;
   int obstacles = 0;
   std::vector<SiteDraw> draws;
@@ -230,6 +231,7 @@ struct ProgressRow {
 struct StressResult {
   FailureEstimate estimate;
   int episodes_simulated = 0;
+  long long decisions = 0;            // over every episode flown: the work, whatever its length
   int failures_found = 0;             // episodes of the failure kinds among those flown
   int distinct_failures = 0;          // of those, with distinct trajectories (hash)
   int episodes_to_first_failure = 0;  // the count flown up to the first failure; 0: none

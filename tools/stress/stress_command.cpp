@@ -410,6 +410,10 @@ int command_stress(const StressArgs& args) {
                                   ? nlohmann::json(saved[result.most_likely].file)
                                   : nlohmann::json(nullptr)},
       {"wall_time_s", wall},
+      // Episodes differ in length (a chain near failure flies longer ones): the rate of
+      // decisions compares methods' throughput where episodes per second cannot.
+      {"decisions", result.decisions},
+      {"decisions_per_s", wall > 0 ? result.decisions / wall : 0.0},
       {"record", run_record()},
   };
   write_file(dir / "summary.json", json_text(summary, 2) + "\n");

@@ -165,7 +165,9 @@ std::map<std::string, std::string> stress_files_of(const fs::path& dir) {
     files[entry.path().lexically_relative(dir).string()] = text_of(entry.path());
   }
   nlohmann::json summary = nlohmann::json::parse(files.at("summary.json"));
-  for (const char* clock : {"wall_time_s", "threads", "record"}) summary.erase(clock);
+  for (const char* clock : {"wall_time_s", "decisions_per_s", "threads", "record"}) {
+    summary.erase(clock);
+  }
   files["summary.json"] = summary.dump(2);
   return files;
 }
