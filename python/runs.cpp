@@ -28,6 +28,30 @@
 namespace quadplan::python {
 namespace {
 
+// A worker thread's Python thread state, made at its first call into a Python planner and kept
+// until the thread ends. Without it pybind11's gil_scoped_acquire makes and frees one at every
+// call on a thread Python did not start, which cost more than the call.
+class KeptThreadState {
+ public:
+  static void keep() { thread_local KeptThreadState kept; }
+  KeptThreadState(const KeptThreadState&) = delete;
+  KeptThreadState& operator=(const KeptThreadState&) = delete;
+
+ private:
+  KeptThreadState() {
+    if (PyGILState_GetThisThreadState() != nullptr) return;  // a thread Python knows already
+    gil_ = PyGILState_Ensure();                              // this thread's state, GIL held
+    saved_ = PyEval_SaveThread();                            // the GIL let go, the state kept
+  }
+  ~KeptThreadState() {
+    if (saved_ == nullptr) return;
+    PyEval_RestoreThread(saved_);
+    PyGILState_Release(gil_);  // frees the state (and the GIL)
+  }
+  PyGILState_STATE gil_{};
+  PyThreadState* saved_ = nullptr;
+};
+
 // A planner object from Python (quadplan.run(planner=...)): decide(observation, info) -> action
 // and reset(seed) called with the GIL held, the observation as Env gives it.
 class PythonPlanner final : public Planner {
@@ -42,11 +66,13 @@ class PythonPlanner final : public Planner {
 
   void reset(std::uint64_t seed) override {
     seed_ = seed;
+    KeptThreadState::keep();
     py::gil_scoped_acquire gil;
     if (!reset_.is_none()) reset_(seed);
   }
 
   int decide(const Observation& o) override {
+    KeptThreadState::keep();
     py::gil_scoped_acquire gil;
     const py::object action = ask(o);
     // An integer (Python's or numpy's) in range: anything else is the planner's fault.
@@ -64,6 +90,7 @@ class PythonPlanner final : public Planner {
 
   // task.actions: continuous: three finite numbers (a list, a tuple, a numpy array).
   Eigen::Vector3d decide_direction(const Observation& o) override {
+    KeptThreadState::keep();
     py::gil_scoped_acquire gil;
     const py::object action = ask(o);
     const auto bad = [&] {
