@@ -401,7 +401,7 @@ int command_bench(const BenchArgs& args) {
   run.resume = out.resumed();
   // Marks the temporary folder as a bench's start: only --resume continues it.
   if (!fs::exists(out.staging() / kResumeFile)) {
-    write_file(out.staging() / kResumeFile, "{\"format\": \"quadplan-bench\"}\n");
+    write_file_whole(out.staging() / kResumeFile, "{\"format\": \"quadplan-bench\"}\n");
   }
 
   BenchProgress progress{Progress(!args.quiet)};

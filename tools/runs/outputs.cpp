@@ -42,6 +42,14 @@ void write_file(const fs::path& path, const std::string& text) {
   if (closed != 0) fail(errno);
 }
 
+void write_file_whole(const fs::path& path, const std::string& text) {
+  const fs::path written = fs::path(path).concat(".partial");
+  std::error_code ignored;
+  fs::remove(written, ignored);  // this function's own, left by a killed writer
+  write_file(written, text);
+  fs::rename(written, path);
+}
+
 std::string json_text(const nlohmann::json& json, int indent) {
   return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }

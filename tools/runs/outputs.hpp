@@ -21,6 +21,9 @@ std::string planner_kind(const Scenario& scenario);
 // Writes `text` to a new file `path`; throws std::runtime_error naming the path and the reason
 // (no space, no permission, ...) when it cannot, leaving no partial file.
 void write_file(const std::filesystem::path& path, const std::string& text);
+// The same, whole or not at all even under SIGKILL: written to `path`.partial (one a killed
+// writer left is replaced), then renamed into place. For the markers a resume trusts.
+void write_file_whole(const std::filesystem::path& path, const std::string& text);
 
 // JSON text; strings that are not UTF-8 (file names may be anything) get U+FFFD, not an error.
 std::string json_text(const nlohmann::json& json, int indent = -1);

@@ -148,12 +148,16 @@ void RunWriter::start() {
   if (!fs::is_directory(folder_, ec)) fs::create_directory(folder_);
   fs::create_directory(folder_ / kTrajectoriesFolder);
   write_file(folder_ / kScenarioFile, resolved_yaml(with_resolved_planners(scenario_)));
-  write_file(folder_ / kResumeFile, json_text(resume_state(options_), 2) + "\n");
   episodes_ = std::fopen((folder_ / kEpisodesFile).c_str(), "wx");
   if (episodes_ == nullptr) {
     throw std::runtime_error((folder_ / kEpisodesFile).string() +
                              ": cannot create: " + std::strerror(errno));
   }
+  // The marker last, and whole (write_file_whole): a kill at any moment leaves
+  // either no marker, and the start is made again, or one that --resume reads with everything
+  // it names. (Written first, a kill before episodes.jsonl existed left a folder that neither
+  // --resume nor a new run would take.)
+  write_file_whole(folder_ / kResumeFile, json_text(resume_state(options_), 2) + "\n");
 }
 
 void RunWriter::resume() {
