@@ -19,6 +19,10 @@ class MctsPlanner final : public Planner {
   }
   ClearanceSource clearance_source() const override { return view_.options().clearance; }
   std::int64_t model_steps() const override { return tree_.model_steps(); }
+  bool search_shares(std::array<double, kActionCount>& shares) const override {
+    tree_.root_visit_shares(shares);
+    return true;
+  }
 
  private:
   MctsLimits limits_;

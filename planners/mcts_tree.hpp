@@ -104,6 +104,19 @@ class MctsTree {
     return best;
   }
 
+  // Each root action's share of the visits below the root (all 0 before any).
+  void root_visit_shares(std::array<double, kActionCount>& shares) const {
+    double total = 0.0;
+    shares.fill(0.0);
+    if (nodes_.empty()) return;
+    for (int a = 0; a < kActionCount; ++a) {
+      const int c = nodes_[0].children[a];
+      shares[a] = c < 0 ? 0.0 : nodes_[c].visits;
+      total += shares[a];
+    }
+    for (double& share : shares) share = total > 0.0 ? share / total : 0.0;
+  }
+
   std::int64_t model_steps() const { return steps_; }
   const std::vector<Node>& nodes() const { return nodes_; }
 

@@ -38,6 +38,12 @@ class OpdPlanner final : public Planner {
   }
   ClearanceSource clearance_source() const override { return params_.model.clearance; }
   std::int64_t model_steps() const override { return tree_.model_steps(); }
+  // Not with reuse_subtree: by then the tree is rooted at the next decision.
+  bool search_shares(std::array<double, kActionCount>& shares) const override {
+    if (params_.reuse_subtree) return false;
+    tree_.root_node_shares(shares);
+    return true;
+  }
 
  private:
   OpdParams params_;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -114,6 +115,20 @@ class OpdTree {
     }
     std::swap(nodes_, spare_);
     rerooted_ = true;
+  }
+
+  // Each root action's share of the nodes below the root (all 0 for an unexpanded root): where
+  // the optimistic search spent itself. Walks each node up to the root: no scratch memory.
+  void root_node_shares(std::array<double, kActionCount>& shares) const {
+    shares.fill(0.0);
+    if (nodes_.empty() || nodes_[0].first_child < 0) return;
+    const int first = nodes_[0].first_child;
+    for (std::size_t i = 1; i < nodes_.size(); ++i) {
+      int n = static_cast<int>(i);
+      while (nodes_[n].parent != 0) n = nodes_[n].parent;
+      shares[n - first] += 1.0;
+    }
+    for (double& share : shares) share /= static_cast<double>(nodes_.size() - 1);
   }
 
   std::int64_t model_steps() const { return steps_; }

@@ -3,6 +3,7 @@
 // implement decide(), add one line to planners/registry.cpp.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,13 @@ class Planner {
   virtual void check_scenario(const Scenario& scenario) const { (void)scenario; }
   // Planning-model steps simulated by the last decide(), for budgets and benchmarks.
   virtual std::int64_t model_steps() const { return 0; }
+  // How the last decide()'s search divided itself among the root actions (shares summing to 1:
+  // MCTS's visits, OPD's expanded nodes), the soft target a distilled student imitates
+  // (AlphaZero's visit counts). False for a planner that does not search.
+  virtual bool search_shares(std::array<double, kActionCount>& shares) const {
+    (void)shares;
+    return false;
+  }
 };
 
 }  // namespace quadplan

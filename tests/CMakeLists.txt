@@ -93,6 +93,7 @@ if(QUADPLAN_LEARNING)
   # The only test binary linking libtorch (its start-up costs about a second); the CLI tests
   # reach the module through the quadplan binary.
   quadplan_test(planners_learning_test planners/learning/learning_test.cpp quadplan_learning)
+  target_sources(planners_learning_test PRIVATE planners/learning/distil_test.cpp)
   quadplan_test(tools_learning_cli_test tools/cli/learning_cli_test.cpp quadplan_app)
 endif()
 

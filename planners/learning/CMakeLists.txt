@@ -3,10 +3,12 @@
 # start-up and build costs.
 add_library(quadplan_learning STATIC
   networks.cpp
+  encoding.cpp
   learned_planners.cpp
   module.cpp
   dqn.cpp
-  ppo.cpp)
+  ppo.cpp
+  distil.cpp)
 target_link_libraries(quadplan_learning PUBLIC quadplan_planners quadplan_learning_files ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 
 add_library(quadplan_learning_module MODULE module_entry.cpp)

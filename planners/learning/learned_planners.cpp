@@ -60,7 +60,7 @@ class GreedyNetworkPlanner final : public NetworkPlanner {
 
   int decide(const Observation& observation) override {
     const torch::InferenceMode no_autograd;
-    encode(observation, row_);
+    encode(observation, row_, loaded_.model.spec.walls);
     const NetOutput out = loaded_.model.evaluate({&row_});
     return static_cast<int>(out.head.argmax(1).item<std::int64_t>());
   }
@@ -187,6 +187,9 @@ class HybridPlanner final : public NetworkPlanner {
       for (int a = 0; a < 3; ++a)
         out.tokens.push_back(static_cast<float>(relative_velocity[a] / s.speed));
       out.tokens.push_back(static_cast<float>(ob.radius / s.range));
+    }
+    if (loaded_.model.spec.walls && now.planning) {
+      append_wall_tokens(now.planning->inner_bounds, p, leaf.velocity(), s, out.tokens);
     }
   }
 

@@ -35,13 +35,9 @@ StepEnd step_end(const StepResult& step, double gamma) {
   return end;
 }
 
-namespace {
-constexpr std::size_t kRecentEpisodes = 50;
-}
-
 void EpisodeStats::add(bool success, double episode_return) {
   recent_.emplace_back(success, episode_return);
-  if (recent_.size() > kRecentEpisodes) recent_.pop_front();
+  if (recent_.size() > window_) recent_.pop_front();
   ++episodes_;
 }
 
@@ -63,6 +59,15 @@ namespace {
 
 constexpr const char* kCurveHeader =
     "env_steps,episodes,mean_return,success_rate,loss,exploration,extra";
+// distil's rows: one expert label per step flown; success and return of the held-out validation
+// episodes the student flies alone; the expert's share of the steps; the student's agreement
+// with the expert on its last minibatches.
+constexpr const char* kDistilCurveHeader =
+    "expert_labels,episodes,validation_return,validation_success,loss,expert_share,agreement";
+
+std::string curve_header(const TrainSetup& setup) {
+  return setup.options.algo == "distil" ? kDistilCurveHeader : kCurveHeader;
+}
 constexpr std::uintmax_t kMaxCurveBytes = 256u << 20;
 constexpr std::size_t kMaxCurveLine = 1024;
 
@@ -85,9 +90,9 @@ void write_all(int fd, const std::string& text, const fs::path& file) {
 // learning_curve.csv's header and rows up to `steps`. An earlier interrupted run may have left
 // rows past its checkpoint, followed by the resumed run's repeat of them: a row at or before an
 // earlier one replaces the rows from its step on, so what is kept is the history that led here.
-std::string curve_up_to(const fs::path& file, long long steps) {
+std::string curve_up_to(const fs::path& file, long long steps, const std::string& header) {
   std::error_code ec;
-  if (!fs::exists(file, ec)) return std::string(kCurveHeader) + "\n";
+  if (!fs::exists(file, ec)) return header + "\n";
   const std::string text = read_input(file, kMaxCurveBytes, "a learning curve");
   std::vector<std::pair<long long, std::string>> kept;
   std::size_t begin = 0;
@@ -101,8 +106,8 @@ std::string curve_up_to(const fs::path& file, long long steps) {
       throw InputError(where + "line longer than " + std::to_string(kMaxCurveLine) + " characters");
     }
     if (line == 1) {
-      if (row != kCurveHeader) {
-        throw InputError(where + "header: expected '" + std::string(kCurveHeader) + "'");
+      if (row != header) {
+        throw InputError(where + "header: expected '" + header + "'");
       }
       continue;
     }
@@ -119,7 +124,7 @@ std::string curve_up_to(const fs::path& file, long long steps) {
     while (!kept.empty() && kept.back().first >= at) kept.pop_back();
     kept.emplace_back(at, row);
   }
-  std::string curve = std::string(kCurveHeader) + "\n";
+  std::string curve = header + "\n";
   for (const auto& [at, row] : kept) {
     if (at <= steps) curve += row + "\n";
   }
@@ -132,7 +137,7 @@ LearningCurve::LearningCurve(const TrainSetup& setup, const Checkpoint& resumed)
     : file_(setup.out / "learning_curve.csv") {
   // Resuming rewrites the curve (through the temporary folder) to end at the checkpoint.
   write_output(setup, "learning_curve.csv",
-               setup.options.resume ? resumed.curve : std::string(kCurveHeader) + "\n");
+               setup.options.resume ? resumed.curve : curve_header(setup) + "\n");
   fd_ = ::open(file_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) cannot_write(file_);
 }
@@ -154,7 +159,7 @@ void show_progress(const TrainSetup& setup, long long steps, long long total,
   if (setup.options.quiet || !::isatty(2)) return;
   std::fprintf(stderr, "\r%s %s: %lld/%lld steps, %lld episodes, success %.2f (last %zu)   ",
                setup.options.algo.c_str(), setup.options.net.c_str(), steps, total,
-               stats.episodes(), stats.success_rate(), kRecentEpisodes);
+               stats.episodes(), stats.success_rate(), stats.window());
   if (steps >= total) std::fputc('\n', stderr);
 }
 
@@ -220,7 +225,8 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
                        "'s parameters (not saved with it?)");
     }
   }
-  checkpoint.curve = curve_up_to(setup.out / "learning_curve.csv", checkpoint.steps);
+  checkpoint.curve =
+      curve_up_to(setup.out / "learning_curve.csv", checkpoint.steps, curve_header(setup));
   return checkpoint;
 }
 
@@ -253,10 +259,12 @@ void prepare_output(const TrainSetup& setup) {
 }
 
 int train(const TrainOptions& options) {
-  if (options.algo != "dqn" && options.algo != "ppo") {
-    throw InputError("--algo " + options.algo + ": expected dqn or ppo");
+  if (options.algo != "dqn" && options.algo != "ppo" && options.algo != "distil") {
+    throw InputError("--algo " + options.algo + ": expected dqn, ppo or distil");
   }
-  const std::vector<std::string> nets = network_names(options.algo);
+  // distil's students are ppo networks (a policy and a value head).
+  const std::vector<std::string> nets =
+      network_names(options.algo == "distil" ? "ppo" : options.algo);
   if (std::find(nets.begin(), nets.end(), options.net) == nets.end()) {
     std::string list;
     for (const std::string& n : nets) list += (list.empty() ? "" : ", ") + n;
@@ -287,7 +295,9 @@ int train(const TrainOptions& options) {
   std::error_code ec;
   const bool out_existed = fs::exists(setup.out, ec);
   try {
-    const int status = options.algo == "dqn" ? train_dqn(setup) : train_ppo(setup);
+    const int status = options.algo == "dqn"   ? train_dqn(setup)
+                       : options.algo == "ppo" ? train_ppo(setup)
+                                               : train_distil(setup);
     fs::remove_all(temp_folder(setup));
     return status;
   } catch (...) {
@@ -298,8 +308,8 @@ int train(const TrainOptions& options) {
       if (!out_existed) {
         fs::remove_all(setup.out, ec);
       } else {
-        for (const char* name :
-             {"scenario.yaml", "learning_curve.csv", "checkpoint.pt", "optimizer.pt", "model.pt"}) {
+        for (const char* name : {"scenario.yaml", "learning_curve.csv", "checkpoint.pt",
+                                 "optimizer.pt", "model.pt", "labels.pt"}) {
           fs::remove(setup.out / name, ec);
         }
       }

@@ -17,48 +17,9 @@ namespace quadplan::learning {
 namespace fs = std::filesystem;
 namespace nn = torch::nn;
 
-void encode(const Observation& observation, EncodedObservation& out) {
-  out.features = observation.features;
-  out.tokens.resize(observation.obstacles.size() * kTokenFeatures);
-  const VehicleState& v = observation.vehicle;
-  const FeatureScales& s = observation.scales;
-  float* t = out.tokens.data();
-  for (const ObstacleView& ob : observation.obstacles) {
-    for (int a = 0; a < 3; ++a) {
-      t[a] = static_cast<float>((ob.center[a] - v.position[a]) / s.range);
-      t[3 + a] = static_cast<float>((ob.velocity[a] - v.velocity[a]) / s.speed);
-    }
-    t[6] = static_cast<float>(ob.radius / s.range);
-    t += kTokenFeatures;
-  }
-}
-
-NetInput make_input(const std::vector<const EncodedObservation*>& rows, bool with_tokens) {
-  const auto batch = static_cast<std::int64_t>(rows.size());
-  const auto size = static_cast<std::int64_t>(rows.front()->features.size());
-  NetInput input;
-  input.features = torch::empty({batch, size});
-  float* f = input.features.data_ptr<float>();
-  for (const EncodedObservation* row : rows)
-    f = std::copy(row->features.begin(), row->features.end(), f);
-  if (!with_tokens) return input;
-  int tokens = 0;
-  for (const EncodedObservation* row : rows) tokens = std::max(tokens, row->token_count());
-  input.tokens = torch::zeros({batch, tokens, kTokenFeatures});
-  input.padding = torch::ones({batch, tokens}, torch::kBool);
-  float* t = input.tokens.data_ptr<float>();
-  bool* pad = input.padding.data_ptr<bool>();
-  for (std::int64_t b = 0; b < batch; ++b) {
-    const EncodedObservation& row = *rows[b];
-    std::copy(row.tokens.begin(), row.tokens.end(), t + b * tokens * kTokenFeatures);
-    std::fill(pad + b * tokens, pad + b * tokens + row.token_count(), false);
-  }
-  return input;
-}
-
 std::vector<std::string> network_names(const std::string& algo) {
   if (algo == "dqn") return {"mlp", "dueling", "ego_attention"};
-  if (algo == "ppo") return {"cnn", "vae", "dueling"};
+  if (algo == "ppo") return {"cnn", "vae", "dueling", "ego_attention"};
   return {};
 }
 
@@ -123,18 +84,40 @@ class DuelingNet final : public NetworkImpl {
   nn::Sequential trunk_, value_, advantage_;
 };
 
+}  // namespace
+
+torch::Tensor token_geometry(const torch::Tensor& tokens) {
+  const torch::Tensor p = tokens.narrow(-1, 0, 3);  // obstacle - vehicle
+  const torch::Tensor v = tokens.narrow(-1, 3, 3);  // its velocity - the vehicle's
+  const torch::Tensor r = tokens.narrow(-1, 6, 1);
+  const torch::Tensor distance = p.norm(2, -1, true);
+  const torch::Tensor pv = (p * v).sum(-1, true);
+  const torch::Tensor closing = -pv / distance.clamp_min(1e-6);
+  const torch::Tensor when = (-pv / v.square().sum(-1, true).clamp_min(1e-6)).clamp(0.0, 2.0);
+  const torch::Tensor miss = (p + v * when).norm(2, -1, true) - r;
+  return torch::cat({distance - r, closing, miss, when}, -1);
+}
+
+namespace {
+
 // Ego-attention (Leurent & Mercat 2019): the vehicle's own features form the query, each obstacle
 // (and the vehicle itself, so a query always has a key) a key and value token; padding is masked,
 // so the network takes any number of obstacles.
 class EgoAttentionNet final : public NetworkImpl {
  public:
   explicit EgoAttentionNet(const NetSpec& s)
-      : ego_(register_module("ego", nn::Sequential(nn::Linear(kEgoFeatures, s.embed), nn::ReLU()))),
-        token_(register_module("token",
-                               nn::Sequential(nn::Linear(kTokenFeatures, s.embed), nn::ReLU()))),
+      : geometry_(s.geometry),
+        ego_(register_module("ego", nn::Sequential(nn::Linear(kEgoFeatures, s.embed), nn::ReLU()))),
+        token_(register_module(
+            "token", nn::Sequential(
+                         nn::Linear(kTokenFeatures + (s.geometry ? kGeometryFeatures : 0), s.embed),
+                         nn::ReLU()))),
         attention_(register_module(
             "attention", nn::MultiheadAttention(nn::MultiheadAttentionOptions(s.embed, s.heads)))),
-        head_(register_module("head", mlp(2 * s.embed, s.hidden, kActionCount))) {}
+        head_(register_module("head", mlp(2 * s.embed, s.hidden, kActionCount))) {
+    // A ppo network (and distil's students) also values the state, from the same input.
+    if (s.algo != "dqn") value_ = register_module("value", mlp(2 * s.embed, s.hidden, 1));
+  }
 
   NetOutput forward(const NetInput& input) override {
     const torch::Tensor ego = ego_->forward(input.features.slice(1, 0, kEgoFeatures));  // [B, E]
@@ -142,7 +125,9 @@ class EgoAttentionNet final : public NetworkImpl {
     torch::Tensor keys = ego.unsqueeze(1);  // [B, 1, E]
     torch::Tensor padding = torch::zeros({batch, 1}, torch::kBool);
     if (input.tokens.defined() && input.tokens.size(1) > 0) {
-      keys = torch::cat({keys, token_->forward(input.tokens)}, 1);
+      const torch::Tensor tokens =
+          geometry_ ? torch::cat({input.tokens, token_geometry(input.tokens)}, 2) : input.tokens;
+      keys = torch::cat({keys, token_->forward(tokens)}, 1);
       padding = torch::cat({padding, input.padding}, 1);
     }
     // MultiheadAttention wants [length, batch, embed].
@@ -150,13 +135,16 @@ class EgoAttentionNet final : public NetworkImpl {
     const torch::Tensor kv = keys.transpose(0, 1);
     const torch::Tensor attended =
         std::get<0>(attention_->forward(query, kv, kv, padding)).squeeze(0);
-    return q_values(head_->forward(torch::cat({ego, attended}, 1)));
+    const torch::Tensor joined = torch::cat({ego, attended}, 1);
+    if (value_.is_empty()) return q_values(head_->forward(joined));
+    return policy_and_value(head_->forward(joined), value_->forward(joined).squeeze(1));
   }
 
  private:
+  bool geometry_;
   nn::Sequential ego_, token_;
   nn::MultiheadAttention attention_;
-  nn::Sequential head_;
+  nn::Sequential head_, value_{nullptr};
 };
 
 // The range readings resampled onto an azimuth x elevation grid (each cell takes its nearest
@@ -285,7 +273,8 @@ Model make_model(const NetSpec& spec) {
 }
 
 std::string describe(const NetSpec& spec) {
-  return spec.algo + "/" + spec.net + " with " + std::to_string(spec.rays) + " range rays";
+  return spec.algo + "/" + spec.net + " with " + std::to_string(spec.rays) + " range rays" +
+         (spec.walls ? " and wall tokens" : "") + (spec.geometry ? ", closest approaches" : "");
 }
 
 namespace {
@@ -306,6 +295,8 @@ std::string meta_json(const Model& model) {
                                {"azimuth_cells", s.azimuth_cells},
                                {"elevation_cells", s.elevation_cells},
                                {"gamma", s.gamma},
+                               {"walls", s.walls},
+                               {"geometry", s.geometry},
                                {"normalizer_count", model.normalizer.count}};
   return meta.dump();
 }
@@ -393,6 +384,20 @@ NetSpec read_meta(const std::string& text, const std::string& path, double& norm
   if (!(s.gamma > 0 && s.gamma < 1)) {
     throw InputError(path + ": " + kMetaKey + ".gamma: must be > 0 and < 1, got " +
                      meta["gamma"].dump());
+  }
+  if (meta.contains("walls")) {  // absent from model files written before it existed
+    if (!meta["walls"].is_boolean()) {
+      throw InputError(path + ": " + kMetaKey + ".walls: expected true or false, got " +
+                       meta["walls"].dump());
+    }
+    s.walls = meta["walls"].get<bool>();
+  }
+  if (meta.contains("geometry")) {  // likewise
+    if (!meta["geometry"].is_boolean()) {
+      throw InputError(path + ": " + kMetaKey + ".geometry: expected true or false, got " +
+                       meta["geometry"].dump());
+    }
+    s.geometry = meta["geometry"].get<bool>();
   }
   normalizer_count = meta_number(meta, "normalizer_count", path);
   if (normalizer_count < 0) {

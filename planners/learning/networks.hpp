@@ -23,7 +23,19 @@ struct EncodedObservation {
   std::vector<float> tokens;    // kTokenFeatures per obstacle, relative to the vehicle
   int token_count() const { return static_cast<int>(tokens.size()) / kTokenFeatures; }
 };
-void encode(const Observation& observation, EncodedObservation& out);
+// With `walls`, six more tokens after the obstacles' (a model's NetSpec::walls): each face of the
+// box the vehicle's centre must stay in as a point obstacle of radius 0 at its nearest point.
+void encode(const Observation& observation, EncodedObservation& out, bool walls = false);
+// The six wall tokens of a vehicle at `position` with `velocity`, appended to `tokens`.
+void append_wall_tokens(const Bounds& inner, const Eigen::Vector3d& position,
+                        const Eigen::Vector3d& velocity, const FeatureScales& scales,
+                        std::vector<float>& tokens);
+
+// What a collision needs, from tokens [..., 7]: per token the clearance now, the closing speed,
+// and the clearance and time of the closest approach if nothing changed speed: [..., 4], in the
+// tokens' units (time in range / speed units, at most 2).
+inline constexpr int kGeometryFeatures = 4;
+torch::Tensor token_geometry(const torch::Tensor& tokens);
 
 // A batch. Tokens are padded to the batch's largest obstacle count; `padding` marks the fill.
 struct NetInput {
@@ -51,6 +63,8 @@ struct NetSpec {
   int azimuth_cells = 8;     // cnn: range image columns
   int elevation_cells = 4;   // cnn: range image rows
   double gamma = 0.95;       // discount it was trained with (hybrid values leaves with it)
+  bool walls = false;        // ego_attention: the box's six faces as tokens too (encode)
+  bool geometry = false;     // ego_attention: each token's closest approach too (token_geometry)
   int feature_size() const { return kEgoFeatures + rays; }
   bool uses_tokens() const { return net == "ego_attention"; }
 };

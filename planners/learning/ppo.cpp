@@ -26,6 +26,7 @@ struct PpoParams {
   double grad_clip = 0.5;       // gradient norm limit
   int hidden = 64;              // units per hidden layer
   int checkpoint_every = 20;    // rollouts between checkpoints
+  std::string init;             // a ppo model file to start from (a distilled student, say)
 };
 
 PpoParams read_ppo_params(const ConfigNode& p, long long steps) {
@@ -47,6 +48,7 @@ PpoParams read_ppo_params(const ConfigNode& p, long long steps) {
   d.grad_clip = p.positive("grad_clip", d.grad_clip);
   d.hidden = p.positive_int("hidden", d.hidden);
   d.checkpoint_every = p.positive_int("checkpoint_every", d.checkpoint_every);
+  d.init = p.string("init", d.init);
   p.finish();
   return d;
 }
@@ -76,12 +78,33 @@ struct Slot {
   EncodedObservation final_state;  // the last observation of a truncated episode
 };
 
+// The model --param init names, checked to be what this run trains (--net, --param hidden):
+// PPO then improves it from there, its critic included; gamma is this run's.
+Model initial_model(const std::string& path, const NetSpec& asked) {
+  Model start;
+  try {
+    start = load_model(path);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--param init=") + e.what());
+  }
+  if (start.spec.algo != "ppo" || start.spec.net != asked.net ||
+      start.spec.hidden != asked.hidden || start.spec.rays != asked.rays) {
+    throw InputError("--param init=" + path + ": holds a " + describe(start.spec) + " (hidden " +
+                     std::to_string(start.spec.hidden) + "), not the " + describe(asked) +
+                     " (hidden " + std::to_string(asked.hidden) + ") this run trains");
+  }
+  start.spec.gamma = asked.gamma;
+  start.net->train();
+  return start;
+}
+
 }  // namespace
 
 int train_ppo(TrainSetup& setup) {
   const PpoParams params = read_ppo_params(setup.params, setup.options.steps);
-  const NetSpec spec = training_spec(setup, params.hidden, params.gamma);
-  Model model = make_model(spec);
+  Model model = make_model(training_spec(setup, params.hidden, params.gamma));
+  if (!params.init.empty()) model = initial_model(params.init, model.spec);
+  const NetSpec& spec = model.spec;
   torch::optim::Adam optimizer(model.net->parameters(),
                                torch::optim::AdamOptions(params.learning_rate));
   Checkpoint at;
@@ -104,7 +127,8 @@ int train_ppo(TrainSetup& setup) {
   std::vector<EncodedObservation> current(n);
   std::vector<double> returns(n, 0.0);
   for (int e = 0; e < n; ++e)
-    encode(envs[e]->reset(training_episode_seed(setup.options.seed, next_episode++)), current[e]);
+    encode(envs[e]->reset(training_episode_seed(setup.options.seed, next_episode++)), current[e],
+           spec.walls);
 
   LearningCurve curve(setup, at);
   std::vector<Slot> slots(static_cast<std::size_t>(n) * horizon);  // [t * n + e]
@@ -141,13 +165,13 @@ int train_ppo(TrainSetup& setup) {
         slot.end = step_end(results[e], params.gamma);
         returns[e] += results[e].reward;
         if (slot.end.episode_over) {
-          if (slot.end.bootstrap) encode(envs[e]->observation(), slot.final_state);
+          if (slot.end.bootstrap) encode(envs[e]->observation(), slot.final_state, spec.walls);
           stats.add(results[e].outcome == Outcome::kReached, returns[e]);
           returns[e] = 0;
           encode(envs[e]->reset(training_episode_seed(setup.options.seed, next_episode++)),
-                 current[e]);
+                 current[e], spec.walls);
         } else {
-          encode(envs[e]->observation(), current[e]);
+          encode(envs[e]->observation(), current[e], spec.walls);
         }
       }
     }

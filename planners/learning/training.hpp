@@ -55,13 +55,16 @@ StepEnd step_end(const StepResult& step, double gamma);
 // Success and return over the most recent episodes.
 class EpisodeStats {
  public:
+  explicit EpisodeStats(std::size_t window = 50) : window_(window) {}
   void add(bool success, double episode_return);
   double success_rate() const;
   double mean_return() const;
   long long episodes() const { return episodes_; }
+  std::size_t window() const { return window_; }
   void set_episodes(long long episodes) { episodes_ = episodes; }
 
  private:
+  std::size_t window_;  // the most recent episodes counted
   std::deque<std::pair<bool, double>> recent_;
   long long episodes_ = 0;
 };
@@ -110,5 +113,7 @@ Checkpoint load_checkpoint(const TrainSetup& setup, Model& model,
 
 int train_dqn(TrainSetup& setup);
 int train_ppo(TrainSetup& setup);
+// DAgger of a planner into a ppo network (distil.cpp).
+int train_distil(TrainSetup& setup);
 
 }  // namespace quadplan::learning

@@ -65,6 +65,17 @@ TEST(MctsTree, ConvergesOnThePayingActionWithinBudget) {
   EXPECT_EQ(tree.most_visited_root_action(), 3);
   EXPECT_LE(steps, 2000);
   EXPECT_EQ(tree.model_steps(), steps);
+  // The visit shares (a distilled student's soft target) sum to 1, the paying action's largest.
+  std::array<double, kActionCount> shares{};
+  tree.root_visit_shares(shares);
+  double total = 0.0;
+  for (int a = 0; a < kActionCount; ++a) {
+    total += shares[a];
+    if (a != 3) {
+      EXPECT_LT(shares[a], shares[3]) << a;
+    }
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
 }
 
 }  // namespace

@@ -54,6 +54,18 @@ TEST(OpdTree, BoundsOfAHandMadeTree) {
   EXPECT_EQ(tree.model_steps(), 21);
 }
 
+// The search's shares of the root actions: nodes below each (the soft target a distilled student
+// imitates). Budget 21 is the hand-made tree's third step: actions 0 and 1 expanded once.
+TEST(OpdTree, RootNodeSharesCountTheNodesBelowEachAction) {
+  OpdTree<ToyModel> tree;
+  tree.plan(delayed_reward(), OpdLimits{21, 0.5, 0.0});
+  std::array<double, kActionCount> shares{};
+  tree.root_node_shares(shares);
+  EXPECT_DOUBLE_EQ(shares[0], 8.0 / 21);
+  EXPECT_DOUBLE_EQ(shares[1], 8.0 / 21);
+  for (int a = 2; a < kActionCount; ++a) EXPECT_DOUBLE_EQ(shares[a], 1.0 / 21) << a;
+}
+
 TEST(OpdTree, RespectsTheBudgetExactly) {
   for (std::int64_t budget : {7, 50, 700, 7000}) {
     int steps = 0;

@@ -20,24 +20,49 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kCurveFile[] = "learning_curve.csv";
-constexpr char kCurveHeader[] =
-    "env_steps,episodes,mean_return,success_rate,loss,exploration,extra";
+// The two curves quadplan train writes: reinforcement learning's (dqn, ppo) and distil's.
+struct CurveKind {
+  const char* header;
+  const char* x_label;
+  const char* success_label;
+  const char* return_label;
+};
+constexpr CurveKind kCurveKinds[] = {
+    {"env_steps,episodes,mean_return,success_rate,loss,exploration,extra",
+     "environment steps (thousands)", "success rate (last 50 training episodes)",
+     "mean return (last 50 training episodes)"},
+    {"expert_labels,episodes,validation_return,validation_success,loss,expert_share,agreement",
+     "expert labels seen (thousands)", "success rate (held-out validation episodes)",
+     "mean return (validation episodes)"},
+};
 constexpr std::uintmax_t kMaxCurveBytes = 64u << 20;
 
 // The curve's rows, checked: 7 numbers each (loss, exploration and extra may be empty), steps
 // increasing, success in [0, 1]. Returned as gnuplot data lines.
-std::string checked_curve(const fs::path& csv) {
+struct CheckedCurve {
+  std::string data;
+  const CurveKind* kind = nullptr;
+};
+CheckedCurve checked_curve(const fs::path& csv) {
   std::error_code ec;
   if (!fs::is_regular_file(csv, ec))
     bad_input(csv, 0, "missing (a quadplan train folder holds one)");
   if (fs::file_size(csv, ec) > kMaxCurveBytes) bad_input(csv, 0, "larger than 64 MiB");
   std::ifstream in(csv);
   std::string line;
-  if (!std::getline(in, line) || line != kCurveHeader) {
-    bad_input(csv, 1, std::string("expected the header ") + kCurveHeader);
+  CheckedCurve curve;
+  if (std::getline(in, line)) {
+    for (const CurveKind& kind : kCurveKinds) {
+      if (line == kind.header) curve.kind = &kind;
+    }
   }
-  static const char* const names[] = {"env_steps", "episodes",    "mean_return", "success_rate",
-                                      "loss",      "exploration", "extra"};
+  if (!curve.kind) {
+    bad_input(csv, 1,
+              std::string("expected the header ") + kCurveKinds[0].header + " (or distil's " +
+                  kCurveKinds[1].header + ")");
+  }
+  std::vector<std::string> names;
+  for (std::stringstream header(line); std::getline(header, line, ',');) names.push_back(line);
   std::ostringstream data;
   data.precision(10);
   double last_steps = -1;
@@ -54,28 +79,31 @@ std::string checked_curve(const fs::path& csv) {
       char* end = nullptr;
       values[column] = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0' || !std::isfinite(values[column])) {
-        bad_input(csv, number, std::string(names[column]) + ": not a number: '" + cell + "'");
+        bad_input(csv, number, names[column] + ": not a number: '" + cell + "'");
       }
     }
     if (column < 4) bad_input(csv, number, "fewer than 4 columns");
-    if (values[0] <= last_steps) bad_input(csv, number, "env_steps: not increasing");
-    if (values[3] < 0 || values[3] > 1) bad_input(csv, number, "success_rate: not in [0, 1]");
+    if (values[0] <= last_steps) bad_input(csv, number, names[0] + ": not increasing");
+    if (values[3] < 0 || values[3] > 1) bad_input(csv, number, names[3] + ": not in [0, 1]");
     last_steps = values[0];
     data << values[0] << ' ' << values[2] << ' ' << values[3] << '\n';
     ++rows;
   }
   if (rows == 0) bad_input(csv, 0, "no rows");
-  return data.str();
+  curve.data = data.str();
+  return curve;
 }
 
 void plot_into(const fs::path& csv, const fs::path& stem, const std::string& title) {
-  const std::string data = checked_curve(csv);
+  const CheckedCurve curve = checked_curve(csv);
+  const std::string& data = curve.data;
   std::ostringstream s;
   s << "set title " << gnuplot_quoted(title) << " noenhanced\n"
-    << "set xlabel 'environment steps (thousands)'\n"
-    << "set ylabel 'success rate (last 50 training episodes)'\n"
+    << "set xlabel '" << curve.kind->x_label << "'\n"
+    << "set ylabel '" << curve.kind->success_label
+    << "'\n"
     // From 0, so that a flat return reads flat (autoscaled, 3.60 to 3.68 looked like a peak).
-    << "set y2label 'mean return (last 50 training episodes)'\nset yrange [0:1.05]\n"
+    << "set y2label '" << curve.kind->return_label << "'\nset yrange [0:1.05]\n"
     << "set y2range [0:*]\nset ytics nomirror\nset y2tics\n"
     << "set grid\nset key bottom right\nset format x '%g'\n"
     << "$c << EOD\n"

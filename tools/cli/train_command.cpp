@@ -12,18 +12,23 @@ namespace quadplan {
 namespace fs = std::filesystem;
 
 CLI::App* add_train_command(CLI::App& app, learning::TrainOptions& options) {
-  CLI::App* train =
-      app.add_subcommand("train", "train a learned planner (dqn or ppo) on a scenario");
+  CLI::App* train = app.add_subcommand(
+      "train", "train a learned planner (dqn, ppo, or distil: a planner imitated) on a scenario");
   train->add_option("scenario", options.scenario, "scenario file (YAML)")->required();
-  train->add_option("--algo", options.algo, "dqn or ppo")->required();
   train
-      ->add_option("--net", options.net, "dqn: mlp, dueling, ego_attention; ppo: cnn, vae, dueling")
+      ->add_option("--algo", options.algo,
+                   "dqn, ppo or distil (DAgger of --param expert into a ppo network)")
+      ->required();
+  train
+      ->add_option("--net", options.net,
+                   "dqn: mlp, dueling, ego_attention; ppo and distil: cnn, vae, dueling, "
+                   "ego_attention")
       ->required();
   train->add_option("--steps", options.steps, "environment steps (default: the algorithm's)")
       ->check(CLI::PositiveNumber);
   train->add_option("--seed", options.seed, "training seed (0 to 2^64 - 1)")
       ->check(seed_validator());
-  train->add_option("--threads", options.threads, "environments stepped in parallel (ppo)")
+  train->add_option("--threads", options.threads, "environments stepped in parallel (ppo, distil)")
       ->check(CLI::Range(1, 256));
   train->add_option("--out", options.out, "output folder (default out/train-<algo>-<net>)");
   train->add_flag("--resume", options.resume, "continue from the folder's checkpoint");

@@ -13,118 +13,12 @@
 #include "planners/learning/networks.hpp"
 #include "planners/learning/training.hpp"
 #include "planners/registry.hpp"
+#include "tests/planners/learning/learning_fixture.hpp"
 #include "world/random.hpp"
 
 namespace quadplan::learning {
 namespace {
 namespace fs = std::filesystem;
-
-const std::string kStraight = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/straight.yaml";
-// straight.yaml with the whole way inside the safety distance of a sphere behind the goal: the
-// planning model's rewards are all 0 there, so a search alone hovers (see the file).
-const std::string kTrap = std::string(QUADPLAN_SOURCE_DIR) + "/tests/data/trap.yaml";
-constexpr std::uint64_t kUntrainedSeed = 1;  // torch's seed for the untrained networks
-
-NetSpec spec_of(const std::string& algo, const std::string& net) {
-  NetSpec spec;
-  spec.algo = algo;
-  spec.net = net;
-  return spec;
-}
-
-class LearningTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("quadplan-learning-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    set_learned_planner_factory(make_learned_planner);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Trains on the straight-ahead task and returns the output folder.
-  fs::path train_on_straight(const std::string& algo, const std::string& net, long long steps,
-                             std::vector<std::string> params, const std::string& name = "run",
-                             int threads = 1) {
-    TrainOptions options;
-    options.scenario = kStraight;
-    options.algo = algo;
-    options.net = net;
-    options.steps = steps;
-    options.seed = 5;
-    options.threads = threads;
-    options.out = (dir_ / name).string();
-    options.quiet = true;
-    options.params = std::move(params);
-    EXPECT_EQ(train(options), 0);
-    return dir_ / name;
-  }
-
- public:
-  // How a planner flew a scenario's evaluation episodes: how many reached the goal, and how many
-  // different paths they flew (a success fraction over one episode repeated is one pass/fail).
-  struct Flown {
-    int episodes = 0;
-    int reached = 0;
-    std::set<std::vector<double>> paths;  // every decision's position, per episode
-    double fraction() const { return static_cast<double>(reached) / episodes; }
-  };
-
- protected:
-  static Flown fly(const std::string& scenario_file, const std::vector<std::string>& sets) {
-    const Scenario scenario = load_scenario(scenario_file, sets);
-    std::unique_ptr<Planner> planner = make_planner(scenario.planner, scenario);
-    Environment env(scenario);
-    Flown flown;
-    for (int i = 0; i < scenario.episodes; ++i) {
-      const std::uint64_t seed = episode_seed(scenario.seed, i);
-      planner->reset(seed);
-      const Observation* obs = &env.reset(seed);
-      std::vector<double> path;
-      for (;;) {
-        const StepResult step = env.step(planner->decide(*obs));
-        obs = &env.observation();
-        path.insert(path.end(), obs->vehicle.position.data(), obs->vehicle.position.data() + 3);
-        if (step.terminated || step.truncated) {
-          flown.reached += step.outcome == Outcome::kReached;
-          break;
-        }
-      }
-      ++flown.episodes;
-      flown.paths.insert(std::move(path));
-    }
-    return flown;
-  }
-  // A trained (or untrained) model of `kind` flying `scenario_file`.
-  static Flown fly_model(const fs::path& model_file, const std::string& kind,
-                         const std::string& scenario_file, std::vector<std::string> sets = {}) {
-    sets.push_back("planner.kind=" + kind);
-    sets.push_back("planner.model=" + model_file.string());
-    return fly(scenario_file, sets);
-  }
-  // Success fraction of a trained model flying the straight task's evaluation episodes.
-  static double success_of(const fs::path& model, const std::string& kind) {
-    return fly_model(model / "model.pt", kind, kStraight).fraction();
-  }
-  // A network as training starts (fixed seed), saved as a model file: what "untrained" means.
-  fs::path untrained(const std::string& algo, const std::string& net) {
-    torch::manual_seed(kUntrainedSeed);
-    const fs::path file = dir_ / ("untrained-" + algo + "-" + net + ".pt");
-    save_model(file.string(), make_model(spec_of(algo, net)));
-    return file;
-  }
-
-  static std::string read(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
-
-  fs::path dir_;
-};
 
 Observation observation_with(int obstacles, std::uint64_t seed) {
   Rng rng(seed);
@@ -153,14 +47,31 @@ TEST(Networks, EgoAttentionTakesAnyNumberOfObstacles) {
 }
 
 TEST(Networks, PaddingDoesNotChangeTheOutput) {
-  const Model model = make_model(spec_of("dqn", "ego_attention"));
-  const torch::NoGradGuard no_grad;
-  EncodedObservation few, many;
-  encode(observation_with(3, 1), few);
-  encode(observation_with(12, 2), many);
-  const torch::Tensor alone = model.evaluate({&few}).head;
-  const torch::Tensor padded = model.evaluate({&few, &many}).head.slice(0, 0, 1);
-  EXPECT_TRUE(torch::allclose(alone, padded, 1e-5, 1e-6));
+  NetSpec with_geometry = spec_of("ppo", "ego_attention");
+  with_geometry.geometry = true;
+  for (const NetSpec& spec : {spec_of("dqn", "ego_attention"), with_geometry}) {
+    const Model model = make_model(spec);
+    const torch::NoGradGuard no_grad;
+    EncodedObservation few, many;
+    encode(observation_with(3, 1), few);
+    encode(observation_with(12, 2), many);
+    const torch::Tensor alone = model.evaluate({&few}).head;
+    const torch::Tensor padded = model.evaluate({&few, &many}).head.slice(0, 0, 1);
+    EXPECT_TRUE(torch::allclose(alone, padded, 1e-5, 1e-6)) << describe(spec);
+  }
+}
+
+// The closest approach of each token as the relative motion goes on: a sphere closing head-on
+// meets the vehicle (miss below 0) one time unit from now; one passing across is at its closest
+// now.
+TEST(Networks, TokenGeometryIsTheClosestApproach) {
+  const torch::Tensor tokens = torch::tensor({1.0f, 0, 0, -1, 0, 0, 0.1f,  //
+                                              1.0f, 0, 0, 0, 1, 0, 0.1f})
+                                   .view({1, 2, kTokenFeatures});
+  const torch::Tensor g = token_geometry(tokens);  // clearance, closing, miss, when
+  const torch::Tensor expected =
+      torch::tensor({0.9f, 1, -0.1f, 1, 0.9f, 0, 0.9f, 0}).view({1, 2, 4});
+  EXPECT_TRUE(torch::allclose(g, expected, 1e-5, 1e-6)) << g;
 }
 
 TEST(Networks, EverySeedNetworkHasTheRightShapes) {
@@ -196,15 +107,6 @@ TEST_F(LearningTest, SavedModelsGiveTheSameOutputsWhenLoaded) {
       EXPECT_EQ(describe(loaded.spec), describe(model.spec));
     }
   }
-}
-
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST_F(LearningTest, BadModelFilesAreClearErrors) {
@@ -285,6 +187,9 @@ TEST_F(LearningTest, HostileModelMetadataIsAnInputErrorNamingTheField) {
   EXPECT_EQ(error_with("algo", 7), file + ": quadplan.meta.algo: expected a string, got 7");
   EXPECT_EQ(error_with("normalizer_count", -1),
             file + ": quadplan.meta.normalizer_count: must be >= 0, got -1");
+  EXPECT_EQ(error_with("walls", 1), file + ": quadplan.meta.walls: expected true or false, got 1");
+  EXPECT_EQ(error_with("geometry", "yes"),
+            file + ": quadplan.meta.geometry: expected true or false, got \"yes\"");
   nlohmann::json no_net = meta_of(model.spec);
   no_net.erase("net");
   write_with_meta(file, model, no_net);
@@ -336,17 +241,6 @@ TEST_F(LearningTest, ModelPathsFromTheCommandLineAreRelativeToTheWorkingFolder) 
   const Scenario scenario = load_scenario(kStraight, {"planner={kind: dqn, model: here.pt}"});
   EXPECT_NO_THROW(make_planner(scenario.planner, scenario));
   fs::current_path(before);
-}
-
-// The trained network flies straight.yaml, and also trap.yaml, where the planning model's
-// rewards are 0 all the way: a look-ahead search hovers there and so does a network that learnt
-// nothing (it picks whatever its initial weights favour). A "learner" that does not learn, or a
-// planner that ignores the network, fails the trap. Its 10 episodes differ (friction drawn per
-// episode); straight.yaml's 10 are one episode repeated.
-void expect_learnt(const LearningTest::Flown& trained, const LearningTest::Flown& untrained) {
-  EXPECT_EQ(trained.paths.size(), static_cast<std::size_t>(trained.episodes));
-  EXPECT_GE(trained.fraction(), 0.9);
-  EXPECT_LE(untrained.fraction(), 0.1);
 }
 
 TEST_F(LearningTest, DqnLearnsTheStraightTask) {
