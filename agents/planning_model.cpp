@@ -54,7 +54,11 @@ double PlanningModel::step(int action) {
   }
   const double distance = (p_ - c.goal).norm();
   if (distance <= c.goal_tolerance) status_ = Status::kReached;
-  return near == 2 ? 1.0 / (1.0 + distance) : 0.0;
+  if (!c.ramp_inside_safety) return near == 2 ? 1.0 / (1.0 + distance) : 0.0;
+  // The ramp keeps the same margin from the box's walls as from the spheres.
+  const Eigen::Vector3d to_walls = (p_ - c.inner_bounds.min).cwiseMin(c.inner_bounds.max - p_);
+  const double margin = std::min(near == 2 ? c.safety_distance : clearance(), to_walls.minCoeff());
+  return std::clamp(margin / c.safety_distance, 0.0, 1.0) / (1.0 + distance);
 }
 
 double PlanningModel::clearance() const {

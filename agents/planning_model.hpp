@@ -33,6 +33,10 @@ struct PlanningContext {
   double safety_distance = 1.0;  // m
   Bounds inner_bounds;           // where the vehicle's centre may be (bounds shrunk by radius)
   ClearanceSource clearance_source = ClearanceSource::kSpheres;
+  // A planner's choice, not the task's: inside the safety distance the seed's reward is 0, which
+  // leaves a search no way to rank the ways out; ramped, it is the seed's reward scaled by
+  // clearance / safety_distance, the walls' clearance counted as the spheres'.
+  bool ramp_inside_safety = false;
   const OccupancyMap* map = nullptr;  // fresh distance map, for kMap
   double vehicle_radius = 0.3;        // m
   // Obstacles at decision time: centre, velocity, and radius grown by the vehicle's radius.

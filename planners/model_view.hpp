@@ -1,6 +1,6 @@
 // What a model-based planner plans on: the environment's planning context as it is, or a copy
 // planning on the nominal friction (the midpoint of the scenario's range) when the planner is
-// not told this episode's true value.
+// not told this episode's true value, and with its own reward inside the safety distance.
 #pragma once
 
 #include "agents/config_node.hpp"
@@ -11,7 +11,8 @@ namespace quadplan {
 
 struct ModelOptions {
   ClearanceSource clearance = ClearanceSource::kSpheres;  // `clearance: spheres | map`
-  bool true_friction = false;  // `friction: true | nominal`; the same when theta is fixed
+  bool true_friction = false;       // `friction: true | nominal`; the same when theta is fixed
+  bool ramp_inside_safety = false;  // `inside_safety: zero | ramp`: the reward in the margin
 
   void visit(FieldVisitor& v);
 };
@@ -28,7 +29,9 @@ class ModelView {
 
  private:
   ModelOptions options_;
-  PlanningContext nominal_;  // reused: copying into it allocates nothing after the first call
+  // The context as this planner sees it (nominal friction, ramped margin), when not the given
+  // one; reused: copying into it allocates nothing after the first call.
+  PlanningContext own_;
 };
 
 }  // namespace quadplan

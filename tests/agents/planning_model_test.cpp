@@ -47,6 +47,25 @@ TEST(PlanningModel, PredictsMovingSphereAtConstantVelocity) {
   EXPECT_EQ(m.step(kPlusX), 0.0);  // crashed is absorbing
 }
 
+// Inside the safety distance the seed's reward is 0 whatever the clearance; a planner that asks
+// for the ramp gets the seed's reward scaled by clearance / safety_distance there instead, and
+// the same reward outside.
+TEST(PlanningModel, TheRampInsideTheSafetyDistanceScalesByClearance) {
+  PlanningContext ctx = context_with_sphere({1.3, 0, 0}, Eigen::Vector3d::Zero(), 0.5);
+  PlanningModel seed(&ctx, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(seed.step(kHover), 0.0);  // clearance 0.5 m, safety 1 m
+  ctx.ramp_inside_safety = true;
+  PlanningModel ramped(&ctx, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(ramped.step(kHover), 0.5 / 1.0 / (1.0 + 5.0), 1e-6);
+  ctx.cx = {9.0f};  // far off: the seed's reward, ramp or not
+  PlanningModel free(&ctx, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(free.step(kHover), 1.0 / (1.0 + 5.0), 1e-12);
+  // The walls keep the same margin: 0.25 m from the box's top face.
+  PlanningModel high(&ctx, {0, 0, 9.75}, Eigen::Vector3d::Zero());
+  const double to_goal = (Eigen::Vector3d(0, 0, 9.75) - ctx.goal).norm();
+  EXPECT_NEAR(high.step(kHover), 0.25 / (1.0 + to_goal), 1e-9);
+}
+
 TEST(PlanningModel, LeavingTheBoundsCrashes) {
   PlanningContext ctx = context_with_sphere({0, 9, 0}, Eigen::Vector3d::Zero(), 0.5);
   ctx.inner_bounds.max.x() = 0.05;
