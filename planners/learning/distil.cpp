@@ -21,14 +21,14 @@ namespace quadplan::learning {
 namespace {
 
 struct DistilParams {
-  long long steps = 100000;     // environment steps flown for labels (--steps overrides)
+  long long steps = 40000;      // environment steps flown for labels (--steps overrides)
   int episodes = 100;           // training episodes per iteration
-  std::string expert;           // a compare: label of the scenario; empty: opd, budget 21000
+  std::string expert;           // a compare: label of the scenario; empty: opd-21000, ramped
   bool search_targets = false;  // imitate the expert's search shares, not only its action
   double temperature = 1.0;     // search targets: shares^(1 / temperature), renormalised
   double beta_decay = 0.7;      // the expert's share of steps in iteration i: beta_decay^i
   double noise = 0.0;           // share of steps flown with a random action instead (DART)
-  int updates = 1000;           // gradient steps per iteration, on the aggregated labels
+  int updates = 4000;           // gradient steps per iteration, on the aggregated labels
   int minibatch = 256;          // labels per gradient step
   double learning_rate = 1e-3;  // Adam
   double gamma = 0.95;          // discount of the value targets
@@ -36,12 +36,12 @@ struct DistilParams {
   double reconstruction = 1.0;  // vae: reconstruction loss weight
   double kl = 0.01;             // vae: KL weight
   double grad_clip = 1.0;       // gradient norm limit
-  int hidden = 64;              // units per hidden layer
+  int hidden = 256;             // units per hidden layer
   int embed = 32;               // ego_attention: token embedding size
   int heads = 2;                // ego_attention: attention heads (dividing embed)
-  int validation = 50;          // held-out episodes flown by the student after each iteration
+  int validation = 100;         // held-out episodes flown by the student after each iteration
   bool walls = true;            // ego_attention: the box's faces as tokens (the rays miss them)
-  bool geometry = false;        // ego_attention: each token's closest approach as input too
+  bool geometry = true;         // ego_attention: each token's closest approach as input too
 };
 
 DistilParams read_distil_params(const ConfigNode& p, long long steps) {
@@ -84,13 +84,16 @@ DistilParams read_distil_params(const ConfigNode& p, long long steps) {
   return d;
 }
 
-// The expert's planner section: the compare: row labelled `label`, else opd at budget 21000.
+// The expert's planner section: the compare: row labelled `label`, else opd at budget 21000 with
+// the ramp inside the safety distance (with the seed's zero there its labels say hover where a
+// student, unlike the expert, gets close: the student learns to drift into spheres).
 ConfigNode expert_section(const TrainSetup& setup, const std::string& label) {
   if (label.empty()) {
     YAML::Node node;
     node["kind"] = "opd";
     node["budget"] = 21000;
     node["gamma"] = 0.9;
+    node["inside_safety"] = "ramp";
     return ConfigNode::root(node, "the default expert");
   }
   for (const ConfigNode& row : setup.scenario.compare) {
@@ -113,7 +116,8 @@ std::uint64_t validation_episode_seed(std::uint64_t seed, std::uint64_t index) {
 
 int student_action(const Model& model, const EncodedObservation& row) {
   const torch::InferenceMode no_autograd;
-  return static_cast<int>(model.evaluate({&row}).head.argmax(1).item<std::int64_t>());
+  return static_cast<int>(
+      model.evaluate({&row}, /*value=*/false).head.argmax(1).item<std::int64_t>());
 }
 
 float student_value(const Model& model, const EncodedObservation& row) {

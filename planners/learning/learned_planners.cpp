@@ -61,7 +61,7 @@ class GreedyNetworkPlanner final : public NetworkPlanner {
   int decide(const Observation& observation) override {
     const torch::InferenceMode no_autograd;
     encode(observation, row_, loaded_.model.spec.walls);
-    const NetOutput out = loaded_.model.evaluate({&row_});
+    const NetOutput out = loaded_.model.evaluate({&row_}, /*value=*/false);
     return static_cast<int>(out.head.argmax(1).item<std::int64_t>());
   }
 

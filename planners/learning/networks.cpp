@@ -136,7 +136,7 @@ class EgoAttentionNet final : public NetworkImpl {
     const torch::Tensor attended =
         std::get<0>(attention_->forward(query, kv, kv, padding)).squeeze(0);
     const torch::Tensor joined = torch::cat({ego, attended}, 1);
-    if (value_.is_empty()) return q_values(head_->forward(joined));
+    if (value_.is_empty() || !input.value) return q_values(head_->forward(joined));
     return policy_and_value(head_->forward(joined), value_->forward(joined).squeeze(1));
   }
 
@@ -262,8 +262,9 @@ torch::Tensor FeatureNormalizer::apply(const torch::Tensor& features) const {
   return ((features - mean) / torch::sqrt(var + 1e-8)).clamp(-10.0, 10.0);
 }
 
-NetOutput Model::evaluate(const std::vector<const EncodedObservation*>& rows) const {
+NetOutput Model::evaluate(const std::vector<const EncodedObservation*>& rows, bool value) const {
   NetInput input = make_input(rows, spec.uses_tokens());
+  input.value = value;
   input.features = normalizer.apply(input.features);
   return net->forward(input);
 }

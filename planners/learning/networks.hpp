@@ -42,6 +42,7 @@ struct NetInput {
   torch::Tensor features;  // [B, F]
   torch::Tensor tokens;    // [B, K, 7]
   torch::Tensor padding;   // [B, K] bool
+  bool value = true;       // false: a network may leave NetOutput::value out (a planner acting)
 };
 NetInput make_input(const std::vector<const EncodedObservation*>& rows, bool with_tokens);
 
@@ -92,8 +93,9 @@ struct Model {
   NetSpec spec;
   Network net;
   FeatureNormalizer normalizer;
-  // The network's output for encoded rows, normalisation included; no gradient when `train` off.
-  NetOutput evaluate(const std::vector<const EncodedObservation*>& rows) const;
+  // The network's output for encoded rows, normalisation included. Without `value` the value head
+  // may be skipped (acting needs the policy alone).
+  NetOutput evaluate(const std::vector<const EncodedObservation*>& rows, bool value = true) const;
 };
 Model make_model(const NetSpec& spec);
 

@@ -152,7 +152,8 @@ TEST_F(DistilTest, PpoStartsFromADistilledStudent) {
   const fs::path student = distil("student", "search", 400);
   TrainOptions ppo = options("ppo", "search", 256);
   ppo.algo = "ppo";
-  ppo.params = {"init=" + (student / "model.pt").string(), "rollout=32", "envs=8", "lr=1e-4"};
+  ppo.params = {"init=" + (student / "model.pt").string(), "rollout=32", "envs=8", "lr=1e-4",
+                "hidden=256"};  // distil's default size
   ASSERT_EQ(train(ppo), 0);
   std::istringstream curve(read(dir_ / "ppo" / "learning_curve.csv"));
   std::string header, first;
@@ -169,7 +170,7 @@ TEST_F(DistilTest, PpoStartsFromADistilledStudent) {
   other.params = {"init=" + (student / "model.pt").string()};
   EXPECT_NE(error_of([&] { train(other); })
                 .find("--param init=" + (student / "model.pt").string() +
-                      ": holds a ppo/dueling with 26 range rays (hidden 64), not the ppo/cnn"),
+                      ": holds a ppo/dueling with 26 range rays (hidden 256), not the ppo/cnn"),
             std::string::npos)
       << error_of([&] { train(other); });
 }

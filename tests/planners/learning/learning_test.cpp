@@ -65,12 +65,12 @@ TEST(Networks, PaddingDoesNotChangeTheOutput) {
 // meets the vehicle (miss below 0) one time unit from now; one passing across is at its closest
 // now.
 TEST(Networks, TokenGeometryIsTheClosestApproach) {
-  const torch::Tensor tokens = torch::tensor({1.0f, 0, 0, -1, 0, 0, 0.1f,  //
-                                              1.0f, 0, 0, 0, 1, 0, 0.1f})
+  const torch::Tensor tokens = torch::tensor({1.0f, 0.0f, 0.0f, -1.0f, 0.0f, 0.0f, 0.1f,  //
+                                              1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.1f})
                                    .view({1, 2, kTokenFeatures});
   const torch::Tensor g = token_geometry(tokens);  // clearance, closing, miss, when
   const torch::Tensor expected =
-      torch::tensor({0.9f, 1, -0.1f, 1, 0.9f, 0, 0.9f, 0}).view({1, 2, 4});
+      torch::tensor({0.9f, 1.0f, -0.1f, 1.0f, 0.9f, 0.0f, 0.9f, 0.0f}).view({1, 2, 4});
   EXPECT_TRUE(torch::allclose(g, expected, 1e-5, 1e-6)) << g;
 }
 
