@@ -8,7 +8,7 @@ add_library(quadplan_learning STATIC
   module.cpp
   dqn.cpp
   ppo.cpp
-  distil.cpp)
+  distil.cpp distil_labels.cpp)
 target_link_libraries(quadplan_learning PUBLIC quadplan_planners quadplan_learning_files ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json)
 
 add_library(quadplan_learning_module MODULE module_entry.cpp)

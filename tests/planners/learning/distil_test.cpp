@@ -26,7 +26,9 @@ class DistilTest : public LearningTest {
     o.threads = threads;
     o.out = (dir_ / name).string();
     o.quiet = true;
-    o.params = {"expert=" + expert, "episodes=4", "updates=150", "validation=4", "lr=3e-3"};
+    // A small student (distil's default is 256 units): these tests are about DAgger, not capacity.
+    o.params = {"expert=" + expert, "episodes=4", "updates=150", "validation=4", "lr=3e-3",
+                "hidden=64"};
     return o;
   }
   fs::path distil(const std::string& name, const std::string& expert, long long steps,
@@ -152,8 +154,7 @@ TEST_F(DistilTest, PpoStartsFromADistilledStudent) {
   const fs::path student = distil("student", "search", 400);
   TrainOptions ppo = options("ppo", "search", 256);
   ppo.algo = "ppo";
-  ppo.params = {"init=" + (student / "model.pt").string(), "rollout=32", "envs=8", "lr=1e-4",
-                "hidden=256"};  // distil's default size
+  ppo.params = {"init=" + (student / "model.pt").string(), "rollout=32", "envs=8", "lr=1e-4"};
   ASSERT_EQ(train(ppo), 0);
   std::istringstream curve(read(dir_ / "ppo" / "learning_curve.csv"));
   std::string header, first;
@@ -170,7 +171,7 @@ TEST_F(DistilTest, PpoStartsFromADistilledStudent) {
   other.params = {"init=" + (student / "model.pt").string()};
   EXPECT_NE(error_of([&] { train(other); })
                 .find("--param init=" + (student / "model.pt").string() +
-                      ": holds a ppo/dueling with 26 range rays (hidden 256), not the ppo/cnn"),
+                      ": holds a ppo/dueling with 26 range rays (hidden 64), not the ppo/cnn"),
             std::string::npos)
       << error_of([&] { train(other); });
 }
