@@ -27,8 +27,8 @@ class DistilTest : public LearningTest {
     o.out = (dir_ / name).string();
     o.quiet = true;
     // A small student (distil's default is 256 units): these tests are about DAgger, not capacity.
-    o.params = {"expert=" + expert, "episodes=4", "updates=150", "validation=4", "lr=3e-3",
-                "hidden=64"};
+    o.params = {"expert=" + expert, "episodes=4", "updates=150",
+                "validation=4",     "lr=3e-3",    "hidden=64"};
     return o;
   }
   fs::path distil(const std::string& name, const std::string& expert, long long steps,
