@@ -49,3 +49,11 @@ compare:
   - {label: opd-7000, kind: opd, budget: 7000, gamma: 0.9}
   - {label: opd-21000, kind: opd, budget: 21000, gamma: 0.9}
   - {label: mcts-7000, kind: mcts, budget: 7000, gamma: 0.9}
+  # Not the seed's: opd-21000 (ramped inside the safety distance) distilled by DAgger into a ppo
+  # ego_attention network, whose tokens carry every obstacle's velocity and closest approach (and
+  # the walls), trained on this scenario's setting (training episodes, never these 100) by
+  # tools/train-models distil-moving.
+  - {label: distil-moving, kind: ppo, model: models/distil-moving.pt}
+  # Not the seed's: opd-7000 whose model ramps the reward inside the safety distance (and keeps the
+  # walls at that margin) rather than the seed's 0 there (docs/planners.md).
+  - {label: opd-7000-ramp, kind: opd, budget: 7000, gamma: 0.9, inside_safety: ramp}

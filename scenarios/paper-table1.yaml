@@ -56,3 +56,10 @@ compare:
   # dqn-mlp's Q-values at the leaves.
   - {label: hybrid-d2, kind: hybrid, depth: 2, model: models/dqn-mlp.pt}
   - {label: hybrid-d1, kind: hybrid, depth: 1, model: models/dqn-mlp.pt}
+  # Not the seed's: opd-21000 (ramped inside the safety distance) distilled by DAgger into a ppo
+  # ego_attention network (obstacles and the box's walls as tokens, with their closest approach),
+  # trained on scenarios/paper.yaml by tools/train-models distil.
+  - {label: distil, kind: ppo, model: models/distil.pt}
+  # Not the seed's: opd-7000 whose model ramps the reward inside the safety distance (and keeps the
+  # walls at that margin) rather than the seed's 0 there (docs/planners.md).
+  - {label: opd-7000-ramp, kind: opd, budget: 7000, gamma: 0.9, inside_safety: ramp}
