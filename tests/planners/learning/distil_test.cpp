@@ -145,6 +145,9 @@ TEST_F(DistilTest, SearchTargetsAreTheSearchsShares) {
   EXPECT_FALSE(fs::exists(dir_ / "still-soft"));  // refused before anything was written
   still.params.back() = "targets=visits";
   EXPECT_NE(error_of([&] { train(still); }).find("targets"), std::string::npos);
+  still.params.back() = "temperature=2";
+  EXPECT_NE(error_of([&] { train(still); }).find("temperature"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "still-soft"));
 }
 
 // PPO improves a distilled student from where distillation left it: its first rollouts already
