@@ -8,8 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <mutex>
-#include <thread>
 
 #include "planners/learning/distil_labels.hpp"
 #include "planners/learning/training.hpp"
@@ -214,27 +212,6 @@ std::pair<bool, double> fly_validation(Environment& env, const Model& student, s
   }
 }
 
-// Calls fn(worker, i) for i in [0, n), each index on exactly one worker thread.
-template <typename Fn>
-void on_workers(std::vector<Worker>& workers, int n, Fn fn) {
-  const int threads = std::max(1, std::min(static_cast<int>(workers.size()), n));
-  std::vector<std::thread> pool;
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      try {
-        for (int i = t; i < n; i += threads) fn(workers[t], i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    });
-  }
-  for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 }  // namespace
 
 int train_distil(TrainSetup& setup) {
@@ -299,7 +276,8 @@ int train_distil(TrainSetup& setup) {
     torch::manual_seed(mix64(setup.options.seed ^ static_cast<std::uint64_t>(iteration)));
     model.net->eval();
     std::vector<Labelled> flown(params.episodes);
-    on_workers(workers, params.episodes, [&](Worker& w, int i) {
+    parallel_for(params.episodes, threads, [&](int t, int i) {
+      Worker& w = workers[t];
       flown[i] =
           fly_training(w, model, training_episode_seed(setup.options.seed, episodes + i), beta,
                        params.noise, params.gamma, params.search_targets, params.temperature);
@@ -360,7 +338,8 @@ int train_distil(TrainSetup& setup) {
 
     // Validate: the student alone on held-out episodes.
     std::vector<std::pair<bool, double>> outcomes(params.validation);
-    on_workers(workers, params.validation, [&](Worker& w, int i) {
+    parallel_for(params.validation, threads, [&](int t, int i) {
+      Worker& w = workers[t];
       outcomes[i] = fly_validation(*w.env, model, validation_episode_seed(setup.options.seed, i));
     });
     validation = EpisodeStats(std::max(1, params.validation));

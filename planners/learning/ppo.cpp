@@ -1,7 +1,6 @@
 // PPO (Schulman et al. 2017): clipped surrogate objective, GAE(lambda), value loss, entropy bonus,
 // minibatch epochs, feature normalisation, several environments stepped in parallel threads. The
 // vae network adds its reconstruction and KL losses to the same objective.
-#include <thread>
 
 #include "planners/learning/training.hpp"
 #include "world/random.hpp"
@@ -51,23 +50,6 @@ PpoParams read_ppo_params(const ConfigNode& p, long long steps) {
   d.init = p.string("init", d.init);
   p.finish();
   return d;
-}
-
-// Calls fn(i) for i in [0, n) on up to `threads` threads; each index runs on exactly one.
-template <typename Fn>
-void parallel_for(int n, int threads, Fn fn) {
-  threads = std::max(1, std::min(threads, n));
-  if (threads == 1) {
-    for (int i = 0; i < n; ++i) fn(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      for (int i = t; i < n; i += threads) fn(i);
-    });
-  }
-  for (std::thread& thread : pool) thread.join();
 }
 
 struct Slot {
@@ -158,7 +140,7 @@ int train_ppo(TrainSetup& setup) {
         }
       }
       parallel_for(n, setup.options.threads,
-                   [&](int e) { results[e] = envs[e]->step(actions[e]); });
+                   [&](int, int e) { results[e] = envs[e]->step(actions[e]); });
       for (int e = 0; e < n; ++e) {
         Slot& slot = slots[t * n + e];
         slot.reward = static_cast<float>(results[e].reward);

@@ -1,17 +1,50 @@
-// What DQN and PPO training share: hyperparameters from --param, the training episodes' seeds,
-// the learning curve, checkpoints and the progress line. Includes torch.
+// What the trainers (dqn, ppo, distil) share: hyperparameters from --param, the training
+// episodes' seeds, the learning curve, checkpoints, the progress line and a parallel loop.
+// Includes torch.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "agents/environment.hpp"
 #include "planners/learning/learning.hpp"
 #include "planners/learning/networks.hpp"
 
 namespace quadplan::learning {
+
+// Calls fn(t, i) for i in [0, n) on up to `threads` threads, index i always on thread
+// t = i % threads (so per-thread state, such as an environment, sees the same indices whatever
+// the timing); the first exception thrown by any call is rethrown here once all have joined.
+template <typename Fn>
+void parallel_for(int n, int threads, Fn fn) {
+  threads = std::max(1, std::min(threads, n));
+  if (threads == 1) {
+    for (int i = 0; i < n; ++i) fn(0, i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      try {
+        for (int i = t; i < n; i += threads) fn(t, i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    });
+  }
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
 
 struct TrainSetup {
   Scenario scenario;

@@ -124,7 +124,10 @@ TEST_F(LearningCli, BadTrainArgumentsExitWithStatus2AndWriteNothing) {
   for (const std::string args :
        {"--algo a2c --net mlp", "--algo dqn --net cnn", "--algo ppo --net vae --param lr=-1",
         "--algo ppo --net vae --param nonsense", "--algo dqn --net mlp --steps 0",
-        "--algo dqn --net mlp --set task.actions=continuous"}) {
+        "--algo dqn --net mlp --set task.actions=continuous", "--algo distil --net mlp",
+        "--algo distil --net dueling --param temperature=2",
+        "--algo distil --net dueling --param targets=visits",
+        "--algo distil --net dueling --param expert=nobody"}) {
     const Result r = quadplan("train " + kTiny + " " + args + " --out " + out.string());
     EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << args;
